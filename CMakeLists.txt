@@ -1,0 +1,56 @@
+# rilo: reinforced imitation learning from state-only observations across action spaces.
+# The folders are added in the order data flows through the system (see README.md).
+cmake_minimum_required(VERSION 3.25)
+project(rilo VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(RILO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RILO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(RILO_BUILD_TESTS "Build the unit and integration tests" ON)
+option(RILO_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_program(RILO_CCACHE ccache)
+if(RILO_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${RILO_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${RILO_CCACHE})
+endif()
+
+include(cmake/rilo_helpers.cmake)
+
+find_package(Protobuf REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(spdlog CONFIG REQUIRED)
+if(RILO_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+  enable_testing()
+endif()
+if(RILO_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)
+endif()
+
+add_subdirectory(proto)           # wire formats and log schema
+add_subdirectory(common)          # checks, RNG, CRC32C, record framing, files, progress
+add_subdirectory(env)             # grid worlds and the shortest-path planner
+add_subdirectory(trajectory_log)  # trajectory logs: LogRecord files in TFRecord framing
+add_subdirectory(expert)          # experts that record state-only demos
+add_subdirectory(cli)             # the `rilo` command
+if(RILO_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(RILO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+if(RILO_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,25 @@
+// The subcommands of `rilo`. Each Add* function registers one command group on the app; the
+// command's callback does the work and throws rilo::InputError / IoError for main to report.
+// Thread safety: called from main only.
+#ifndef RILO_CLI_COMMANDS_H_
+#define RILO_CLI_COMMANDS_H_
+
+#include <CLI/CLI.hpp>
+
+namespace rilo::cli {
+
+void AddEnvCommand(CLI::App& app);    // rilo env show
+void AddDemosCommand(CLI::App& app);  // rilo demos
+void AddLogCommand(CLI::App& app);    // rilo log stat | cat
+
+// Flags shared by commands that build a grid world.
+struct GridFlags {
+  std::string env = "grid-f";
+  std::string moves = "4-way";
+  int size = 13;
+};
+void AddGridFlags(CLI::App* command, GridFlags* flags);
+
+}  // namespace rilo::cli
+
+#endif  // RILO_CLI_COMMANDS_H_

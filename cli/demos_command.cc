@@ -1,0 +1,80 @@
+// rilo demos: record expert demonstrations (states only) to a trajectory log.
+#include <cstdio>
+#include <memory>
+
+#include "cli/commands.h"
+#include "common/error.h"
+#include "common/progress.h"
+#include "expert/demo_recorder.h"
+
+namespace rilo::cli {
+namespace {
+
+struct DemosFlags {
+  GridFlags grid;
+  std::string expert = "planner";
+  uint64_t episodes = 10000;
+  uint64_t seed = 1;
+  std::string out;
+  bool force = false;
+  bool quiet = false;
+};
+
+void RunDemos(const DemosFlags& flags) {
+  if (flags.expert != "planner") {
+    throw InputError("--expert " + flags.expert +
+                     ": accepted: planner (trained policies arrive with the learner)");
+  }
+  expert::DemoRecording recording;
+  recording.env.kind = env::ParseGridKind(flags.grid.env);
+  recording.env.moves = env::ParseMoveStyle(flags.grid.moves);
+  recording.env.size = flags.grid.size;
+  recording.episodes = flags.episodes;
+  recording.seed = flags.seed;
+  recording.out = flags.out;
+  recording.overwrite = flags.force;
+  recording.producer = "rilo demos --expert planner";
+
+  std::unique_ptr<ProgressReporter> progress;
+  if (!flags.quiet) progress = std::make_unique<ProgressReporter>("demos", flags.episodes, "episodes");
+  const expert::DemoSummary summary = expert::RecordPlannerDemos(
+      recording, [&](uint64_t done) {
+        if (progress) progress->Update(done);
+      });
+  if (progress) progress->Finish(flags.episodes);
+
+  const trajlog::LogStats& s = summary.stats;
+  std::printf("wrote %s: %llu %s %s demos by the planner expert, %llu bytes\n",
+              flags.out.c_str(), static_cast<unsigned long long>(s.trajectories),
+              flags.grid.env.c_str(), flags.grid.moves.c_str(),
+              static_cast<unsigned long long>(summary.bytes));
+  std::printf("success rate %.4f (goal %llu, trap %llu, timeout %llu), mean actions %.2f, "
+              "mean actions on success %.2f\n",
+              s.success_rate(), static_cast<unsigned long long>(s.goals),
+              static_cast<unsigned long long>(s.traps),
+              static_cast<unsigned long long>(s.timeouts), s.mean_actions(),
+              s.mean_success_actions());
+  std::printf("layouts redrawn because the goal was out of reach: %llu\n",
+              static_cast<unsigned long long>(summary.maps_redrawn));
+}
+
+}  // namespace
+
+void AddDemosCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("demos", "record expert demonstrations (states only)");
+  auto flags = std::make_shared<DemosFlags>();
+  AddGridFlags(cmd, &flags->grid);
+  cmd->add_option("--expert", flags->expert, "the expert: planner (optimal shortest paths)")
+      ->capture_default_str();
+  cmd->add_option("--episodes", flags->episodes, "episodes to record")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))
+      ->capture_default_str();
+  cmd->add_option("--seed", flags->seed, "random seed (maps and tie-breaking)")
+      ->capture_default_str();
+  cmd->add_option("--out", flags->out, "trajectory log to create")->required();
+  cmd->add_flag("--force", flags->force, "replace --out if it exists");
+  cmd->add_flag("--quiet", flags->quiet, "no progress display");
+  cmd->callback([flags] { RunDemos(*flags); });
+}
+
+}  // namespace rilo::cli

@@ -1,0 +1,155 @@
+// rilo log stat | cat: inspect trajectory logs. Both read in tolerant mode by default, so a
+// damaged log still shows what survives, and report what was dropped; --strict makes any
+// damage an error.
+#include <google/protobuf/util/json_util.h>
+
+#include <cstdio>
+#include <ctime>
+#include <memory>
+
+#include "cli/commands.h"
+#include "common/error.h"
+#include "env/grid_config.h"
+#include "env/grid_map.h"
+#include "env/move_style.h"
+#include "env/planner.h"
+#include "trajectory_log/trajectory_log.h"
+
+namespace rilo::cli {
+namespace {
+
+struct LogFlags {
+  std::string file;
+  bool strict = false;
+  bool json = false;
+  uint64_t limit = 0;
+};
+
+RecordReaderOptions ReaderOptions(const LogFlags& flags) {
+  RecordReaderOptions options;
+  options.mode = flags.strict ? ReadMode::kStrict : ReadMode::kTolerant;
+  return options;
+}
+
+std::string FormatTime(int64_t unix_ms) {
+  const std::time_t t = static_cast<std::time_t>(unix_ms / 1000);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  return buf;
+}
+
+// Prints what a tolerant read dropped, on stderr.
+void ReportDamage(const trajlog::TrajectoryLogReader& reader) {
+  if (reader.clean()) return;
+  std::fprintf(stderr, "rilo: warning: %s: %s\n", reader.source_name().c_str(),
+               reader.Summary().c_str());
+  for (const ReadProblem& p : reader.framing_report().problems) {
+    std::fprintf(stderr, "rilo: warning:   %s\n", p.Describe().c_str());
+  }
+}
+
+void RunStat(const LogFlags& flags) {
+  auto reader = trajlog::TrajectoryLogReader::OpenFile(flags.file, ReaderOptions(flags));
+  const LogHeader& h = reader.header();
+  std::printf("file:        %s\n", flags.file.c_str());
+  std::printf("schema:      %d\n", static_cast<int>(h.schema_version()));
+  std::printf("env:         %s, %dx%d, %d actions allowed\n", h.env().c_str(), h.grid_size(),
+              h.grid_size(), h.max_actions());
+  std::printf("move style:  %s\n", h.move_style().c_str());
+  std::printf("producer:    %s (seed %llu)\n", h.producer().c_str(),
+              static_cast<unsigned long long>(h.seed()));
+  std::printf("created:     %s\n", FormatTime(h.created_unix_ms()).c_str());
+
+  // The planner's optimum on the same maps tells how far from the best each episode was.
+  const env::MoveStyle style = env::ParseMoveStyle(h.move_style());
+  trajlog::LogStats stats;
+  uint64_t optimal_on_success = 0;
+  Trajectory t;
+  env::DistanceField distances;
+  while (reader.Next(&t)) {
+    stats.Add(t);
+    if (t.outcome() == OUTCOME_GOAL) {
+      env::GridMap map = env::DecodeCells(t.layout().width(), t.layout().height(),
+                                          t.layout().cells());
+      env::ComputeDistances(map, style, &distances);
+      optimal_on_success += distances.At(t.positions(0));
+    }
+  }
+  std::printf("records:     %llu (1 header + %llu trajectories)\n",
+              static_cast<unsigned long long>(reader.framing_report().records),
+              static_cast<unsigned long long>(stats.trajectories));
+  std::printf("outcomes:    goal %llu, trap %llu, timeout %llu\n",
+              static_cast<unsigned long long>(stats.goals),
+              static_cast<unsigned long long>(stats.traps),
+              static_cast<unsigned long long>(stats.timeouts));
+  std::printf("success:     %.4f\n", stats.success_rate());
+  std::printf("mean length: %.2f actions (%.2f on success)\n", stats.mean_actions(),
+              stats.mean_success_actions());
+  if (stats.goals > 0) {
+    const double optimal =
+        static_cast<double>(optimal_on_success) / static_cast<double>(stats.goals);
+    std::printf("optimum:     %.2f actions on the same maps (planner, %s); ratio %.3f\n",
+                optimal, h.move_style().c_str(),
+                optimal > 0 ? stats.mean_success_actions() / optimal : 0.0);
+  }
+  std::printf("damage:      %s\n", reader.clean() ? "none" : reader.Summary().c_str());
+  ReportDamage(reader);
+}
+
+void RunCat(const LogFlags& flags) {
+  auto reader = trajlog::TrajectoryLogReader::OpenFile(flags.file, ReaderOptions(flags));
+  google::protobuf::util::JsonPrintOptions json;
+  json.preserve_proto_field_names = true;
+  std::string line;
+  LogRecord record;
+  *record.mutable_header() = reader.header();
+  uint64_t printed = 0;
+  auto print = [&] {
+    line.clear();
+    if (flags.json) {
+      if (!google::protobuf::util::MessageToJsonString(record, &line, json).ok()) {
+        throw InputError("cannot print record as JSON");
+      }
+    } else {
+      line = record.ShortDebugString();
+    }
+    std::printf("%s\n", line.c_str());
+    ++printed;
+  };
+  print();
+  Trajectory t;
+  while ((flags.limit == 0 || printed <= flags.limit) && reader.Next(&t)) {
+    record.mutable_trajectory()->Swap(&t);
+    print();
+  }
+  ReportDamage(reader);
+}
+
+void AddFileFlags(CLI::App* cmd, LogFlags* flags) {
+  cmd->add_option("file", flags->file, "trajectory log")->required()->check(CLI::ExistingFile);
+  cmd->add_flag("--strict", flags->strict, "fail on any damage instead of skipping it");
+}
+
+}  // namespace
+
+void AddLogCommand(CLI::App& app) {
+  CLI::App* log = app.add_subcommand("log", "inspect trajectory logs");
+  log->require_subcommand(1);
+
+  auto stat_flags = std::make_shared<LogFlags>();
+  CLI::App* stat = log->add_subcommand("stat", "header, record count, success rate, lengths");
+  AddFileFlags(stat, stat_flags.get());
+  stat->callback([stat_flags] { RunStat(*stat_flags); });
+
+  auto cat_flags = std::make_shared<LogFlags>();
+  CLI::App* cat = log->add_subcommand("cat", "print the records, one per line");
+  AddFileFlags(cat, cat_flags.get());
+  cat->add_flag("--json", cat_flags->json, "one JSON object per record (proto3 JSON mapping)");
+  cat->add_option("--limit", cat_flags->limit, "stop after this many trajectories (0: all)")
+      ->capture_default_str();
+  cat->callback([cat_flags] { RunCat(*cat_flags); });
+}
+
+}  // namespace rilo::cli

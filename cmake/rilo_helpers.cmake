@@ -1,0 +1,45 @@
+# Target-scoped build settings shared by every rilo target.
+
+set(RILO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    -Wnon-virtual-dtor -Wold-style-cast -Werror)
+
+set(RILO_SANITIZER_FLAGS)
+if(RILO_SANITIZE)
+  set(RILO_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+      -fno-omit-frame-pointer)
+endif()
+
+# Applies our warnings (as errors) and sanitizer flags to one of our own targets.
+function(rilo_target_settings target)
+  target_compile_options(${target} PRIVATE ${RILO_WARNINGS} ${RILO_SANITIZER_FLAGS})
+  target_link_options(${target} PRIVATE ${RILO_SANITIZER_FLAGS})
+endfunction()
+
+# rilo_library(NAME SRCS ... DEPS ...): one static library per folder, headers included as
+# "folder/file.h" from the repository root.
+function(rilo_library name)
+  cmake_parse_arguments(ARG "" "" "SRCS;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SRCS})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  rilo_target_settings(${name})
+endfunction()
+
+# rilo_test(NAME SRCS ... DEPS ... [LABELS ...]): a GoogleTest binary registered with ctest.
+function(rilo_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SRCS;DEPS;LABELS" ${ARGN})
+  if(NOT RILO_BUILD_TESTS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SRCS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  rilo_target_settings(${name})
+  add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  if(ARG_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
+  endif()
+endfunction()

@@ -1,0 +1,30 @@
+// Typed errors for failures that come from outside the program. They are thrown where the
+// problem is found and caught at a module edge (a command's main, a service loop), which
+// reports them with their source. Thread-safe: plain value types.
+#ifndef RILO_COMMON_ERROR_H_
+#define RILO_COMMON_ERROR_H_
+
+#include <stdexcept>
+#include <string>
+
+namespace rilo {
+
+// Bad input: a flag, a config value, a damaged or foreign file. The message names the bad
+// value and what is accepted.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The operating system refused a file operation; the message holds the path and errno text.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// "what: path: strerror(errno)", for IoError messages.
+std::string ErrnoMessage(const std::string& what, const std::string& path, int error_number);
+
+}  // namespace rilo
+
+#endif  // RILO_COMMON_ERROR_H_

@@ -1,0 +1,40 @@
+// Progress display for long jobs: "label: done/total (pct) rate/s elapsed, ~remaining left".
+// On a terminal it redraws one line at most every 0.2 s; otherwise (logs, CI) it prints a new
+// line at most every 10 s. Not thread-safe: call from the thread doing the work.
+#ifndef RILO_COMMON_PROGRESS_H_
+#define RILO_COMMON_PROGRESS_H_
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace rilo {
+
+class ProgressReporter {
+ public:
+  ProgressReporter(std::string label, uint64_t total, std::string unit, std::FILE* out = stderr);
+  // Cheap when nothing is due: one clock read.
+  void Update(uint64_t done);
+  // Prints the final line (always).
+  void Finish(uint64_t done);
+
+ private:
+  void Print(uint64_t done, bool final);
+
+  std::string label_;
+  uint64_t total_;
+  std::string unit_;
+  std::FILE* out_;
+  bool tty_;
+  std::chrono::steady_clock::duration interval_;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_;
+};
+
+// "1h02m", "3m05s", "12.3s": durations for people.
+std::string FormatDuration(double seconds);
+
+}  // namespace rilo
+
+#endif  // RILO_COMMON_PROGRESS_H_

@@ -1,0 +1,90 @@
+// The interface every environment offers to actors, experts and tests. Public Reset/Step do
+// the bookkeeping shared by all environments (action range, step counting, the step limit,
+// episode end); each environment implements only DoReset/DoStep and writes observations into
+// caller-owned buffers described by a spec queried once, so nothing is allocated per step.
+// Thread safety: an Environment is used by one thread at a time.
+#ifndef RILO_ENV_ENVIRONMENT_H_
+#define RILO_ENV_ENVIRONMENT_H_
+
+#include <cstddef>
+#include <cstdint>
+
+#include "common/rng.h"
+
+namespace rilo::env {
+
+// How an episode stands after a step.
+enum class Outcome : uint8_t {
+  kRunning,  // not finished
+  kGoal,     // reached the goal
+  kTrap,     // landed on a trap or wall, or outside the grid
+  kTimeout,  // took one action more than allowed
+};
+
+const char* OutcomeName(Outcome outcome);
+
+struct StepResult {
+  float reward = 0.0f;
+  Outcome outcome = Outcome::kRunning;
+  bool done() const { return outcome != Outcome::kRunning; }
+};
+
+// Sizes of the observation buffers: a map of channels x height x width floats, then
+// num_features floats (for grids, the agent's (x, y) in (0, 1)).
+struct ObservationSpec {
+  int channels = 0;
+  int height = 0;
+  int width = 0;
+  int num_features = 0;
+  size_t map_floats() const { return static_cast<size_t>(channels) * height * width; }
+};
+
+class Environment {
+ public:
+  virtual ~Environment() = default;
+  Environment(const Environment&) = delete;
+  Environment& operator=(const Environment&) = delete;
+
+  const ObservationSpec& observation_spec() const { return spec_; }
+  int num_actions() const { return num_actions_; }
+  // Actions allowed per episode: action number max_actions() + 1 ends it as a timeout.
+  int max_actions() const { return max_actions_; }
+
+  // Restarts the random stream; the same seed then gives the same episodes, byte for byte.
+  void Seed(uint64_t seed) { rng_.Seed(seed); }
+  // Starts a new episode drawn from the environment's random stream.
+  void Reset();
+  // Applies `action` (0 <= action < num_actions()) to a running episode.
+  StepResult Step(int action);
+
+  // Writes the current observation: spec.map_floats() floats to `map`, spec.num_features
+  // floats to `features`.
+  virtual void WriteObservation(float* map, float* features) const = 0;
+
+  int steps() const { return steps_; }
+  bool done() const { return done_; }
+  uint64_t episodes() const { return episodes_; }
+
+ protected:
+  Environment(ObservationSpec spec, int num_actions, int max_actions, float timeout_reward);
+  virtual void DoReset(Rng& rng) = 0;
+  // Applies a valid action within the step limit.
+  virtual StepResult DoStep(int action) = 0;
+  // For environments that can be put into a given state (tests, log replay): marks a fresh
+  // episode without drawing one.
+  void BeginEpisode();
+
+ private:
+  ObservationSpec spec_;
+  int num_actions_;
+  int max_actions_;
+  float timeout_reward_;
+  Rng rng_;
+  int steps_ = 0;
+  bool done_ = true;
+  uint64_t episodes_ = 0;
+};
+
+}  // namespace rilo::env
+
+#endif  // RILO_ENV_ENVIRONMENT_H_

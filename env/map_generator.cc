@@ -1,0 +1,149 @@
+#include "env/map_generator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/check.h"
+#include "env/planner.h"
+
+namespace rilo::env {
+namespace {
+
+// No layout with the goal out of reach has ever needed more than a handful of redraws; a
+// run of this many means a bug, not bad luck.
+constexpr int kMaxRedraws = 100000;
+
+void SetBorder(int size, GridMap* map) {
+  const uint32_t all = RowMask(size);
+  const uint32_t edges = 1u | (uint32_t{1} << (size - 1));
+  map->traps.rows[0] = all;
+  map->traps.rows[size - 1] = all;
+  for (int r = 1; r < size - 1; ++r) map->traps.rows[r] = edges;
+}
+
+}  // namespace
+
+std::vector<int> GridFStartCells(int size) {
+  const int inner = size - 2;
+  std::vector<int> cells;
+  for (int i = 0; i < inner; ++i) {
+    const int reach = std::min(i, inner - 1 - i);  // columns grow toward the middle row
+    for (int j = 0; j <= reach; ++j) cells.push_back((i + 1) * size + (j + 1));
+  }
+  return cells;
+}
+
+Room GridPRoom(int size, int room) {
+  const int mid = size / 2;
+  const int side = mid - 1;
+  return Room{room < 2 ? 1 : mid + 1, room % 2 == 0 ? 1 : mid + 1, side};
+}
+
+int GridPRoomOf(int size, int row, int col) {
+  const int mid = size / 2;
+  if (row <= 0 || row >= size - 1 || col <= 0 || col >= size - 1) return -1;
+  if (row == mid || col == mid) return -1;
+  return (row > mid ? 2 : 0) + (col > mid ? 1 : 0);
+}
+
+MapGenerator::MapGenerator(const GridConfig& config)
+    : config_(config),
+      trap_threshold_(static_cast<uint32_t>(std::lround(config.trap_probability * 65536.0))) {
+  if (config_.kind == GridKind::kFull) start_cells_ = GridFStartCells(config_.size);
+}
+
+void MapGenerator::Generate(Rng& rng, GridMap* map) {
+  ++maps_;
+  if (config_.kind == GridKind::kFull) {
+    GenerateFull(rng, map);
+  } else {
+    GeneratePartial(rng, map);
+  }
+}
+
+void MapGenerator::DrawInnerTraps(Rng& rng, GridMap* map) const {
+  // Bit-sliced Bernoulli draws: 64 cells at once from 16 random words. Reading the threshold
+  // from its lowest set bit up, OR-ing in a random word for a 1 bit and AND-ing for a 0 bit
+  // leaves each bit set with probability threshold / 2^16 exactly.
+  const int size = config_.size;
+  const int inner = size - 2;
+  const int cells = inner * inner;
+  uint64_t words[kMaxCells / 64 + 1];
+  const int num_words = (cells + 63) / 64;
+  const uint32_t t = trap_threshold_;
+  for (int w = 0; w < num_words; ++w) {
+    uint64_t bits = 0;
+    if (t >= 65536) {
+      bits = ~uint64_t{0};
+    } else if (t > 0) {
+      for (int b = std::countr_zero(t); b < 16; ++b) {
+        bits = ((t >> b) & 1u) ? (bits | rng.Next()) : (bits & rng.Next());
+      }
+    }
+    words[w] = bits;
+  }
+  const uint32_t inner_mask = RowMask(inner);
+  for (int i = 0; i < inner; ++i) {
+    const int offset = i * inner;
+    const int word = offset / 64;
+    const int shift = offset % 64;
+    uint64_t row = words[word] >> shift;
+    if (shift + inner > 64) row |= words[word + 1] << (64 - shift);
+    map->traps.rows[i + 1] |= (static_cast<uint32_t>(row) & inner_mask) << 1;
+  }
+}
+
+void MapGenerator::GenerateFull(Rng& rng, GridMap* map) {
+  const int size = config_.size;
+  const int inner = size - 2;
+  map->width = size;
+  map->height = size;
+  const int goal_row = 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(inner)));
+  const int goal_col = 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(inner)));
+  map->goal = goal_row * size + goal_col;
+  do {
+    map->start = start_cells_[rng.Uniform(static_cast<uint32_t>(start_cells_.size()))];
+  } while (map->start == map->goal);
+  for (int attempt = 0;; ++attempt) {
+    RILO_CHECK_LT(attempt, kMaxRedraws) << "no solvable grid-f layout";
+    SetBorder(size, map);
+    DrawInnerTraps(rng, map);
+    map->traps.Clear(map->Row(map->goal), map->Col(map->goal));
+    map->traps.Clear(map->Row(map->start), map->Col(map->start));
+    if (CanReachGoal(*map, config_.moves, map->start)) return;
+    ++redraws_;
+  }
+}
+
+void MapGenerator::GeneratePartial(Rng& rng, GridMap* map) {
+  const int size = config_.size;
+  const int mid = size / 2;
+  const int side = mid - 1;
+  map->width = size;
+  map->height = size;
+  const int goal_room = static_cast<int>(rng.Uniform(4));
+  const Room g = GridPRoom(size, goal_room);
+  map->goal = (g.row + (goal_room < 2 ? 0 : side - 1)) * size + g.col +
+              (goal_room % 2 == 0 ? 0 : side - 1);
+  for (int attempt = 0;; ++attempt) {
+    RILO_CHECK_LT(attempt, kMaxRedraws) << "no solvable grid-p layout";
+    SetBorder(size, map);
+    map->traps.rows[mid] = RowMask(size);
+    for (int r = 1; r < size - 1; ++r) map->traps.Set(r, mid);
+    // One passage in each of the four wall arms.
+    const auto pick = [&] { return 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(side))); };
+    map->traps.Clear(pick(), mid);        // between the top rooms
+    map->traps.Clear(mid + pick(), mid);  // between the bottom rooms
+    map->traps.Clear(mid, pick());        // between the left rooms
+    map->traps.Clear(mid, mid + pick());  // between the right rooms
+    int start_room = static_cast<int>(rng.Uniform(3));
+    if (start_room >= goal_room) ++start_room;
+    const Room s = GridPRoom(size, start_room);
+    map->start = (s.row + static_cast<int>(rng.Uniform(static_cast<uint32_t>(side)))) * size +
+                 s.col + static_cast<int>(rng.Uniform(static_cast<uint32_t>(side)));
+    if (CanReachGoal(*map, config_.moves, map->start)) return;
+    ++redraws_;
+  }
+}
+
+}  // namespace rilo::env

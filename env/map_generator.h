@@ -1,0 +1,62 @@
+// Draws a new map for every episode, as the paper's grid worlds do, and guarantees that the
+// goal can be reached from the start under the move style the map is drawn for: a drawn
+// layout is kept only if the planner's search finds a path (CanReachGoal); otherwise its
+// random part (grid-f: the inner traps; grid-p: the passages and the start) is drawn again.
+// Redraws are counted so their effect on the trap rate can be measured.
+// Thread safety: one MapGenerator per thread.
+#ifndef RILO_ENV_MAP_GENERATOR_H_
+#define RILO_ENV_MAP_GENERATOR_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "common/rng.h"
+#include "env/grid_config.h"
+#include "env/grid_map.h"
+
+namespace rilo::env {
+
+// grid-f start cells: the triangle with corners at the inner top-left cell, the inner
+// bottom-left cell and the middle of the map (36 cells on 13x13; the paper counts about 30
+// and its figure draws the triangle over the left side).
+std::vector<int> GridFStartCells(int size);
+
+// grid-p room r (0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right) of a map of `size`:
+// the first cell, and the side of the square room.
+struct Room {
+  int row;
+  int col;
+  int side;
+};
+Room GridPRoom(int size, int room);
+// The room holding a cell, or -1 for walls and passages.
+int GridPRoomOf(int size, int row, int col);
+
+class MapGenerator {
+ public:
+  // `config` must have passed ValidateGridConfig.
+  explicit MapGenerator(const GridConfig& config);
+
+  void Generate(Rng& rng, GridMap* map);
+
+  // Layouts drawn again because the goal was out of reach.
+  uint64_t redraws() const { return redraws_; }
+  uint64_t maps() const { return maps_; }
+  const std::vector<int>& start_cells() const { return start_cells_; }
+
+ private:
+  void GenerateFull(Rng& rng, GridMap* map);
+  void GeneratePartial(Rng& rng, GridMap* map);
+  // Inner traps of grid-f: each inner cell a trap with probability trap_threshold_ / 65536.
+  void DrawInnerTraps(Rng& rng, GridMap* map) const;
+
+  GridConfig config_;
+  uint32_t trap_threshold_;  // trap probability in units of 2^-16
+  std::vector<int> start_cells_;
+  uint64_t redraws_ = 0;
+  uint64_t maps_ = 0;
+};
+
+}  // namespace rilo::env
+
+#endif  // RILO_ENV_MAP_GENERATOR_H_

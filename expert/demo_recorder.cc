@@ -1,0 +1,47 @@
+#include "expert/demo_recorder.h"
+
+#include "common/error.h"
+#include "common/rng.h"
+#include "env/grid_world.h"
+#include "env/planner.h"
+
+namespace rilo::expert {
+
+DemoSummary RecordPlannerDemos(const DemoRecording& recording,
+                               const std::function<void(uint64_t)>& progress) {
+  if (recording.episodes == 0) throw InputError("episodes = 0; accepted: at least 1");
+  env::GridWorld world(recording.env, DeriveSeed(recording.seed, 0));
+  env::PlannerExpert planner(world.config().moves, DeriveSeed(recording.seed, 1));
+  RecordWriterOptions options;
+  options.overwrite = recording.overwrite;
+  trajlog::TrajectoryLogWriter writer(
+      recording.out,
+      trajlog::MakeHeader(std::string(env::GridKindName(world.config().kind)),
+                          std::string(env::MoveStyleName(world.config().moves)),
+                          recording.producer, world.config().size, world.max_actions(),
+                          recording.seed),
+      options);
+
+  DemoSummary summary;
+  Trajectory trajectory;
+  for (uint64_t episode = 0; episode < recording.episodes; ++episode) {
+    world.Reset();
+    planner.Plan(world.map());
+    trajlog::BeginGridTrajectory(world.map(), &trajectory);
+    env::StepResult result;
+    do {
+      result = world.Step(planner.Act(world.agent()));
+      trajectory.add_positions(world.agent());
+    } while (!result.done());
+    trajectory.set_outcome(trajlog::ToProtoOutcome(result.outcome));
+    writer.Append(trajectory);
+    summary.stats.Add(trajectory);
+    if (progress) progress(episode + 1);
+  }
+  writer.Close();
+  summary.bytes = writer.bytes();
+  summary.maps_redrawn = world.generator().redraws();
+  return summary;
+}
+
+}  // namespace rilo::expert

@@ -1,0 +1,38 @@
+// Records expert demonstrations as trajectory logs of states only: the input of imitation.
+// The expert here is the shortest-path planner (optimal, ties broken at random); trained
+// policies join it when the learner lands. Thread safety: one call per thread.
+#ifndef RILO_EXPERT_DEMO_RECORDER_H_
+#define RILO_EXPERT_DEMO_RECORDER_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "env/grid_config.h"
+#include "trajectory_log/trajectory_log.h"
+
+namespace rilo::expert {
+
+struct DemoRecording {
+  env::GridConfig env;
+  uint64_t episodes = 10000;
+  uint64_t seed = 1;
+  std::string out;          // the log file to create
+  bool overwrite = false;   // replace an existing file
+  std::string producer = "rilo demos --expert planner";
+};
+
+struct DemoSummary {
+  trajlog::LogStats stats;
+  uint64_t bytes = 0;
+  uint64_t maps_redrawn = 0;  // layouts drawn again because the goal was out of reach
+};
+
+// Plays `episodes` planner episodes and writes them to `out`. `progress` (may be empty) is
+// called after every episode with the count done. Throws InputError / IoError.
+DemoSummary RecordPlannerDemos(const DemoRecording& recording,
+                               const std::function<void(uint64_t)>& progress = {});
+
+}  // namespace rilo::expert
+
+#endif  // RILO_EXPERT_DEMO_RECORDER_H_

@@ -1,0 +1,23 @@
+# rilo_proto: generated C++ for the wire formats. Only protobuf headers leak from here.
+set(RILO_PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/rilo/trajectory.proto)
+set(RILO_PROTO_OUT ${PROJECT_BINARY_DIR}/proto)
+file(MAKE_DIRECTORY ${RILO_PROTO_OUT}/rilo)
+
+set(generated)
+foreach(proto ${RILO_PROTO_FILES})
+  get_filename_component(stem ${proto} NAME_WE)
+  list(APPEND generated ${RILO_PROTO_OUT}/rilo/${stem}.pb.cc ${RILO_PROTO_OUT}/rilo/${stem}.pb.h)
+  add_custom_command(
+    OUTPUT ${RILO_PROTO_OUT}/rilo/${stem}.pb.cc ${RILO_PROTO_OUT}/rilo/${stem}.pb.h
+    COMMAND protobuf::protoc --cpp_out=${RILO_PROTO_OUT} -I ${CMAKE_CURRENT_SOURCE_DIR} ${proto}
+    DEPENDS ${proto} protobuf::protoc
+    COMMENT "protoc ${stem}.proto"
+    VERBATIM)
+endforeach()
+
+add_library(rilo_proto STATIC ${generated})
+# Generated code is not ours: no -Werror, but sanitizers still apply.
+target_compile_options(rilo_proto PRIVATE ${RILO_SANITIZER_FLAGS})
+target_include_directories(rilo_proto SYSTEM PUBLIC ${RILO_PROTO_OUT})
+target_link_libraries(rilo_proto PUBLIC protobuf::libprotobuf)
+set_target_properties(rilo_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)

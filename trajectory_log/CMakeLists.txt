@@ -1,0 +1,8 @@
+# rilo_trajectory_log: LogRecord files (headers + trajectories) over the record framing.
+rilo_library(rilo_trajectory_log
+  SRCS trajectory_log.cc
+  DEPS rilo_common rilo_env rilo_proto)
+
+rilo_test(trajectory_log_test
+  SRCS trajectory_log_test.cc
+  DEPS rilo_trajectory_log)

@@ -1,0 +1,223 @@
+#include "trajectory_log/trajectory_log.h"
+
+#include <chrono>
+
+#include "common/check.h"
+#include "env/grid_map.h"
+
+namespace rilo::trajlog {
+
+LogHeader MakeHeader(const std::string& env, const std::string& move_style,
+                     const std::string& producer, int grid_size, int max_actions,
+                     uint64_t seed) {
+  LogHeader header;
+  header.set_schema_version(kSchemaVersion);
+  header.set_env(env);
+  header.set_move_style(move_style);
+  header.set_producer(producer);
+  header.set_created_unix_ms(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                 std::chrono::system_clock::now().time_since_epoch())
+                                 .count());
+  header.set_grid_size(grid_size);
+  header.set_max_actions(max_actions);
+  header.set_seed(seed);
+  return header;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writer
+
+TrajectoryLogWriter::TrajectoryLogWriter(const std::string& path, const LogHeader& header,
+                                         RecordWriterOptions options)
+    : writer_(path, options) {
+  RILO_CHECK_EQ(header.schema_version(), kSchemaVersion);
+  *record_.mutable_header() = header;
+  WriteRecord(record_);
+  record_.clear_header();
+}
+
+void TrajectoryLogWriter::Append(const Trajectory& trajectory) {
+  *record_.mutable_trajectory() = trajectory;
+  WriteRecord(record_);
+}
+
+void TrajectoryLogWriter::WriteRecord(const LogRecord& record) {
+  scratch_.clear();
+  RILO_CHECK(record.SerializeToString(&scratch_));
+  writer_.Write(scratch_);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reader
+
+TrajectoryLogReader::TrajectoryLogReader(std::unique_ptr<ByteSource> source,
+                                         RecordReaderOptions options)
+    : reader_(std::move(source), options), mode_(options.mode) {
+  std::string_view payload;
+  // The header decides how everything after it is read, so it must be intact in both modes.
+  bool have = false;
+  try {
+    have = reader_.Next(&payload);
+  } catch (const RecordFormatError& e) {
+    throw InputError(reader_.source_name() + ": no readable log header (" + e.what() + ")");
+  }
+  if (!reader_.report().clean()) {
+    throw InputError(reader_.source_name() + ": no readable log header (" +
+                     reader_.report().problems.front().Describe() + ")");
+  }
+  if (!have) throw InputError(reader_.source_name() + ": empty log, expected a header record");
+  if (!record_.ParseFromArray(payload.data(), static_cast<int>(payload.size())) ||
+      !record_.has_header()) {
+    throw InputError(reader_.source_name() +
+                     ": first record is not a rilo LogHeader (not a rilo trajectory log?)");
+  }
+  header_ = record_.header();
+  if (header_.schema_version() != kSchemaVersion) {
+    throw InputError(reader_.source_name() + ": schema version " +
+                     std::to_string(header_.schema_version()) + " is not supported; accepted: " +
+                     std::to_string(kSchemaVersion));
+  }
+}
+
+TrajectoryLogReader TrajectoryLogReader::OpenFile(const std::string& path,
+                                                  RecordReaderOptions options) {
+  return TrajectoryLogReader(OpenFileSource(path), options);
+}
+
+void TrajectoryLogReader::Reject(const std::string& why) {
+  const std::string message = reader_.source_name() + ": record at offset " +
+                              std::to_string(reader_.record_offset()) + ": " + why;
+  if (mode_ == ReadMode::kStrict) throw InputError(message);
+  if (rejected_++ == 0) first_rejection_ = message;
+}
+
+bool TrajectoryLogReader::Next(Trajectory* trajectory) {
+  std::string_view payload;
+  while (reader_.Next(&payload)) {
+    if (!record_.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+      Reject("checksum ok but not a LogRecord");
+      continue;
+    }
+    if (!record_.has_trajectory()) {
+      Reject(record_.has_header() ? "a second header" : "empty LogRecord");
+      continue;
+    }
+    try {
+      ValidateGridTrajectory(record_.trajectory(), header_);
+    } catch (const InputError& e) {
+      Reject(e.what());
+      continue;
+    }
+    trajectory->Swap(record_.mutable_trajectory());
+    return true;
+  }
+  return false;
+}
+
+std::string TrajectoryLogReader::Summary() const {
+  std::string s = framing_report().Summary();
+  if (rejected_ > 0) {
+    s += ", " + std::to_string(rejected_) + " records rejected (first: " + first_rejection_ + ")";
+  }
+  return s;
+}
+
+void BeginGridTrajectory(const env::GridMap& map, Trajectory* trajectory) {
+  trajectory->Clear();
+  GridLayout* layout = trajectory->mutable_layout();
+  layout->set_width(map.width);
+  layout->set_height(map.height);
+  layout->set_cells(env::EncodeCells(map));
+  trajectory->add_positions(map.start);
+  trajectory->set_outcome(OUTCOME_RUNNING);
+}
+
+Outcome ToProtoOutcome(env::Outcome outcome) {
+  switch (outcome) {
+    case env::Outcome::kRunning:
+      return OUTCOME_RUNNING;
+    case env::Outcome::kGoal:
+      return OUTCOME_GOAL;
+    case env::Outcome::kTrap:
+      return OUTCOME_TRAP;
+    case env::Outcome::kTimeout:
+      return OUTCOME_TIMEOUT;
+  }
+  return OUTCOME_UNSPECIFIED;
+}
+
+void LogStats::Add(const Trajectory& t) {
+  ++trajectories;
+  const uint64_t n = t.positions_size() > 0 ? static_cast<uint64_t>(t.positions_size() - 1) : 0;
+  actions += n;
+  switch (t.outcome()) {
+    case OUTCOME_GOAL:
+      ++goals;
+      success_actions += n;
+      break;
+    case OUTCOME_TRAP:
+      ++traps;
+      break;
+    case OUTCOME_TIMEOUT:
+      ++timeouts;
+      break;
+    default:
+      break;
+  }
+}
+
+double LogStats::success_rate() const {
+  return trajectories > 0 ? static_cast<double>(goals) / static_cast<double>(trajectories) : 0.0;
+}
+
+double LogStats::mean_actions() const {
+  return trajectories > 0 ? static_cast<double>(actions) / static_cast<double>(trajectories)
+                          : 0.0;
+}
+
+double LogStats::mean_success_actions() const {
+  return goals > 0 ? static_cast<double>(success_actions) / static_cast<double>(goals) : 0.0;
+}
+
+void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
+  const GridLayout& layout = t.layout();
+  if (layout.width() != header.grid_size() || layout.height() != header.grid_size()) {
+    throw InputError("layout " + std::to_string(layout.width()) + "x" +
+                     std::to_string(layout.height()) + " does not match the header's grid size " +
+                     std::to_string(header.grid_size()));
+  }
+  const env::GridMap map = env::DecodeCells(layout.width(), layout.height(), layout.cells());
+  const int n = t.positions_size();
+  if (n < 1) throw InputError("trajectory has no states");
+  if (header.max_actions() > 0 && n > header.max_actions() + 2) {
+    throw InputError("trajectory has " + std::to_string(n) + " states, more than " +
+                     std::to_string(header.max_actions()) + " actions allow");
+  }
+  for (int i = 0; i < n; ++i) {
+    const int cell = t.positions(i);
+    if (cell < 0 || cell >= map.width * map.height) {
+      throw InputError("state " + std::to_string(i) + ": position " + std::to_string(cell) +
+                       " is outside the grid");
+    }
+    if (map.IsTrap(cell)) {
+      throw InputError("state " + std::to_string(i) + ": position " + std::to_string(cell) +
+                       " is on a trap");
+    }
+    if (cell == map.goal && i != n - 1) {
+      throw InputError("state " + std::to_string(i) + " is on the goal but is not the last");
+    }
+  }
+  if (t.outcome() == OUTCOME_GOAL && t.positions(n - 1) != map.goal) {
+    throw InputError("outcome is goal but the last state is not on the goal");
+  }
+  if (t.actions_size() != 0 && t.actions_size() != n - 1) {
+    throw InputError(std::to_string(t.actions_size()) + " actions for " + std::to_string(n) +
+                     " states; expected " + std::to_string(n - 1) + " or none");
+  }
+  if (t.rewards_size() != 0 && t.rewards_size() != n - 1) {
+    throw InputError(std::to_string(t.rewards_size()) + " rewards for " + std::to_string(n) +
+                     " states; expected " + std::to_string(n - 1) + " or none");
+  }
+}
+
+}  // namespace rilo::trajlog
