@@ -1,6 +1,7 @@
 // `rilo`: the command line of the system. main only builds the command tree and reports
 // errors; each subcommand lives in its own file.
 #include <cstdio>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +17,20 @@ int main(int argc, char** argv) {
   rilo::cli::AddEnvCommand(app);
   rilo::cli::AddDemosCommand(app);
   rilo::cli::AddLogCommand(app);
+  // CLI11 would only say "a subcommand is required"; name the bad word and the choices.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      found = found || sub->get_name() == argv[1];
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!found) {
+      std::fprintf(stderr, "rilo: error: unknown command '%s'; accepted: %s (see rilo --help)\n",
+                   argv[1], known.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,183 @@
+#include "env/map_generator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <queue>
+#include <set>
+
+#include "env/planner.h"
+
+namespace rilo::env {
+namespace {
+
+constexpr MoveStyle kAllStyles[] = {MoveStyle::kFourWay, MoveStyle::kKing, MoveStyle::kKnight,
+                                    MoveStyle::kSixteenWay};
+
+GridConfig Config(GridKind kind, MoveStyle moves) {
+  GridConfig c;
+  c.kind = kind;
+  c.moves = moves;
+  return ValidateGridConfig(c);
+}
+
+TEST(MapGeneratorTest, GridFTrapRateIsFifteenPercentOverTenThousandMaps) {
+  for (MoveStyle style : kAllStyles) {
+    MapGenerator generator(Config(GridKind::kFull, style));
+    Rng rng(17);
+    GridMap map;
+    long traps = 0;
+    long candidates = 0;
+    for (int i = 0; i < 10000; ++i) {
+      generator.Generate(rng, &map);
+      for (int r = 1; r < 12; ++r) {
+        for (int c = 1; c < 12; ++c) {
+          const int cell = map.Cell(r, c);
+          if (cell == map.goal || cell == map.start) continue;
+          ++candidates;
+          traps += map.traps.Test(r, c);
+        }
+      }
+    }
+    const double rate = static_cast<double>(traps) / static_cast<double>(candidates);
+    EXPECT_NEAR(rate, 0.15, 0.01) << MoveStyleName(style);
+    // Redraws of unsolvable layouts bias the rate down a little; keep them rare.
+    EXPECT_LT(generator.redraws(), 2000u) << MoveStyleName(style);
+  }
+}
+
+TEST(MapGeneratorTest, GridFBorderIsTrapsGoalAndStartAreFreeAndDistinct) {
+  MapGenerator generator(Config(GridKind::kFull, MoveStyle::kKing));
+  const std::vector<int>& starts = generator.start_cells();
+  EXPECT_EQ(starts.size(), 36u);
+  Rng rng(3);
+  GridMap map;
+  std::set<int> starts_seen;
+  std::set<int> goals_seen;
+  for (int i = 0; i < 10000; ++i) {
+    generator.Generate(rng, &map);
+    for (int k = 0; k < 13; ++k) {
+      ASSERT_TRUE(map.traps.Test(0, k) && map.traps.Test(12, k) && map.traps.Test(k, 0) &&
+                  map.traps.Test(k, 12));
+    }
+    ASSERT_NE(map.start, map.goal);
+    ASSERT_FALSE(map.IsTrap(map.start));
+    ASSERT_FALSE(map.IsTrap(map.goal));
+    ASSERT_NE(std::find(starts.begin(), starts.end(), map.start), starts.end());
+    // Start cells lie in the left triangle: column grows at most toward the middle row.
+    const int row = map.Row(map.start);
+    const int col = map.Col(map.start);
+    ASSERT_LE(col - 1, std::min(row - 1, 11 - row));
+    starts_seen.insert(map.start);
+    goals_seen.insert(map.goal);
+  }
+  EXPECT_EQ(starts_seen.size(), 36u);  // every start cell is used
+  EXPECT_EQ(goals_seen.size(), 121u);  // the goal is uniform over the inner cells
+}
+
+TEST(MapGeneratorTest, EveryGeneratedMapIsSolvableForItsMoveStyle) {
+  for (GridKind kind : {GridKind::kFull, GridKind::kPartial}) {
+    for (MoveStyle style : kAllStyles) {
+      MapGenerator generator(Config(kind, style));
+      Rng rng(99);
+      GridMap map;
+      DistanceField d;
+      for (int i = 0; i < 10000; ++i) {
+        generator.Generate(rng, &map);
+        ComputeDistances(map, style, &d);
+        ASSERT_TRUE(d.Reachable(map.start))
+            << GridKindName(kind) << " " << MoveStyleName(style) << " map " << i;
+      }
+    }
+  }
+}
+
+// Rooms reached from `from` by 4-way steps over free cells.
+std::set<int> RoomsReachable(const GridMap& map, int from) {
+  std::set<int> rooms;
+  std::vector<bool> seen(static_cast<size_t>(map.width * map.height), false);
+  std::queue<int> queue;
+  queue.push(from);
+  seen[from] = true;
+  while (!queue.empty()) {
+    const int cell = queue.front();
+    queue.pop();
+    const int room = GridPRoomOf(map.width, map.Row(cell), map.Col(cell));
+    if (room >= 0) rooms.insert(room);
+    for (const Move& m : Moves(MoveStyle::kFourWay)) {
+      const int r = map.Row(cell) + m.drow;
+      const int c = map.Col(cell) + m.dcol;
+      if (!map.InGrid(r, c) || map.traps.Test(r, c) || seen[map.Cell(r, c)]) continue;
+      seen[map.Cell(r, c)] = true;
+      queue.push(map.Cell(r, c));
+    }
+  }
+  return rooms;
+}
+
+TEST(MapGeneratorTest, GridPHasFourRoomsJoinedByOnePassagePerWall) {
+  MapGenerator generator(Config(GridKind::kPartial, MoveStyle::kFourWay));
+  Rng rng(5);
+  GridMap map;
+  std::set<int> passage_rows_top;
+  for (int i = 0; i < 2000; ++i) {
+    generator.Generate(rng, &map);
+    const int mid = 6;
+    // Each of the four wall arms has exactly one opening.
+    int top = 0, bottom = 0, left = 0, right = 0;
+    for (int k = 1; k < mid; ++k) {
+      if (!map.traps.Test(k, mid)) {
+        ++top;
+        passage_rows_top.insert(k);
+      }
+      bottom += !map.traps.Test(mid + k, mid);
+      left += !map.traps.Test(mid, k);
+      right += !map.traps.Test(mid, mid + k);
+    }
+    ASSERT_EQ(top, 1);
+    ASSERT_EQ(bottom, 1);
+    ASSERT_EQ(left, 1);
+    ASSERT_EQ(right, 1);
+    ASSERT_TRUE(map.traps.Test(mid, mid));
+    // Every room cell reaches all four rooms through the passages.
+    for (int room = 0; room < 4; ++room) {
+      const Room r = GridPRoom(13, room);
+      EXPECT_EQ(r.side, 5);
+      for (int dr = 0; dr < r.side; ++dr) {
+        for (int dc = 0; dc < r.side; ++dc) {
+          ASSERT_FALSE(map.traps.Test(r.row + dr, r.col + dc));
+        }
+      }
+      ASSERT_EQ(RoomsReachable(map, map.Cell(r.row, r.col)).size(), 4u);
+    }
+    // The goal is in a corner, the agent in another room.
+    const int goal_room = GridPRoomOf(13, map.Row(map.goal), map.Col(map.goal));
+    const int start_room = GridPRoomOf(13, map.Row(map.start), map.Col(map.start));
+    ASSERT_GE(goal_room, 0);
+    ASSERT_GE(start_room, 0);
+    ASSERT_NE(goal_room, start_room);
+    const int gr = map.Row(map.goal);
+    const int gc = map.Col(map.goal);
+    ASSERT_TRUE((gr == 1 || gr == 11) && (gc == 1 || gc == 11));
+  }
+  EXPECT_EQ(passage_rows_top.size(), 5u);  // the passage moves between episodes
+}
+
+TEST(MapGeneratorTest, TrapProbabilityZeroAndHalf) {
+  for (double p : {0.0, 0.5}) {
+    GridConfig config = Config(GridKind::kFull, MoveStyle::kKing);
+    config.trap_probability = p;
+    MapGenerator generator(config);
+    Rng rng(8);
+    GridMap map;
+    long inner = 0;
+    for (int i = 0; i < 2000; ++i) {
+      generator.Generate(rng, &map);
+      inner += map.traps.Count(13) - 48;
+    }
+    EXPECT_NEAR(static_cast<double>(inner) / (2000.0 * 119.0), p, 0.02) << p;
+  }
+}
+
+}  // namespace
+}  // namespace rilo::env

@@ -1,0 +1,89 @@
+#include "expert/demo_recorder.h"
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <google/protobuf/util/message_differencer.h>
+
+#include <filesystem>
+
+#include "env/planner.h"
+
+namespace rilo::expert {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("rilo_expert_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+std::vector<Trajectory> ReadAll(const std::string& path, LogHeader* header) {
+  auto reader = trajlog::TrajectoryLogReader::OpenFile(path);
+  *header = reader.header();
+  std::vector<Trajectory> out;
+  Trajectory t;
+  while (reader.Next(&t)) out.push_back(t);
+  return out;
+}
+
+TEST(DemoRecorderTest, PlannerDemosAreOptimalStateOnlyAndReproducible) {
+  for (env::MoveStyle style : {env::MoveStyle::kFourWay, env::MoveStyle::kKnight}) {
+    DemoRecording recording;
+    recording.env.kind = env::GridKind::kFull;
+    recording.env.moves = style;
+    recording.episodes = 300;
+    recording.seed = 12;
+    recording.out = TempPath("a");
+    recording.overwrite = true;
+    const DemoSummary summary = RecordPlannerDemos(recording);
+    EXPECT_EQ(summary.stats.trajectories, 300u);
+
+    LogHeader header;
+    const std::vector<Trajectory> demos = ReadAll(recording.out, &header);
+    ASSERT_EQ(demos.size(), 300u);
+    EXPECT_EQ(header.env(), "grid-f");
+    EXPECT_EQ(header.move_style(), env::MoveStyleName(style));
+    EXPECT_EQ(header.max_actions(), 25);
+    env::DistanceField d;
+    for (const Trajectory& t : demos) {
+      EXPECT_EQ(t.actions_size(), 0);  // states only, on purpose
+      EXPECT_EQ(t.rewards_size(), 0);
+      const env::GridMap map =
+          env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
+      env::ComputeDistances(map, style, &d);
+      const int optimum = d.At(t.positions(0));
+      if (optimum <= 25) {
+        EXPECT_EQ(t.outcome(), OUTCOME_GOAL);
+        EXPECT_EQ(t.positions_size() - 1, optimum);
+      } else {
+        EXPECT_EQ(t.outcome(), OUTCOME_TIMEOUT);  // the optimum needs more than allowed
+      }
+    }
+
+    recording.out = TempPath("b");
+    RecordPlannerDemos(recording);
+    LogHeader header_b;
+    const std::vector<Trajectory> again = ReadAll(recording.out, &header_b);
+    ASSERT_EQ(again.size(), demos.size());
+    for (size_t i = 0; i < demos.size(); ++i) {
+      ASSERT_TRUE(google::protobuf::util::MessageDifferencer::Equals(demos[i], again[i]));
+    }
+    std::filesystem::remove(TempPath("a"));
+    std::filesystem::remove(TempPath("b"));
+  }
+}
+
+TEST(DemoRecorderTest, RefusesToOverwriteAnExistingLog) {
+  DemoRecording recording;
+  recording.episodes = 3;
+  recording.out = TempPath("exists");
+  recording.overwrite = true;
+  RecordPlannerDemos(recording);
+  recording.overwrite = false;
+  EXPECT_THROW(RecordPlannerDemos(recording), InputError);
+  std::filesystem::remove(recording.out);
+}
+
+}  // namespace
+}  // namespace rilo::expert

@@ -1,0 +1,12 @@
+# Cross-cutting tests: the environment conformance suite, allocation checks, and end-to-end
+# tests of the `rilo` command with an independent log reader.
+rilo_test(env_conformance_test SRCS env_conformance_test.cc DEPS rilo_env)
+rilo_test(env_no_alloc_test SRCS env_no_alloc_test.cc DEPS rilo_env)
+
+# The independent reader needs Debian's python3 with python3-protobuf (installed by
+# deploy/install_deps.sh), whatever python3 comes first on PATH.
+find_program(RILO_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME cli_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rilo>
+                 ${PROJECT_SOURCE_DIR}/proto ${RILO_SYSTEM_PYTHON})
+set_tests_properties(cli_test PROPERTIES TIMEOUT 300)

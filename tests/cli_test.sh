@@ -1,0 +1,115 @@
+#!/usr/bin/env bash
+# End-to-end checks of the `rilo` command: the documented commands work, bad arguments get a
+# clear message and a non-zero exit, damaged logs are reported, and an independent reader
+# (tests/independent_reader.py) agrees with `rilo log stat` on a log `rilo demos` wrote.
+# usage: cli_test.sh RILO_BINARY PROTO_DIR SYSTEM_PYTHON
+set -u
+rilo=$1
+proto_dir=$2
+python=$3
+here=$(cd "$(dirname "$0")" && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+
+ok() { passed=$((passed + 1)); }
+bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
+
+# expect_fail NEEDLE ARGS...: the command must exit non-zero and say NEEDLE on stderr/stdout.
+expect_fail() {
+  local needle=$1
+  shift
+  local out
+  if out=$("$rilo" "$@" 2>&1); then
+    bad "rilo $* exited 0"
+  elif ! grep -qF -- "$needle" <<<"$out"; then
+    bad "rilo $*: message lacks '$needle': $out"
+  else
+    ok
+  fi
+}
+
+expect_ok() {
+  local out
+  if ! out=$("$rilo" "$@" 2>&1); then bad "rilo $* failed: $out"; else ok; fi
+}
+
+# Help everywhere.
+for cmd in "" "env" "env show" "demos" "log" "log stat" "log cat"; do
+  # shellcheck disable=SC2086
+  if "$rilo" $cmd --help | grep -q "Usage"; then ok; else bad "rilo $cmd --help"; fi
+done
+
+# Bad arguments.
+expect_fail "bishop" demos --moves bishop --out "$tmp/x.tfrecord"
+expect_fail "grid-x" demos --env grid-x --out "$tmp/x.tfrecord"
+expect_fail "--out" demos --episodes 3
+expect_fail "planner" demos --expert runs/nothing --out "$tmp/x.tfrecord"
+expect_fail "--episodes" demos --episodes 0 --out "$tmp/x.tfrecord"
+expect_fail "size = 40" demos --size 40 --out "$tmp/x.tfrecord"
+expect_fail "size = 12" env show --env grid-p --size 12
+expect_fail "nonexistent" log stat "$tmp/nonexistent.tfrecord"
+expect_fail "unknown" frobnicate
+printf 'hello world, not a log at all' >"$tmp/text.tfrecord"
+expect_fail "no readable log header" log stat "$tmp/text.tfrecord"
+if "$rilo" >/dev/null 2>&1; then bad "rilo without a command exited 0"; else ok; fi
+
+# The documented flow.
+log="$tmp/demos.tfrecord"
+expect_ok demos --env grid-f --moves 4-way --expert planner --episodes 500 --seed 1 --out "$log" --quiet
+expect_fail "overwrite" demos --episodes 5 --out "$log" --quiet
+expect_ok demos --episodes 5 --out "$log" --quiet --force
+expect_ok demos --env grid-f --moves 4-way --expert planner --episodes 500 --seed 1 --out "$log" --quiet --force
+stat=$("$rilo" log stat "$log")
+grep -q "1 header + 500 trajectories" <<<"$stat" && ok || bad "log stat count: $stat"
+grep -q "damage:      none" <<<"$stat" && ok || bad "log stat damage: $stat"
+lines=$("$rilo" log cat "$log" --json | wc -l)
+[ "$lines" -eq 501 ] && ok || bad "log cat --json printed $lines lines, expected 501"
+if "$rilo" log cat "$log" --json | "$python" -c '
+import json, sys
+n = 0
+for line in sys.stdin:
+    json.loads(line); n += 1
+assert n == 501
+'; then ok; else bad "log cat --json is not one JSON object per line"; fi
+
+# An independent reader agrees with log stat.
+if indep=$("$python" "$here/independent_reader.py" "$proto_dir" "$log" 2>&1); then
+  ok
+  want_success=$(awk '/^success:/ {print $2}' <<<"$stat")
+  got_success=$(awk '/^success / {print $2}' <<<"$indep")
+  [ "$want_success" = "$got_success" ] && ok || bad "success: rilo $want_success, independent $got_success"
+  want_len=$(awk '/^mean length:/ {print $3}' <<<"$stat")
+  got_len=$(awk '/^mean_length / {print $2}' <<<"$indep")
+  [ "$want_len" = "$got_len" ] && ok || bad "mean length: rilo $want_len, independent $got_len"
+  grep -q "^trajectories 500$" <<<"$indep" && ok || bad "independent count: $indep"
+else
+  bad "independent reader failed: $indep"
+fi
+
+# A torn tail is reported (tolerant by default) and fails --strict.
+size=$(stat -c %s "$log")
+head -c $((size - 5)) "$log" >"$tmp/torn.tfrecord"
+torn=$("$rilo" log stat "$tmp/torn.tfrecord" 2>&1) && ok || bad "tolerant stat of a torn log failed"
+grep -q "499 trajectories" <<<"$torn" && ok || bad "torn log count: $torn"
+grep -q "torn tail" <<<"$torn" && ok || bad "torn tail not reported: $torn"
+expect_fail "torn tail" log stat --strict "$tmp/torn.tfrecord"
+
+# A flipped bit in the middle is reported and the record is not printed.
+cp "$log" "$tmp/flip.tfrecord"
+printf '\x55' | dd of="$tmp/flip.tfrecord" bs=1 seek=$((size / 2)) conv=notrunc status=none
+flip=$("$rilo" log stat "$tmp/flip.tfrecord" 2>&1)
+grep -q "499 trajectories" <<<"$flip" && ok || bad "bit-flipped log count: $flip"
+expect_fail "checksum" log cat --strict "$tmp/flip.tfrecord"
+
+# env show, text and PNG.
+show=$("$rilo" env show --env grid-f --moves knight --seed 7 --png "$tmp/map.png")
+grep -q "knight moves, 13x13" <<<"$show" && ok || bad "env show: $show"
+[ "$(grep -c '^#' <<<"$show")" -eq 13 ] && ok || bad "env show did not print 13 map rows"
+[ "$(head -c 8 "$tmp/map.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] && ok \
+  || bad "env show --png wrote no PNG"
+expect_ok env show --env grid-p --moves 16-way --seed 3
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]

@@ -1,0 +1,146 @@
+// One conformance suite for every environment and move style: random rollouts must keep the
+// Environment contract, and the same seed must give the same bytes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "env/grid_world.h"
+
+namespace rilo::env {
+namespace {
+
+struct Case {
+  GridKind kind;
+  MoveStyle moves;
+  RewardKind reward;
+};
+
+std::string CaseName(const ::testing::TestParamInfo<Case>& info) {
+  std::string name = std::string(GridKindName(info.param.kind)) + "_" +
+                     std::string(MoveStyleName(info.param.moves)) + "_" +
+                     std::string(RewardKindName(info.param.reward));
+  for (char& c : name) {
+    if (c == '-') c = '_';
+  }
+  return name;
+}
+
+class EnvConformanceTest : public ::testing::TestWithParam<Case> {
+ protected:
+  GridConfig Config() const {
+    GridConfig c;
+    c.kind = GetParam().kind;
+    c.moves = GetParam().moves;
+    c.reward = GetParam().reward;
+    return c;
+  }
+};
+
+// Steps `steps` random actions (resetting after each episode) and returns every observation
+// byte, reward and outcome in order.
+std::string Rollout(Environment& env, uint64_t seed, int steps) {
+  env.Seed(seed);
+  Rng rng(seed + 1);
+  const ObservationSpec spec = env.observation_spec();
+  std::vector<float> map(spec.map_floats());
+  std::vector<float> features(static_cast<size_t>(spec.num_features));
+  std::string trace;
+  env.Reset();
+  for (int i = 0; i < steps; ++i) {
+    env.WriteObservation(map.data(), features.data());
+    trace.append(reinterpret_cast<const char*>(map.data()), map.size() * sizeof(float));
+    trace.append(reinterpret_cast<const char*>(features.data()), features.size() * sizeof(float));
+    const StepResult r =
+        env.Step(static_cast<int>(rng.Uniform(static_cast<uint32_t>(env.num_actions()))));
+    trace.append(reinterpret_cast<const char*>(&r.reward), sizeof r.reward);
+    trace.push_back(static_cast<char>(r.outcome));
+    if (r.done()) env.Reset();
+  }
+  return trace;
+}
+
+TEST_P(EnvConformanceTest, RandomRolloutsKeepTheContract) {
+  GridWorld world(Config(), 123);
+  const ObservationSpec spec = world.observation_spec();
+  EXPECT_EQ(spec.channels, 1);
+  EXPECT_EQ(spec.num_features, 2);
+  EXPECT_EQ(world.num_actions(), NumActions(GetParam().moves));
+  std::vector<float> map(spec.map_floats());
+  float features[2];
+  Rng rng(9);
+  int episodes = 0;
+  int goals = 0;
+  while (episodes < 2000) {
+    world.Reset();
+    ++episodes;
+    ASSERT_EQ(world.steps(), 0);
+    ASSERT_FALSE(world.done());
+    StepResult r;
+    do {
+      world.WriteObservation(map.data(), features);
+      int agents = 0;
+      for (float v : map) {
+        ASSERT_TRUE(v == kEmptyValue || v == kTrapValue || v == kGoalValue || v == kAgentValue);
+        agents += v == kAgentValue;
+      }
+      ASSERT_EQ(agents, 1);
+      for (float f : features) {
+        ASSERT_GT(f, 0.0f);
+        ASSERT_LT(f, 1.0f);
+      }
+      ASSERT_FALSE(world.map().IsTrap(world.agent()));
+      r = world.Step(static_cast<int>(rng.Uniform(static_cast<uint32_t>(world.num_actions()))));
+      ASSERT_TRUE(std::isfinite(r.reward));
+      if (r.outcome == Outcome::kGoal) {
+        ASSERT_EQ(r.reward, 1.0f);
+        ++goals;
+      } else if (r.done()) {
+        ASSERT_EQ(r.reward, -1.0f);
+      } else if (GetParam().reward == RewardKind::kSparse) {
+        ASSERT_EQ(r.reward, 0.0f);
+      } else {
+        ASSERT_LE(std::fabs(r.reward), 0.01f + 0.1f * 20);
+      }
+      ASSERT_LE(world.steps(), world.max_actions() + 1);
+    } while (!r.done());
+    ASSERT_TRUE(world.done());
+    if (r.outcome == Outcome::kTimeout) {
+      ASSERT_EQ(world.steps(), world.max_actions() + 1);
+    }
+  }
+  // A random walker reaches the goal now and then on grid-f (on grid-p the goal is rooms away).
+  if (GetParam().kind == GridKind::kFull) {
+    EXPECT_GT(goals, 0);
+  }
+}
+
+TEST_P(EnvConformanceTest, SameSeedGivesIdenticalBytesOtherSeedsDiffer) {
+  GridWorld a(Config());
+  GridWorld b(Config());
+  const std::string first = Rollout(a, 77, 3000);
+  EXPECT_EQ(first, Rollout(b, 77, 3000));
+  EXPECT_EQ(first, Rollout(a, 77, 3000));  // reseeding restarts the stream
+  EXPECT_NE(first, Rollout(b, 78, 3000));
+}
+
+std::vector<Case> AllCases() {
+  std::vector<Case> cases;
+  for (GridKind kind : {GridKind::kFull, GridKind::kPartial}) {
+    for (MoveStyle moves : {MoveStyle::kFourWay, MoveStyle::kKing, MoveStyle::kKnight,
+                            MoveStyle::kSixteenWay}) {
+      for (RewardKind reward : {RewardKind::kSparse, RewardKind::kDense}) {
+        cases.push_back({kind, moves, reward});
+      }
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllGridWorlds, EnvConformanceTest, ::testing::ValuesIn(AllCases()),
+                         CaseName);
+
+}  // namespace
+}  // namespace rilo::env

@@ -1,0 +1,200 @@
+#include "trajectory_log/trajectory_log.h"
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <google/protobuf/util/message_differencer.h>
+
+#include <filesystem>
+
+#include "common/file_util.h"
+#include "env/grid_world.h"
+
+namespace rilo::trajlog {
+namespace {
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("rilo_trajlog_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+LogHeader TestHeader() { return MakeHeader("grid-f", "4-way", "test", 13, 25, 9); }
+
+// A walk of a few random steps on generated maps.
+std::vector<Trajectory> SomeTrajectories(int count) {
+  env::GridConfig config;
+  env::GridWorld world(config, 4);
+  Rng rng(5);
+  std::vector<Trajectory> out;
+  for (int i = 0; i < count; ++i) {
+    world.Reset();
+    Trajectory t;
+    BeginGridTrajectory(world.map(), &t);
+    env::StepResult r;
+    do {
+      const int a = static_cast<int>(rng.Uniform(4));
+      r = world.Step(a);
+      t.add_positions(world.agent());
+      t.add_actions(a);
+      t.add_rewards(r.reward);
+    } while (!r.done());
+    t.set_outcome(ToProtoOutcome(r.outcome));
+    out.push_back(t);
+  }
+  return out;
+}
+
+class TrajectoryLogTest : public ::testing::Test {
+ protected:
+  void SetUp() override { std::filesystem::remove(path_); }
+  void TearDown() override { std::filesystem::remove(path_); }
+
+  void Write(const std::vector<Trajectory>& trajectories) {
+    TrajectoryLogWriter writer(path_, TestHeader());
+    for (const Trajectory& t : trajectories) writer.Append(t);
+    writer.Close();
+    EXPECT_EQ(writer.trajectories(), trajectories.size());
+  }
+
+  const std::string path_ = TempPath(::testing::UnitTest::GetInstance()->current_test_info()->name());
+};
+
+TEST_F(TrajectoryLogTest, RoundTripKeepsHeaderAndEveryTrajectory) {
+  const std::vector<Trajectory> written = SomeTrajectories(50);
+  Write(written);
+  auto reader = TrajectoryLogReader::OpenFile(path_);
+  EXPECT_EQ(reader.header().env(), "grid-f");
+  EXPECT_EQ(reader.header().move_style(), "4-way");
+  EXPECT_EQ(reader.header().schema_version(), SCHEMA_VERSION_1);
+  EXPECT_GT(reader.header().created_unix_ms(), 0);
+  Trajectory t;
+  for (const Trajectory& expected : written) {
+    ASSERT_TRUE(reader.Next(&t));
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(t, expected));
+  }
+  EXPECT_FALSE(reader.Next(&t));
+  EXPECT_TRUE(reader.clean());
+}
+
+TEST_F(TrajectoryLogTest, TornTailAfterACrashKeepsEveryCompleteTrajectory) {
+  const std::vector<Trajectory> written = SomeTrajectories(20);
+  Write(written);
+  const std::string bytes = ReadFileToString(path_);
+  WriteStringToFile(path_, bytes.substr(0, bytes.size() - 7));  // crash mid-append
+
+  RecordReaderOptions tolerant;
+  tolerant.mode = ReadMode::kTolerant;
+  auto reader = TrajectoryLogReader::OpenFile(path_, tolerant);
+  Trajectory t;
+  size_t n = 0;
+  while (reader.Next(&t)) ++n;
+  EXPECT_EQ(n, written.size() - 1);
+  EXPECT_GT(reader.framing_report().torn_tail_bytes, 0u);
+  EXPECT_NE(reader.Summary().find("torn tail"), std::string::npos);
+
+  auto strict = TrajectoryLogReader::OpenFile(path_);
+  EXPECT_THROW(
+      {
+        while (strict.Next(&t)) {
+        }
+      },
+      RecordFormatError);
+}
+
+TEST_F(TrajectoryLogTest, IntactFramingAroundBadContentIsRejectedNotReturned) {
+  Trajectory good = SomeTrajectories(1)[0];
+  Trajectory off_grid = good;
+  off_grid.set_positions(0, 500);
+  Trajectory on_trap = good;
+  on_trap.set_positions(0, 0);  // the corner is a border trap
+  Trajectory bad_cells = good;
+  bad_cells.mutable_layout()->set_cells("short");
+  Trajectory bad_actions = good;
+  bad_actions.add_actions(1);
+  {
+    TrajectoryLogWriter writer(path_, TestHeader());
+    for (const Trajectory* t : {&good, &off_grid, &on_trap, &bad_cells, &bad_actions, &good}) {
+      writer.Append(*t);
+    }
+  }
+  // And a record whose CRC is fine but which is no LogRecord at all.
+  std::string bytes = ReadFileToString(path_);
+  AppendFramedRecord("\xff\xff\xff", &bytes);
+  WriteStringToFile(path_, bytes);
+
+  RecordReaderOptions tolerant;
+  tolerant.mode = ReadMode::kTolerant;
+  auto reader = TrajectoryLogReader::OpenFile(path_, tolerant);
+  Trajectory t;
+  int returned = 0;
+  while (reader.Next(&t)) {
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(t, good));
+    ++returned;
+  }
+  EXPECT_EQ(returned, 2);
+  EXPECT_EQ(reader.rejected_records(), 5u);
+  EXPECT_TRUE(reader.framing_report().clean());
+  EXPECT_FALSE(reader.clean());
+
+  auto strict = TrajectoryLogReader::OpenFile(path_);
+  ASSERT_TRUE(strict.Next(&t));
+  try {
+    strict.Next(&t);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside the grid"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(TrajectoryLogTest, FilesThatAreNotOurLogsAreRefused) {
+  WriteStringToFile(path_, "");
+  EXPECT_THROW(TrajectoryLogReader::OpenFile(path_), InputError);
+
+  std::string bytes;
+  AppendFramedRecord("not a header", &bytes);
+  WriteStringToFile(path_, bytes);
+  EXPECT_THROW(TrajectoryLogReader::OpenFile(path_), InputError);
+
+  LogRecord future;
+  *future.mutable_header() = TestHeader();
+  future.mutable_header()->set_schema_version(static_cast<SchemaVersion>(7));
+  bytes.clear();
+  AppendFramedRecord(future.SerializeAsString(), &bytes);
+  WriteStringToFile(path_, bytes);
+  try {
+    TrajectoryLogReader::OpenFile(path_);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema version 7"), std::string::npos) << e.what();
+  }
+
+  // A damaged header is refused even by a tolerant reader: nothing after it can be trusted.
+  std::filesystem::remove(path_);
+  Write(SomeTrajectories(2));
+  bytes = ReadFileToString(path_);
+  bytes[14] = static_cast<char>(bytes[14] ^ 1);
+  WriteStringToFile(path_, bytes);
+  RecordReaderOptions tolerant;
+  tolerant.mode = ReadMode::kTolerant;
+  EXPECT_THROW(TrajectoryLogReader::OpenFile(path_, tolerant), InputError);
+}
+
+TEST(LogStatsTest, CountsOutcomesAndLengths) {
+  LogStats stats;
+  Trajectory goal;
+  for (int p : {1, 2, 3}) goal.add_positions(p);
+  goal.set_outcome(OUTCOME_GOAL);
+  Trajectory trap;
+  for (int p : {1, 1}) trap.add_positions(p);
+  trap.set_outcome(OUTCOME_TRAP);
+  stats.Add(goal);
+  stats.Add(trap);
+  EXPECT_EQ(stats.trajectories, 2u);
+  EXPECT_DOUBLE_EQ(stats.success_rate(), 0.5);
+  EXPECT_DOUBLE_EQ(stats.mean_actions(), 1.5);
+  EXPECT_DOUBLE_EQ(stats.mean_success_actions(), 2.0);
+}
+
+}  // namespace
+}  // namespace rilo::trajlog
