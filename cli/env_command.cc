@@ -37,7 +37,7 @@ void RunEnvShow(const EnvShowFlags& flags) {
   std::printf("agent (row %d, col %d), goal (row %d, col %d), traps %d, shortest path %d actions "
               "(limit %d)\n",
               map.Row(world.agent()), map.Col(world.agent()), map.Row(map.goal),
-              map.Col(map.goal), map.traps.Count(map.height), distances.At(world.agent()),
+              map.Col(map.goal), map.traps.Count(), distances.At(world.agent()),
               world.max_actions());
   if (!flags.png.empty()) {
     const RgbImage image = env::RenderImage(world);

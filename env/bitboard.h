@@ -1,5 +1,6 @@
-// A set of grid cells as one 32-bit mask per row (bit c = column c): the representation that
-// makes map generation and breadth-first search cost a few hundred nanoseconds.
+// A set of grid cells as one 16-bit mask per row (bit c = column c): the representation that
+// makes map generation and breadth-first search cost a few hundred nanoseconds. Loops over
+// all kMaxSide rows have a fixed trip count, so they compile to a few SIMD instructions.
 // Thread safety: a value type.
 #ifndef RILO_ENV_BITBOARD_H_
 #define RILO_ENV_BITBOARD_H_
@@ -10,33 +11,36 @@
 
 namespace rilo::env {
 
-inline constexpr int kMaxSide = 32;
+// Largest grid side. The paper's maps are 13x13; 16 keeps a whole map in 32 bytes.
+inline constexpr int kMaxSide = 16;
 inline constexpr int kMaxCells = kMaxSide * kMaxSide;
 
+using BitRow = uint16_t;
+
+// Mask of the low `width` bits: the columns of a row.
+constexpr BitRow RowMask(int width) {
+  return static_cast<BitRow>(width >= kMaxSide ? 0xffffu : (1u << width) - 1u);
+}
+
 struct Bitboard {
-  std::array<uint32_t, kMaxSide> rows{};
+  std::array<BitRow, kMaxSide> rows{};
 
   bool Test(int row, int col) const { return ((rows[row] >> col) & 1u) != 0; }
-  void Set(int row, int col) { rows[row] |= uint32_t{1} << col; }
-  void Clear(int row, int col) { rows[row] &= ~(uint32_t{1} << col); }
+  void Set(int row, int col) { rows[row] = static_cast<BitRow>(rows[row] | (1u << col)); }
+  void Clear(int row, int col) { rows[row] = static_cast<BitRow>(rows[row] & ~(1u << col)); }
 
-  bool Any(int height) const {
-    uint32_t any = 0;
-    for (int r = 0; r < height; ++r) any |= rows[r];
+  bool Any() const {
+    unsigned any = 0;
+    for (BitRow r : rows) any |= r;
     return any != 0;
   }
-  int Count(int height) const {
+  int Count() const {
     int n = 0;
-    for (int r = 0; r < height; ++r) n += std::popcount(rows[r]);
+    for (BitRow r : rows) n += std::popcount(r);
     return n;
   }
   friend bool operator==(const Bitboard&, const Bitboard&) = default;
 };
-
-// Mask of the low `width` bits: the columns of a row.
-constexpr uint32_t RowMask(int width) {
-  return width >= 32 ? ~uint32_t{0} : (uint32_t{1} << width) - 1u;
-}
 
 }  // namespace rilo::env
 

@@ -6,8 +6,8 @@ namespace rilo::env {
 
 Bitboard GridMap::FreeCells() const {
   Bitboard free;
-  const uint32_t mask = RowMask(width);
-  for (int r = 0; r < height; ++r) free.rows[r] = mask & ~traps.rows[r];
+  const BitRow mask = RowMask(width);
+  for (int r = 0; r < height; ++r) free.rows[r] = static_cast<BitRow>(mask & ~traps.rows[r]);
   return free;
 }
 

@@ -7,6 +7,19 @@
 #include "common/error.h"
 
 namespace rilo::env {
+namespace {
+
+// kTrapsOfByte[b][i]: the encoding of a cell whose trap bit is bit i of b.
+constexpr std::array<std::array<float, 8>, 256> MakeTrapTable() {
+  std::array<std::array<float, 8>, 256> table{};
+  for (unsigned b = 0; b < 256; ++b) {
+    for (unsigned i = 0; i < 8; ++i) table[b][i] = ((b >> i) & 1u) ? kTrapValue : kEmptyValue;
+  }
+  return table;
+}
+constexpr auto kTrapsOfByte = MakeTrapTable();
+
+}  // namespace
 
 ObservationSpec GridObservationSpec(const GridConfig& config) {
   const int side = config.kind == GridKind::kFull ? config.size : config.view_size;
@@ -48,8 +61,17 @@ void GridWorld::ResetTo(const GridMap& map) {
 
 void GridWorld::PrepareEpisode() {
   agent_ = map_.start;
-  const int n = map_.width * map_.height;
-  for (int i = 0; i < n; ++i) plane_[i] = map_.IsTrap(i) ? kTrapValue : kEmptyValue;
+  agent_row_ = map_.Row(agent_);
+  agent_col_ = map_.Col(agent_);
+  // Eight cells per table lookup; each row writes all 16 columns and the next row overwrites
+  // what spilled past the width (plane_ has room for the last row's spill).
+  float* cell = plane_.data();
+  for (int r = 0; r < map_.height; ++r) {
+    const unsigned traps = map_.traps.rows[r];
+    std::memcpy(cell, kTrapsOfByte[traps & 0xffu].data(), 8 * sizeof(float));
+    std::memcpy(cell + 8, kTrapsOfByte[traps >> 8].data(), 8 * sizeof(float));
+    cell += map_.width;
+  }
   plane_[map_.goal] = kGoalValue;
   if (config_.reward == RewardKind::kDense) ComputeDistances(map_, config_.moves, &distances_);
 }
@@ -62,14 +84,16 @@ float GridWorld::ShapedDistance(int cell) const {
 
 StepResult GridWorld::DoStep(int action) {
   const Move m = moves_[action];
-  const int row = map_.Row(agent_) + m.drow;
-  const int col = map_.Col(agent_) + m.dcol;
+  const int row = agent_row_ + m.drow;
+  const int col = agent_col_ + m.dcol;
   if (!map_.InGrid(row, col) || map_.traps.Test(row, col)) {
     return StepResult{-1.0f, Outcome::kTrap};
   }
   const int to = map_.Cell(row, col);
   const int from = agent_;
   agent_ = to;
+  agent_row_ = row;
+  agent_col_ = col;
   if (to == map_.goal) return StepResult{1.0f, Outcome::kGoal};
   if (config_.reward == RewardKind::kSparse) return StepResult{0.0f, Outcome::kRunning};
   const DenseRewardParams& p = config_.dense;
@@ -79,8 +103,8 @@ StepResult GridWorld::DoStep(int action) {
 
 void GridWorld::WriteObservation(float* map, float* features) const {
   RILO_CHECK_GE(agent_, 0) << "WriteObservation before Reset";
-  const int row = map_.Row(agent_);
-  const int col = map_.Col(agent_);
+  const int row = agent_row_;
+  const int col = agent_col_;
   if (config_.kind == GridKind::kFull) {
     std::memcpy(map, plane_.data(), sizeof(float) * static_cast<size_t>(map_.width * map_.height));
     map[agent_] = kAgentValue;

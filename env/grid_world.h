@@ -52,7 +52,10 @@ class GridWorld final : public Environment {
   std::span<const Move> moves_;
   GridMap map_;
   int agent_ = -1;
-  std::array<float, kMaxCells> plane_{};  // the map in the paper's encoding, without the agent
+  int agent_row_ = -1;  // kept beside agent_ so steps need no division
+  int agent_col_ = -1;
+  // The map in the paper's encoding, without the agent; 16 floats of slack for PrepareEpisode.
+  std::array<float, kMaxCells + 16> plane_{};
   DistanceField distances_{};
 };
 

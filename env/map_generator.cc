@@ -14,8 +14,8 @@ namespace {
 constexpr int kMaxRedraws = 100000;
 
 void SetBorder(int size, GridMap* map) {
-  const uint32_t all = RowMask(size);
-  const uint32_t edges = 1u | (uint32_t{1} << (size - 1));
+  const BitRow all = RowMask(size);
+  const auto edges = static_cast<BitRow>(1u | (1u << (size - 1)));
   map->traps.rows[0] = all;
   map->traps.rows[size - 1] = all;
   for (int r = 1; r < size - 1; ++r) map->traps.rows[r] = edges;
@@ -82,14 +82,15 @@ void MapGenerator::DrawInnerTraps(Rng& rng, GridMap* map) const {
     }
     words[w] = bits;
   }
-  const uint32_t inner_mask = RowMask(inner);
+  const BitRow inner_mask = RowMask(inner);
   for (int i = 0; i < inner; ++i) {
     const int offset = i * inner;
     const int word = offset / 64;
     const int shift = offset % 64;
     uint64_t row = words[word] >> shift;
     if (shift + inner > 64) row |= words[word + 1] << (64 - shift);
-    map->traps.rows[i + 1] |= (static_cast<uint32_t>(row) & inner_mask) << 1;
+    map->traps.rows[i + 1] =
+        static_cast<BitRow>(map->traps.rows[i + 1] | ((static_cast<unsigned>(row) & inner_mask) << 1));
   }
 }
 
@@ -104,12 +105,14 @@ void MapGenerator::GenerateFull(Rng& rng, GridMap* map) {
   do {
     map->start = start_cells_[rng.Uniform(static_cast<uint32_t>(start_cells_.size()))];
   } while (map->start == map->goal);
+  const int start_row = map->Row(map->start);
+  const int start_col = map->start - start_row * size;
   for (int attempt = 0;; ++attempt) {
     RILO_CHECK_LT(attempt, kMaxRedraws) << "no solvable grid-f layout";
     SetBorder(size, map);
     DrawInnerTraps(rng, map);
-    map->traps.Clear(map->Row(map->goal), map->Col(map->goal));
-    map->traps.Clear(map->Row(map->start), map->Col(map->start));
+    map->traps.Clear(goal_row, goal_col);
+    map->traps.Clear(start_row, start_col);
     if (CanReachGoal(*map, config_.moves, map->start)) return;
     ++redraws_;
   }

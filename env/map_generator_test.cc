@@ -173,7 +173,7 @@ TEST(MapGeneratorTest, TrapProbabilityZeroAndHalf) {
     long inner = 0;
     for (int i = 0; i < 2000; ++i) {
       generator.Generate(rng, &map);
-      inner += map.traps.Count(13) - 48;
+      inner += map.traps.Count() - 48;
     }
     EXPECT_NEAR(static_cast<double>(inner) / (2000.0 * 119.0), p, 0.02) << p;
   }

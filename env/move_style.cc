@@ -1,50 +1,20 @@
 #include "env/move_style.h"
 
 #include <algorithm>
-#include <array>
 
 #include "common/error.h"
 
 namespace rilo::env {
-namespace {
-
-// Action order: clockwise from "up" where it applies, so printed policies read naturally.
-constexpr std::array<Move, 4> kFourWay{{{-1, 0}, {0, 1}, {1, 0}, {0, -1}}};
-constexpr std::array<Move, 8> kKing{
-    {{-1, 0}, {-1, 1}, {0, 1}, {1, 1}, {1, 0}, {1, -1}, {0, -1}, {-1, -1}}};
-constexpr std::array<Move, 8> kKnight{
-    {{-2, 1}, {-1, 2}, {1, 2}, {2, 1}, {2, -1}, {1, -2}, {-1, -2}, {-2, -1}}};
-// Two along one axis and 0, 1 or 2 along the other: the 16 cells of the ring at Chebyshev
-// distance 2.
-constexpr std::array<Move, 16> kSixteenWay{{{-2, 0},
-                                            {-2, 1},
-                                            {-2, 2},
-                                            {-1, 2},
-                                            {0, 2},
-                                            {1, 2},
-                                            {2, 2},
-                                            {2, 1},
-                                            {2, 0},
-                                            {2, -1},
-                                            {2, -2},
-                                            {1, -2},
-                                            {0, -2},
-                                            {-1, -2},
-                                            {-2, -2},
-                                            {-2, -1}}};
-
-}  // namespace
-
 std::span<const Move> Moves(MoveStyle style) {
   switch (style) {
     case MoveStyle::kFourWay:
-      return kFourWay;
+      return internal::kFourWayMoves;
     case MoveStyle::kKing:
-      return kKing;
+      return internal::kKingMoves;
     case MoveStyle::kKnight:
-      return kKnight;
+      return internal::kKnightMoves;
     case MoveStyle::kSixteenWay:
-      return kSixteenWay;
+      return internal::kSixteenWayMoves;
   }
   return {};
 }

@@ -5,6 +5,7 @@
 #ifndef RILO_ENV_MOVE_STYLE_H_
 #define RILO_ENV_MOVE_STYLE_H_
 
+#include <array>
 #include <span>
 #include <string>
 #include <string_view>
@@ -19,6 +20,35 @@ struct Move {
   int dcol;
   friend bool operator==(const Move&, const Move&) = default;
 };
+
+namespace internal {
+// Action order: clockwise from "up" where it applies, so printed policies read naturally.
+// Exposed for code that wants the move lists as compile-time constants (the planner's
+// search); everyone else uses Moves().
+inline constexpr std::array<Move, 4> kFourWayMoves{{{-1, 0}, {0, 1}, {1, 0}, {0, -1}}};
+inline constexpr std::array<Move, 8> kKingMoves{
+    {{-1, 0}, {-1, 1}, {0, 1}, {1, 1}, {1, 0}, {1, -1}, {0, -1}, {-1, -1}}};
+inline constexpr std::array<Move, 8> kKnightMoves{
+    {{-2, 1}, {-1, 2}, {1, 2}, {2, 1}, {2, -1}, {1, -2}, {-1, -2}, {-2, -1}}};
+// Two along one axis and 0, 1 or 2 along the other: the 16 cells of the ring at Chebyshev
+// distance 2.
+inline constexpr std::array<Move, 16> kSixteenWayMoves{{{-2, 0},
+                                                        {-2, 1},
+                                                        {-2, 2},
+                                                        {-1, 2},
+                                                        {0, 2},
+                                                        {1, 2},
+                                                        {2, 2},
+                                                        {2, 1},
+                                                        {2, 0},
+                                                        {2, -1},
+                                                        {2, -2},
+                                                        {1, -2},
+                                                        {0, -2},
+                                                        {-1, -2},
+                                                        {-2, -2},
+                                                        {-2, -1}}};
+}  // namespace internal
 
 // The moves of a style, in action order: action a is Moves(style)[a].
 std::span<const Move> Moves(MoveStyle style);

@@ -57,8 +57,8 @@ TEST(PlannerTest, DistancesEqualBruteForceOnSmallMaps) {
   DistanceField field;
   for (MoveStyle style : kAllStyles) {
     for (int i = 0; i < 2000; ++i) {
-      const int w = 2 + static_cast<int>(rng.Uniform(6));
-      const int h = 2 + static_cast<int>(rng.Uniform(6));
+      const int w = 1 + static_cast<int>(rng.Uniform(8));
+      const int h = 1 + static_cast<int>(rng.Uniform(8));
       const GridMap map = RandomSmallMap(rng, w, h, 0.3);
       ComputeDistances(map, style, &field);
       const std::vector<int> expected = BruteForceDistances(map, style);
@@ -77,16 +77,26 @@ TEST(PlannerTest, DistancesEqualBruteForceOnSmallMaps) {
   }
 }
 
-TEST(PlannerTest, AFullWidthRowDoesNotWrapAround) {
-  // 32 columns use every bit of a row mask: a move must not wrap from one edge to the other.
-  GridMap map;
-  map.width = 32;
-  map.height = 3;
-  map.goal = map.Cell(1, 0);
+TEST(PlannerTest, FullSizeMapsDoNotWrapAround) {
+  // kMaxSide columns and rows use every bit and row of a board: no move may wrap from one
+  // edge to the other.
+  for (MoveStyle style : kAllStyles) {
+    GridMap map;
+    map.width = kMaxSide;
+    map.height = kMaxSide;
+    map.goal = map.Cell(kMaxSide / 2, 0);
+    DistanceField field;
+    ComputeDistances(map, style, &field);
+    const std::vector<int> expected = BruteForceDistances(map, style);
+    for (int cell = 0; cell < kMaxCells; ++cell) ASSERT_EQ(field.At(cell), expected[cell]);
+  }
+  GridMap strip;
+  strip.width = kMaxSide;
+  strip.height = 1;
+  strip.goal = 0;
   DistanceField field;
-  ComputeDistances(map, MoveStyle::kFourWay, &field);
-  EXPECT_EQ(field.At(map.Cell(1, 31)), 31);
-  EXPECT_EQ(BruteForceDistances(map, MoveStyle::kFourWay)[map.Cell(1, 31)], 31);
+  ComputeDistances(strip, MoveStyle::kFourWay, &field);
+  EXPECT_EQ(field.At(kMaxSide - 1), kMaxSide - 1);
 }
 
 TEST(PlannerTest, ExpertFollowsAShortestPathInTheWorld) {

@@ -72,6 +72,11 @@ TrajectoryLogReader::TrajectoryLogReader(std::unique_ptr<ByteSource> source,
                      ": first record is not a rilo LogHeader (not a rilo trajectory log?)");
   }
   header_ = record_.header();
+  if (header_.grid_size() < 1 || header_.grid_size() > env::kMaxSide) {
+    throw InputError(reader_.source_name() + ": header grid size " +
+                     std::to_string(header_.grid_size()) + " is out of range; accepted: 1 to " +
+                     std::to_string(env::kMaxSide));
+  }
   if (header_.schema_version() != kSchemaVersion) {
     throw InputError(reader_.source_name() + ": schema version " +
                      std::to_string(header_.schema_version()) + " is not supported; accepted: " +
@@ -186,7 +191,25 @@ void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
                      std::to_string(layout.height()) + " does not match the header's grid size " +
                      std::to_string(header.grid_size()));
   }
-  const env::GridMap map = env::DecodeCells(layout.width(), layout.height(), layout.cells());
+  // Checked on the bytes directly (not through env::DecodeCells): this runs for every record
+  // read, and is most of the cost of reading a log beyond parsing.
+  const std::string& cells = layout.cells();
+  const int num_cells = layout.width() * layout.height();
+  if (cells.size() != static_cast<size_t>(num_cells)) {
+    throw InputError("layout needs " + std::to_string(num_cells) + " cell bytes, got " +
+                     std::to_string(cells.size()));
+  }
+  constexpr auto kTrap = static_cast<char>(env::CellCode::kTrap);
+  constexpr auto kGoal = static_cast<char>(env::CellCode::kGoal);
+  int goals = 0;
+  bool unknown = false;
+  for (const char c : cells) {
+    goals += c == kGoal;
+    unknown |= static_cast<unsigned char>(c) > static_cast<unsigned char>(kGoal);
+  }
+  if (unknown || goals != 1) {
+    env::DecodeCells(layout.width(), layout.height(), cells);  // throws, naming the problem
+  }
   const int n = t.positions_size();
   if (n < 1) throw InputError("trajectory has no states");
   if (header.max_actions() > 0 && n > header.max_actions() + 2) {
@@ -195,19 +218,19 @@ void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
   }
   for (int i = 0; i < n; ++i) {
     const int cell = t.positions(i);
-    if (cell < 0 || cell >= map.width * map.height) {
+    if (cell < 0 || cell >= num_cells) {
       throw InputError("state " + std::to_string(i) + ": position " + std::to_string(cell) +
                        " is outside the grid");
     }
-    if (map.IsTrap(cell)) {
+    if (cells[cell] == kTrap) {
       throw InputError("state " + std::to_string(i) + ": position " + std::to_string(cell) +
                        " is on a trap");
     }
-    if (cell == map.goal && i != n - 1) {
+    if (cells[cell] == kGoal && i != n - 1) {
       throw InputError("state " + std::to_string(i) + " is on the goal but is not the last");
     }
   }
-  if (t.outcome() == OUTCOME_GOAL && t.positions(n - 1) != map.goal) {
+  if (t.outcome() == OUTCOME_GOAL && cells[t.positions(n - 1)] != kGoal) {
     throw InputError("outcome is goal but the last state is not on the goal");
   }
   if (t.actions_size() != 0 && t.actions_size() != n - 1) {
