@@ -4,3 +4,10 @@ target_include_directories(rilo_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rilo_bench PRIVATE rilo_expert rilo_env rilo_common benchmark::benchmark
                       benchmark::benchmark_main)
 rilo_target_settings(rilo_bench)
+
+# Smoke test: the benchmarks run and report (figures come from running rilo_bench itself).
+if(RILO_BUILD_TESTS)
+  add_test(NAME bench_smoke COMMAND rilo_bench --benchmark_min_time=0.001
+           --benchmark_filter=grid-f/knight|BM_ObservationEncoding|BM_ReadFramingOnly)
+  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120)
+endif()

@@ -36,24 +36,23 @@ void RunDemos(const DemosFlags& flags) {
   recording.producer = "rilo demos --expert planner";
 
   std::unique_ptr<ProgressReporter> progress;
-  if (!flags.quiet) progress = std::make_unique<ProgressReporter>("demos", flags.episodes, "episodes");
-  const expert::DemoSummary summary = expert::RecordPlannerDemos(
-      recording, [&](uint64_t done) {
-        if (progress) progress->Update(done);
-      });
+  if (!flags.quiet)
+    progress = std::make_unique<ProgressReporter>("demos", flags.episodes, "episodes");
+  const expert::DemoSummary summary = expert::RecordPlannerDemos(recording, [&](uint64_t done) {
+    if (progress) progress->Update(done);
+  });
   if (progress) progress->Finish(flags.episodes);
 
   const trajlog::LogStats& s = summary.stats;
-  std::printf("wrote %s: %llu %s %s demos by the planner expert, %llu bytes\n",
-              flags.out.c_str(), static_cast<unsigned long long>(s.trajectories),
-              flags.grid.env.c_str(), flags.grid.moves.c_str(),
-              static_cast<unsigned long long>(summary.bytes));
-  std::printf("success rate %.4f (goal %llu, trap %llu, timeout %llu), mean actions %.2f, "
-              "mean actions on success %.2f\n",
-              s.success_rate(), static_cast<unsigned long long>(s.goals),
-              static_cast<unsigned long long>(s.traps),
-              static_cast<unsigned long long>(s.timeouts), s.mean_actions(),
-              s.mean_success_actions());
+  std::printf("wrote %s: %llu %s %s demos by the planner expert, %llu bytes\n", flags.out.c_str(),
+              static_cast<unsigned long long>(s.trajectories), flags.grid.env.c_str(),
+              flags.grid.moves.c_str(), static_cast<unsigned long long>(summary.bytes));
+  std::printf(
+      "success rate %.4f (goal %llu, trap %llu, timeout %llu), mean actions %.2f, "
+      "mean actions on success %.2f\n",
+      s.success_rate(), static_cast<unsigned long long>(s.goals),
+      static_cast<unsigned long long>(s.traps), static_cast<unsigned long long>(s.timeouts),
+      s.mean_actions(), s.mean_success_actions());
   std::printf("layouts redrawn because the goal was out of reach: %llu\n",
               static_cast<unsigned long long>(summary.maps_redrawn));
 }

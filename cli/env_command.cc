@@ -27,18 +27,16 @@ void RunEnvShow(const EnvShowFlags& flags) {
   env::DistanceField distances;
   env::ComputeDistances(world.map(), config.moves, &distances);
   const env::GridMap& map = world.map();
-  std::printf("%s, %s moves, %dx%d, seed %llu\n", flags.grid.env.c_str(),
-              flags.grid.moves.c_str(), map.width, map.height,
-              static_cast<unsigned long long>(flags.seed));
+  std::printf("%s, %s moves, %dx%d, seed %llu\n", flags.grid.env.c_str(), flags.grid.moves.c_str(),
+              map.width, map.height, static_cast<unsigned long long>(flags.seed));
   std::fputs(env::RenderText(world).c_str(), stdout);
   std::printf("legend: A agent, G goal, # trap or wall, %s, . empty\n",
-              config.kind == env::GridKind::kFull ? "s other start cells"
-                                                  : "v the agent's view");
-  std::printf("agent (row %d, col %d), goal (row %d, col %d), traps %d, shortest path %d actions "
-              "(limit %d)\n",
-              map.Row(world.agent()), map.Col(world.agent()), map.Row(map.goal),
-              map.Col(map.goal), map.traps.Count(), distances.At(world.agent()),
-              world.max_actions());
+              config.kind == env::GridKind::kFull ? "s other start cells" : "v the agent's view");
+  std::printf(
+      "agent (row %d, col %d), goal (row %d, col %d), traps %d, shortest path %d actions "
+      "(limit %d)\n",
+      map.Row(world.agent()), map.Col(world.agent()), map.Row(map.goal), map.Col(map.goal),
+      map.traps.Count(), distances.At(world.agent()), world.max_actions());
   if (!flags.png.empty()) {
     const RgbImage image = env::RenderImage(world);
     WriteStringToFile(flags.png, EncodePng(image));

@@ -71,8 +71,8 @@ void RunStat(const LogFlags& flags) {
   while (reader.Next(&t)) {
     stats.Add(t);
     if (t.outcome() == OUTCOME_GOAL) {
-      env::GridMap map = env::DecodeCells(t.layout().width(), t.layout().height(),
-                                          t.layout().cells());
+      env::GridMap map =
+          env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
       env::ComputeDistances(map, style, &distances);
       optimal_on_success += distances.At(t.positions(0));
     }
@@ -90,9 +90,8 @@ void RunStat(const LogFlags& flags) {
   if (stats.goals > 0) {
     const double optimal =
         static_cast<double>(optimal_on_success) / static_cast<double>(stats.goals);
-    std::printf("optimum:     %.2f actions on the same maps (planner, %s); ratio %.3f\n",
-                optimal, h.move_style().c_str(),
-                optimal > 0 ? stats.mean_success_actions() / optimal : 0.0);
+    std::printf("optimum:     %.2f actions on the same maps (planner, %s); ratio %.3f\n", optimal,
+                h.move_style().c_str(), optimal > 0 ? stats.mean_success_actions() / optimal : 0.0);
   }
   std::printf("damage:      %s\n", reader.clean() ? "none" : reader.Summary().c_str());
   ReportDamage(reader);

@@ -4,7 +4,15 @@ set(RILO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conve
     -Wnon-virtual-dtor -Wold-style-cast -Werror)
 
 set(RILO_SANITIZER_FLAGS)
-if(RILO_SANITIZE)
+if(RILO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RILO_FUZZ needs clang (libFuzzer); configure with "
+                        "CC=clang CXX=clang++, got ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Coverage for the fuzzer in every library, with ASan + UBSan to turn bugs into crashes.
+  set(RILO_SANITIZER_FLAGS -fsanitize=fuzzer-no-link,address,undefined
+      -fno-sanitize-recover=all -fno-omit-frame-pointer)
+elseif(RILO_SANITIZE)
   set(RILO_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
       -fno-omit-frame-pointer)
 endif()

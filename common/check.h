@@ -36,14 +36,14 @@ std::string FormatPair(const A& a, const B& b) {
 }  // namespace internal
 }  // namespace rilo
 
-#define RILO_CHECK(condition)                                         \
-  if (condition) {                                                    \
-  } else /* NOLINT */                                                 \
+#define RILO_CHECK(condition) \
+  if (condition) {            \
+  } else /* NOLINT */         \
     ::rilo::internal::CheckFailure(__FILE__, __LINE__, #condition).stream()
 
-#define RILO_CHECK_OP(a, op, b)                                               \
-  if ((a)op(b)) {                                                             \
-  } else /* NOLINT */                                                         \
+#define RILO_CHECK_OP(a, op, b)                                                    \
+  if ((a)op(b)) {                                                                  \
+  } else /* NOLINT */                                                              \
     ::rilo::internal::CheckFailure(__FILE__, __LINE__, #a " " #op " " #b).stream() \
         << ::rilo::internal::FormatPair((a), (b))
 

@@ -45,8 +45,8 @@ void ProgressReporter::Print(uint64_t done, bool final) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
-  const double pct = total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_)
-                                : 100.0;
+  const double pct =
+      total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0;
   std::string remaining;
   if (!final && rate > 0 && total_ > done) {
     remaining = ", ~" + FormatDuration(static_cast<double>(total_ - done) / rate) + " left";

@@ -251,8 +251,8 @@ bool RecordReader::Next(std::string_view* payload) {
     if (!length_ok || length > options_.max_record_bytes) {
       // Not the start of a record: look for the next one a byte further on.
       if (!resyncing_) {
-        const auto kind = length_ok ? ReadProblem::Kind::kOversizedLength
-                                    : ReadProblem::Kind::kBadLengthChecksum;
+        const auto kind =
+            length_ok ? ReadProblem::Kind::kOversizedLength : ReadProblem::Kind::kBadLengthChecksum;
         if (options_.mode == ReadMode::kStrict) {
           AddProblem(kind, offset(), kRecordHeaderBytes,
                      length_ok ? "declared length " + std::to_string(length) + " > cap " +

@@ -113,18 +113,18 @@ struct ReadProblem {
     kBadPayloadChecksum,  // a well-framed record whose payload fails its CRC
   };
   Kind kind;
-  uint64_t offset;  // byte offset where the stretch starts
-  uint64_t bytes;   // its length
+  uint64_t offset;     // byte offset where the stretch starts
+  uint64_t bytes;      // its length
   std::string detail;  // e.g. the declared length of an oversized record; may be empty
   std::string Describe() const;
 };
 
 struct ReadReport {
-  uint64_t records = 0;          // verified records returned
-  uint64_t record_bytes = 0;     // framed bytes of those records
-  uint64_t torn_tail_bytes = 0;  // bytes of an incomplete last record, dropped
-  uint64_t corrupt_bytes = 0;    // bytes dropped as damage other than a torn tail
-  uint64_t problem_count = 0;    // all problems, also those beyond the list's cap
+  uint64_t records = 0;               // verified records returned
+  uint64_t record_bytes = 0;          // framed bytes of those records
+  uint64_t torn_tail_bytes = 0;       // bytes of an incomplete last record, dropped
+  uint64_t corrupt_bytes = 0;         // bytes dropped as damage other than a torn tail
+  uint64_t problem_count = 0;         // all problems, also those beyond the list's cap
   std::vector<ReadProblem> problems;  // the first kMaxListedProblems of them
   static constexpr size_t kMaxListedProblems = 100;
 
@@ -165,8 +165,7 @@ class RecordReader {
   bool Fill(size_t size);
   size_t available() const { return end_ - pos_; }
   uint64_t offset() const { return buffer_offset_ + pos_; }
-  void AddProblem(ReadProblem::Kind kind, uint64_t offset, uint64_t bytes,
-                  std::string detail = {});
+  void AddProblem(ReadProblem::Kind kind, uint64_t offset, uint64_t bytes, std::string detail = {});
   void EndResync();
 
   std::unique_ptr<ByteSource> source_;

@@ -8,8 +8,7 @@ namespace {
 
 [[noreturn]] void Bad(const std::string& field, const std::string& value,
                       const std::string& accepted) {
-  throw InputError("grid config: " + field + " = " + value + " is invalid; accepted: " +
-                   accepted);
+  throw InputError("grid config: " + field + " = " + value + " is invalid; accepted: " + accepted);
 }
 
 }  // namespace
@@ -42,8 +41,7 @@ RewardKind ParseRewardKind(std::string_view name) {
 GridConfig ValidateGridConfig(GridConfig config) {
   if (config.kind == GridKind::kFull) {
     if (config.size < 5 || config.size > kMaxSide) {
-      Bad("size", std::to_string(config.size),
-          "5 to " + std::to_string(kMaxSide) + " for grid-f");
+      Bad("size", std::to_string(config.size), "5 to " + std::to_string(kMaxSide) + " for grid-f");
     }
   } else {
     if (config.size < 7 || config.size > kMaxSide - 1 || config.size % 2 == 0) {

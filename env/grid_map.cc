@@ -26,8 +26,7 @@ std::string EncodeCells(const GridMap& map) {
 GridMap DecodeCells(int width, int height, std::string_view cells) {
   if (width < 1 || width > kMaxSide || height < 1 || height > kMaxSide) {
     throw InputError("grid layout " + std::to_string(width) + "x" + std::to_string(height) +
-                     " is out of range; accepted: 1 to " + std::to_string(kMaxSide) +
-                     " per side");
+                     " is out of range; accepted: 1 to " + std::to_string(kMaxSide) + " per side");
   }
   if (cells.size() != static_cast<size_t>(width * height)) {
     throw InputError("grid layout " + std::to_string(width) + "x" + std::to_string(height) +

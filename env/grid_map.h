@@ -30,7 +30,9 @@ struct GridMap {
   int Cell(int row, int col) const { return row * width + col; }
   int Row(int cell) const { return cell / width; }
   int Col(int cell) const { return cell % width; }
-  bool InGrid(int row, int col) const { return row >= 0 && row < height && col >= 0 && col < width; }
+  bool InGrid(int row, int col) const {
+    return row >= 0 && row < height && col >= 0 && col < width;
+  }
   bool IsTrap(int cell) const { return traps.Test(Row(cell), Col(cell)); }
   // Cells an agent may stand on: in the grid and not a trap.
   Bitboard FreeCells() const;

@@ -89,8 +89,8 @@ void MapGenerator::DrawInnerTraps(Rng& rng, GridMap* map) const {
     const int shift = offset % 64;
     uint64_t row = words[word] >> shift;
     if (shift + inner > 64) row |= words[word + 1] << (64 - shift);
-    map->traps.rows[i + 1] =
-        static_cast<BitRow>(map->traps.rows[i + 1] | ((static_cast<unsigned>(row) & inner_mask) << 1));
+    map->traps.rows[i + 1] = static_cast<BitRow>(map->traps.rows[i + 1] |
+                                                 ((static_cast<unsigned>(row) & inner_mask) << 1));
   }
 }
 
@@ -126,15 +126,17 @@ void MapGenerator::GeneratePartial(Rng& rng, GridMap* map) {
   map->height = size;
   const int goal_room = static_cast<int>(rng.Uniform(4));
   const Room g = GridPRoom(size, goal_room);
-  map->goal = (g.row + (goal_room < 2 ? 0 : side - 1)) * size + g.col +
-              (goal_room % 2 == 0 ? 0 : side - 1);
+  map->goal =
+      (g.row + (goal_room < 2 ? 0 : side - 1)) * size + g.col + (goal_room % 2 == 0 ? 0 : side - 1);
   for (int attempt = 0;; ++attempt) {
     RILO_CHECK_LT(attempt, kMaxRedraws) << "no solvable grid-p layout";
     SetBorder(size, map);
     map->traps.rows[mid] = RowMask(size);
     for (int r = 1; r < size - 1; ++r) map->traps.Set(r, mid);
     // One passage in each of the four wall arms.
-    const auto pick = [&] { return 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(side))); };
+    const auto pick = [&] {
+      return 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(side)));
+    };
     map->traps.Clear(pick(), mid);        // between the top rooms
     map->traps.Clear(mid + pick(), mid);  // between the bottom rooms
     map->traps.Clear(mid, pick());        // between the left rooms

@@ -44,8 +44,8 @@ std::string RenderText(const GridWorld& world) {
 }
 
 RgbImage RenderImage(const GridWorld& world, int cell_pixels) {
-  static constexpr uint32_t kColours[] = {0xffffff, 0x808080, 0x1f4fd8, 0xd81f1f, 0xc8ecc8,
-                                          0xfff3b0};
+  static constexpr uint32_t kColours[] = {0xffffff, 0x808080, 0x1f4fd8,
+                                          0xd81f1f, 0xc8ecc8, 0xfff3b0};
   const GridMap& map = world.map();
   RgbImage image(map.width * cell_pixels + 1, map.height * cell_pixels + 1);
   image.Fill(0, 0, image.width, image.height, 0x404040);  // grid lines

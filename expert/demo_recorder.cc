@@ -17,9 +17,8 @@ DemoSummary RecordPlannerDemos(const DemoRecording& recording,
   trajlog::TrajectoryLogWriter writer(
       recording.out,
       trajlog::MakeHeader(std::string(env::GridKindName(world.config().kind)),
-                          std::string(env::MoveStyleName(world.config().moves)),
-                          recording.producer, world.config().size, world.max_actions(),
-                          recording.seed),
+                          std::string(env::MoveStyleName(world.config().moves)), recording.producer,
+                          world.config().size, world.max_actions(), recording.seed),
       options);
 
   DemoSummary summary;

@@ -17,8 +17,8 @@ struct DemoRecording {
   env::GridConfig env;
   uint64_t episodes = 10000;
   uint64_t seed = 1;
-  std::string out;          // the log file to create
-  bool overwrite = false;   // replace an existing file
+  std::string out;         // the log file to create
+  bool overwrite = false;  // replace an existing file
   std::string producer = "rilo demos --expert planner";
 };
 

@@ -2,8 +2,8 @@
 
 #include <unistd.h>
 
-#include <gtest/gtest.h>
 #include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
 
 #include <filesystem>
 

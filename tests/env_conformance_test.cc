@@ -129,8 +129,8 @@ TEST_P(EnvConformanceTest, SameSeedGivesIdenticalBytesOtherSeedsDiffer) {
 std::vector<Case> AllCases() {
   std::vector<Case> cases;
   for (GridKind kind : {GridKind::kFull, GridKind::kPartial}) {
-    for (MoveStyle moves : {MoveStyle::kFourWay, MoveStyle::kKing, MoveStyle::kKnight,
-                            MoveStyle::kSixteenWay}) {
+    for (MoveStyle moves :
+         {MoveStyle::kFourWay, MoveStyle::kKing, MoveStyle::kKnight, MoveStyle::kSixteenWay}) {
       for (RewardKind reward : {RewardKind::kSparse, RewardKind::kDense}) {
         cases.push_back({kind, moves, reward});
       }

@@ -29,8 +29,8 @@ namespace {
 
 TEST(EnvNoAllocTest, StepsResetsAndObservationsAllocateNothing) {
   for (GridKind kind : {GridKind::kFull, GridKind::kPartial}) {
-    for (MoveStyle moves : {MoveStyle::kFourWay, MoveStyle::kKing, MoveStyle::kKnight,
-                            MoveStyle::kSixteenWay}) {
+    for (MoveStyle moves :
+         {MoveStyle::kFourWay, MoveStyle::kKing, MoveStyle::kKnight, MoveStyle::kSixteenWay}) {
       for (RewardKind reward : {RewardKind::kSparse, RewardKind::kDense}) {
         GridConfig config;
         config.kind = kind;

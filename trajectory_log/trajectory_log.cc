@@ -8,8 +8,7 @@
 namespace rilo::trajlog {
 
 LogHeader MakeHeader(const std::string& env, const std::string& move_style,
-                     const std::string& producer, int grid_size, int max_actions,
-                     uint64_t seed) {
+                     const std::string& producer, int grid_size, int max_actions, uint64_t seed) {
   LogHeader header;
   header.set_schema_version(kSchemaVersion);
   header.set_env(env);
@@ -79,8 +78,8 @@ TrajectoryLogReader::TrajectoryLogReader(std::unique_ptr<ByteSource> source,
   }
   if (header_.schema_version() != kSchemaVersion) {
     throw InputError(reader_.source_name() + ": schema version " +
-                     std::to_string(header_.schema_version()) + " is not supported; accepted: " +
-                     std::to_string(kSchemaVersion));
+                     std::to_string(header_.schema_version()) +
+                     " is not supported; accepted: " + std::to_string(kSchemaVersion));
   }
 }
 
@@ -176,8 +175,7 @@ double LogStats::success_rate() const {
 }
 
 double LogStats::mean_actions() const {
-  return trajectories > 0 ? static_cast<double>(actions) / static_cast<double>(trajectories)
-                          : 0.0;
+  return trajectories > 0 ? static_cast<double>(actions) / static_cast<double>(trajectories) : 0.0;
 }
 
 double LogStats::mean_success_actions() const {

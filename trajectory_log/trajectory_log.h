@@ -21,8 +21,7 @@ inline constexpr SchemaVersion kSchemaVersion = SCHEMA_VERSION_1;
 
 // A header stamped with the schema version and the current time.
 LogHeader MakeHeader(const std::string& env, const std::string& move_style,
-                     const std::string& producer, int grid_size, int max_actions,
-                     uint64_t seed);
+                     const std::string& producer, int grid_size, int max_actions, uint64_t seed);
 
 class TrajectoryLogWriter {
  public:

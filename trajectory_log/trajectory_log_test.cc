@@ -2,8 +2,8 @@
 
 #include <unistd.h>
 
-#include <gtest/gtest.h>
 #include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
 
 #include <filesystem>
 
@@ -57,7 +57,8 @@ class TrajectoryLogTest : public ::testing::Test {
     EXPECT_EQ(writer.trajectories(), trajectories.size());
   }
 
-  const std::string path_ = TempPath(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const std::string path_ =
+      TempPath(::testing::UnitTest::GetInstance()->current_test_info()->name());
 };
 
 TEST_F(TrajectoryLogTest, RoundTripKeepsHeaderAndEveryTrajectory) {
