@@ -33,10 +33,11 @@ void RunEnvShow(const EnvShowFlags& flags) {
   std::printf("legend: A agent, G goal, # trap or wall, %s, . empty\n",
               config.kind == env::GridKind::kFull ? "s other start cells" : "v the agent's view");
   std::printf(
-      "agent (row %d, col %d), goal (row %d, col %d), traps %d, shortest path %d actions "
-      "(limit %d)\n",
+      "agent (row %d, col %d), goal (row %d, col %d), %d traps and walls (%d on the border), "
+      "shortest path %d actions (limit %d)\n",
       map.Row(world.agent()), map.Col(world.agent()), map.Row(map.goal), map.Col(map.goal),
-      map.traps.Count(), distances.At(world.agent()), world.max_actions());
+      map.traps.Count(), 2 * (map.width + map.height) - 4, distances.At(world.agent()),
+      world.max_actions());
   if (!flags.png.empty()) {
     const RgbImage image = env::RenderImage(world);
     WriteStringToFile(flags.png, EncodePng(image));

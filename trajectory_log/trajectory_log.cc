@@ -1,6 +1,7 @@
 #include "trajectory_log/trajectory_log.h"
 
 #include <chrono>
+#include <cstring>
 
 #include "common/check.h"
 #include "env/grid_map.h"
@@ -95,24 +96,55 @@ void TrajectoryLogReader::Reject(const std::string& why) {
   if (rejected_++ == 0) first_rejection_ = message;
 }
 
+namespace {
+
+// A LogRecord that holds only a trajectory serializes as tag 0x12, the varint length, and the
+// trajectory's bytes. Returns those bytes, or an empty view for any other payload.
+std::string_view TrajectoryBytes(std::string_view payload) {
+  constexpr unsigned char kTrajectoryTag = (LogRecord::kTrajectoryFieldNumber << 3) | 2;
+  if (payload.size() < 2 || static_cast<unsigned char>(payload[0]) != kTrajectoryTag) return {};
+  uint64_t length = 0;
+  size_t i = 1;
+  for (int shift = 0; i < payload.size() && shift < 64; shift += 7) {
+    const auto byte = static_cast<unsigned char>(payload[i++]);
+    length |= static_cast<uint64_t>(byte & 0x7fu) << shift;
+    if ((byte & 0x80u) == 0) {
+      return length == payload.size() - i ? payload.substr(i) : std::string_view();
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
 bool TrajectoryLogReader::Next(Trajectory* trajectory) {
   std::string_view payload;
   while (reader_.Next(&payload)) {
-    if (!record_.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
-      Reject("checksum ok but not a LogRecord");
-      continue;
-    }
-    if (!record_.has_trajectory()) {
-      Reject(record_.has_header() ? "a second header" : "empty LogRecord");
-      continue;
+    // The common form is parsed straight into the caller's message, reusing its buffers;
+    // anything else goes through a full LogRecord parse.
+    const std::string_view inner = TrajectoryBytes(payload);
+    if (!inner.empty()) {
+      if (!trajectory->ParseFromArray(inner.data(), static_cast<int>(inner.size()))) {
+        Reject("checksum ok but not a LogRecord");
+        continue;
+      }
+    } else {
+      if (!record_.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+        Reject("checksum ok but not a LogRecord");
+        continue;
+      }
+      if (!record_.has_trajectory()) {
+        Reject(record_.has_header() ? "a second header" : "empty LogRecord");
+        continue;
+      }
+      trajectory->Swap(record_.mutable_trajectory());
     }
     try {
-      ValidateGridTrajectory(record_.trajectory(), header_);
+      ValidateGridTrajectory(*trajectory, header_);
     } catch (const InputError& e) {
       Reject(e.what());
       continue;
     }
-    trajectory->Swap(record_.mutable_trajectory());
     return true;
   }
   return false;
@@ -199,13 +231,21 @@ void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
   }
   constexpr auto kTrap = static_cast<char>(env::CellCode::kTrap);
   constexpr auto kGoal = static_cast<char>(env::CellCode::kGoal);
-  int goals = 0;
+  static_assert(static_cast<int>(env::CellCode::kGoal) == 2, "codes 0..2 checked as below");
+  // Every byte must be 0, 1 or 2: eight at a time, no bit above the low two and not both.
   bool unknown = false;
-  for (const char c : cells) {
-    goals += c == kGoal;
-    unknown |= static_cast<unsigned char>(c) > static_cast<unsigned char>(kGoal);
+  size_t at = 0;
+  for (; at + 8 <= cells.size(); at += 8) {
+    uint64_t w;
+    std::memcpy(&w, cells.data() + at, 8);
+    unknown |= (w & 0xfcfcfcfcfcfcfcfcull) != 0 || (w & (w >> 1) & 0x0101010101010101ull) != 0;
   }
-  if (unknown || goals != 1) {
+  for (; at < cells.size(); ++at) unknown |= static_cast<unsigned char>(cells[at]) > 2;
+  const char* first_goal = static_cast<const char*>(std::memchr(cells.data(), kGoal, cells.size()));
+  const bool one_goal =
+      first_goal != nullptr &&
+      std::memchr(first_goal + 1, kGoal, cells.size() - (first_goal + 1 - cells.data())) == nullptr;
+  if (unknown || !one_goal) {
     env::DecodeCells(layout.width(), layout.height(), cells);  // throws, naming the problem
   }
   const int n = t.positions_size();

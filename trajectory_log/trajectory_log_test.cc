@@ -181,6 +181,60 @@ TEST_F(TrajectoryLogTest, FilesThatAreNotOurLogsAreRefused) {
   EXPECT_THROW(TrajectoryLogReader::OpenFile(path_, tolerant), InputError);
 }
 
+TEST(ValidateGridTrajectoryTest, EveryUnknownCellCodeAndAnyGoalCountButOneIsRefused) {
+  const Trajectory good = SomeTrajectories(1)[0];
+  const LogHeader header = TestHeader();
+  ValidateGridTrajectory(good, header);
+  const std::string& cells = good.layout().cells();
+  for (size_t at = 0; at < cells.size(); ++at) {
+    if (cells[at] == static_cast<char>(env::CellCode::kGoal)) continue;
+    for (int code : {3, 4, 7, 0x80, 0xfe, 0xff}) {
+      Trajectory bad = good;
+      (*bad.mutable_layout()->mutable_cells())[at] = static_cast<char>(code);
+      EXPECT_THROW(ValidateGridTrajectory(bad, header), InputError) << at << " " << code;
+    }
+    Trajectory two_goals = good;
+    (*two_goals.mutable_layout()->mutable_cells())[at] = static_cast<char>(env::CellCode::kGoal);
+    EXPECT_THROW(ValidateGridTrajectory(two_goals, header), InputError) << at;
+  }
+  Trajectory no_goal = good;
+  for (char& c : *no_goal.mutable_layout()->mutable_cells()) {
+    if (c == static_cast<char>(env::CellCode::kGoal)) c = static_cast<char>(env::CellCode::kEmpty);
+  }
+  EXPECT_THROW(ValidateGridTrajectory(no_goal, header), InputError);
+}
+
+TEST_F(TrajectoryLogTest, RecordsWithExtraFieldsTakeTheGeneralPathAndReadTheSame) {
+  const Trajectory good = SomeTrajectories(1)[0];
+  LogRecord record;
+  *record.mutable_header() = TestHeader();
+  std::string bytes;
+  AppendFramedRecord(record.SerializeAsString(), &bytes);
+  *record.mutable_trajectory() = good;
+  // An unknown varint field 15 after the trajectory, as a newer writer might add.
+  AppendFramedRecord(record.SerializeAsString() + std::string("\x78\x01", 2), &bytes);
+  // The trajectory field split in two occurrences, which protobuf merges.
+  Trajectory first_half;
+  *first_half.mutable_layout() = good.layout();
+  Trajectory second_half = good;
+  second_half.clear_layout();
+  LogRecord a;
+  *a.mutable_trajectory() = first_half;
+  LogRecord b;
+  *b.mutable_trajectory() = second_half;
+  AppendFramedRecord(a.SerializeAsString() + b.SerializeAsString(), &bytes);
+  WriteStringToFile(path_, bytes);
+
+  auto reader = TrajectoryLogReader::OpenFile(path_);
+  Trajectory t;
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(reader.Next(&t)) << i;
+    t.DiscardUnknownFields();
+    EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(t, good)) << i;
+  }
+  EXPECT_FALSE(reader.Next(&t));
+}
+
 TEST(LogStatsTest, CountsOutcomesAndLengths) {
   LogStats stats;
   Trajectory goal;
