@@ -13,6 +13,7 @@
 #include "common/crc32c.h"
 #include "common/file_util.h"
 #include "common/rng.h"
+#include "tests/testing/temp_path.h"
 
 namespace rilo {
 namespace {
@@ -70,11 +71,7 @@ ReadResult ReadAll(std::string_view bytes, ReadMode mode, uint64_t cap = kDefaul
   return result;
 }
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("rilo_record_io_test_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+using ::rilo::testing::TempPath;
 
 off_t FileSize(const std::string& path) {
   struct stat st {};

@@ -8,15 +8,12 @@
 #include <filesystem>
 
 #include "env/planner.h"
+#include "tests/testing/temp_path.h"
 
 namespace rilo::expert {
 namespace {
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("rilo_expert_test_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+using ::rilo::testing::TempPath;
 
 std::vector<Trajectory> ReadAll(const std::string& path, LogHeader* header) {
   auto reader = trajlog::TrajectoryLogReader::OpenFile(path);

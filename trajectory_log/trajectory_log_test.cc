@@ -9,15 +9,12 @@
 
 #include "common/file_util.h"
 #include "env/grid_world.h"
+#include "tests/testing/temp_path.h"
 
 namespace rilo::trajlog {
 namespace {
 
-std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("rilo_trajlog_test_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+using ::rilo::testing::TempPath;
 
 LogHeader TestHeader() { return MakeHeader("grid-f", "4-way", "test", 13, 25, 9); }
 
