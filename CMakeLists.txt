@@ -31,6 +31,7 @@ find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
+find_package(cppzmq CONFIG REQUIRED)
 if(RILO_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
 endif()
@@ -43,6 +44,7 @@ endif()
 
 add_subdirectory(proto)           # wire formats and log schema
 add_subdirectory(common)          # checks, RNG, CRC32C, record framing, files, progress
+add_subdirectory(transport)       # ZeroMQ sockets with deadlines and caps
 add_subdirectory(env)             # grid worlds and the shortest-path planner
 add_subdirectory(trajectory_log)  # trajectory logs: LogRecord files in TFRecord framing
 add_subdirectory(expert)          # experts that record state-only demos

@@ -1,5 +1,6 @@
 # rilo_proto: generated C++ for the wire formats. Only protobuf headers leak from here.
-set(RILO_PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/rilo/trajectory.proto)
+set(RILO_PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/rilo/trajectory.proto
+                     ${CMAKE_CURRENT_SOURCE_DIR}/rilo/messages.proto)
 set(RILO_PROTO_OUT ${PROJECT_BINARY_DIR}/proto)
 file(MAKE_DIRECTORY ${RILO_PROTO_OUT}/rilo)
 
@@ -10,7 +11,7 @@ foreach(proto ${RILO_PROTO_FILES})
   add_custom_command(
     OUTPUT ${RILO_PROTO_OUT}/rilo/${stem}.pb.cc ${RILO_PROTO_OUT}/rilo/${stem}.pb.h
     COMMAND protobuf::protoc --cpp_out=${RILO_PROTO_OUT} -I ${CMAKE_CURRENT_SOURCE_DIR} ${proto}
-    DEPENDS ${proto} protobuf::protoc
+    DEPENDS ${RILO_PROTO_FILES} protobuf::protoc
     COMMENT "protoc ${stem}.proto"
     VERBATIM)
 endforeach()

@@ -1,0 +1,54 @@
+// ZeroMQ sockets as every rilo role uses them: LINGER 0 (closing never blocks), explicit
+// high-water marks, a message-size cap and a receive deadline on every receiving socket, and
+// single-frame messages only (a multi-frame message is drained, counted and dropped).
+// Thread safety: ZeroMQ sockets are not thread-safe; each socket is created, used and closed
+// by one thread. The context (one per process) is thread-safe.
+#ifndef RILO_TRANSPORT_SOCKET_H_
+#define RILO_TRANSPORT_SOCKET_H_
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include <zmq.hpp>
+
+namespace rilo::transport {
+
+struct SocketOptions {
+  // Messages queued per peer before a PUSH blocks or a PUB drops.
+  int send_high_water_mark = 1000;
+  int receive_high_water_mark = 1000;
+  // Over tcp and ipc a peer sending a larger message is disconnected by libzmq
+  // (ZMQ_MAXMSGSIZE); over inproc ReceiveFrame drops and counts it.
+  int64_t max_message_bytes = int64_t{64} << 20;
+  // How long a receive waits before it gives up and returns nothing.
+  std::chrono::milliseconds receive_timeout{100};
+  // How long a send may wait for room in the queue before it reports failure.
+  std::chrono::milliseconds send_timeout{1000};
+};
+
+// What a socket's receiver saw; every message that did not become data is counted here.
+struct ReceiveCounters {
+  uint64_t frames = 0;     // single-frame messages returned
+  uint64_t multipart = 0;  // messages of more than one frame, dropped
+  uint64_t oversized = 0;  // larger than max_message_bytes (inproc: libzmq cannot check)
+  uint64_t timeouts = 0;   // receives that ended at the deadline
+};
+
+zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type,
+                         const SocketOptions& options = {});
+
+// Binds to `endpoint`; for tcp://host:* returns the endpoint actually bound (with the port).
+std::string Bind(zmq::socket_t& socket, const std::string& endpoint);
+
+// One single-frame message, or nothing when the deadline (the socket's receive timeout)
+// passes first. Throws zmq::error_t only for errors other than a timeout or EINTR.
+std::optional<zmq::message_t> ReceiveFrame(zmq::socket_t& socket, ReceiveCounters* counters);
+
+// Sends one frame; false when the queue stayed full for the send timeout.
+bool SendFrame(zmq::socket_t& socket, std::string_view data);
+
+}  // namespace rilo::transport
+
+#endif  // RILO_TRANSPORT_SOCKET_H_
