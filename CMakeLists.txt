@@ -32,6 +32,7 @@ find_package(Threads REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(cppzmq CONFIG REQUIRED)
+find_package(Torch REQUIRED)
 if(RILO_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
 endif()
@@ -48,6 +49,8 @@ add_subdirectory(transport)       # ZeroMQ sockets with deadlines and caps
 add_subdirectory(env)             # grid worlds and the shortest-path planner
 add_subdirectory(trajectory_log)  # trajectory logs: LogRecord files in TFRecord framing
 add_subdirectory(expert)          # experts that record state-only demos
+add_subdirectory(model)           # LibTorch networks shared by actors and the learner
+add_subdirectory(learner)         # A2C learner
 add_subdirectory(cli)             # the `rilo` command
 if(RILO_BUILD_BENCHMARKS)
   add_subdirectory(bench)

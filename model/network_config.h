@@ -1,0 +1,44 @@
+// Sizes and choices of the policy network, separate from the LibTorch code so that configs,
+// flags and validation need no torch headers. Thread safety: value types.
+#ifndef RILO_MODEL_NETWORK_CONFIG_H_
+#define RILO_MODEL_NETWORK_CONFIG_H_
+
+#include <string>
+
+namespace rilo::model {
+
+// How the map plane reaches the first convolution.
+enum class InputEncoding {
+  kPaper,   // the paper's single plane (3 goal, 2 agent, -1 trap, 0 empty), divided by 3
+  kPlanes,  // three 0/1 planes: trap, agent, goal (learned better in our prototype)
+};
+
+enum class HeadKind {
+  kFeedForward,  // FC + ReLU (the paper's grid-f head)
+  kLstm,         // LSTM cell (the paper's grid-p head: the view needs memory)
+};
+
+struct PolicyNetworkConfig {
+  // Observation shape: one map plane of height x width, num_features extra floats ((x, y),
+  // plus the tau bit when self-exploration is on).
+  int height = 13;
+  int width = 13;
+  int num_features = 3;
+  int num_actions = 4;
+  InputEncoding input = InputEncoding::kPlanes;
+  // The encoder: conv_layers 3x3 convolutions of `channels` channels; every layer after the
+  // first is residual, x = relu(x + norm(conv(x))), with GroupNorm of norm_groups groups
+  // (0: no normalization).
+  int conv_layers = 5;
+  int channels = 16;
+  int norm_groups = 4;
+  HeadKind head = HeadKind::kFeedForward;
+  int hidden = 256;
+};
+
+// Throws InputError naming the field.
+void ValidatePolicyNetworkConfig(const PolicyNetworkConfig& config);
+
+}  // namespace rilo::model
+
+#endif  // RILO_MODEL_NETWORK_CONFIG_H_

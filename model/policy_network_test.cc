@@ -1,0 +1,124 @@
+#include "model/policy_network.h"
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+
+namespace rilo::model {
+namespace {
+
+PolicyNetworkConfig Small(HeadKind head) {
+  PolicyNetworkConfig c;
+  c.height = 5;
+  c.width = 5;
+  c.num_features = 3;
+  c.num_actions = 8;
+  c.channels = 8;
+  c.norm_groups = 4;
+  c.hidden = 32;
+  c.head = head;
+  return c;
+}
+
+// Maps in the paper's encoding: border traps, an agent and a goal.
+torch::Tensor RandomMaps(int64_t n, int64_t h, int64_t w) {
+  torch::Tensor maps = torch::zeros({n, h, w});
+  maps.index_put_({torch::indexing::Slice(), 0}, -1.0f);
+  maps.index_put_({torch::indexing::Slice(), torch::indexing::Slice(), 0}, -1.0f);
+  for (int64_t i = 0; i < n; ++i) {
+    maps[i][1 + i % (h - 2)][1 + (i / 2) % (w - 2)] = 2.0f;
+    maps[i][h - 2][w - 2] = 3.0f;
+  }
+  return maps;
+}
+
+TEST(PolicyNetworkTest, ShapesThroughBothHeads) {
+  torch::manual_seed(1);
+  for (HeadKind head : {HeadKind::kFeedForward, HeadKind::kLstm}) {
+    PolicyNetwork net(Small(head));
+    RecurrentState state = net->InitialState(6);
+    const PolicyOutput out = net->Step(RandomMaps(6, 5, 5), torch::rand({6, 3}), &state);
+    EXPECT_EQ(out.logits.sizes(), (std::vector<int64_t>{6, 8}));
+    EXPECT_EQ(out.values.sizes(), (std::vector<int64_t>{6}));
+    const PolicyOutput seq =
+        net->Sequence(RandomMaps(12, 5, 5).view({4, 3, 5, 5}), torch::rand({4, 3, 3}));
+    EXPECT_EQ(seq.logits.sizes(), (std::vector<int64_t>{4, 3, 8}));
+    EXPECT_EQ(seq.values.sizes(), (std::vector<int64_t>{4, 3}));
+    EXPECT_EQ(net->encoding_size(), 8 * 5 * 5 + 3);
+  }
+}
+
+TEST(PolicyNetworkTest, LstmCarriesStateAcrossStepsAndSequencesStartFromZero) {
+  torch::manual_seed(2);
+  PolicyNetwork net(Small(HeadKind::kLstm));
+  torch::NoGradGuard no_grad;
+  const torch::Tensor maps = RandomMaps(4, 5, 5).view({4, 1, 5, 5});
+  const torch::Tensor features = torch::rand({4, 1, 3});
+  // Stepping from a zero state reproduces the sequence pass exactly.
+  RecurrentState state = net->InitialState(1);
+  const PolicyOutput seq = net->Sequence(maps, features);
+  for (int64_t t = 0; t < 4; ++t) {
+    const PolicyOutput step = net->Step(maps[t], features[t], &state);
+    EXPECT_TRUE(torch::allclose(step.logits, seq.logits[t], 1e-5, 1e-6)) << t;
+  }
+  // The same input in a different state gives a different output: memory is used.
+  RecurrentState fresh = net->InitialState(1);
+  const PolicyOutput again = net->Step(maps[3], features[3], &fresh);
+  EXPECT_FALSE(torch::allclose(again.logits, seq.logits[3], 1e-4, 1e-5));
+  // A sequence in a batch does not depend on its neighbours (each starts from zero).
+  const torch::Tensor pair_maps = torch::cat({maps, RandomMaps(4, 5, 5).view({4, 1, 5, 5})}, 1);
+  const torch::Tensor pair_features = torch::cat({features, torch::rand({4, 1, 3})}, 1);
+  const PolicyOutput pair = net->Sequence(pair_maps, pair_features);
+  EXPECT_TRUE(torch::allclose(pair.logits.select(1, 0), seq.logits.select(1, 0), 1e-5, 1e-6));
+}
+
+TEST(PolicyNetworkTest, EveryFeatureReachesTheOutputIncludingTheTauBit) {
+  torch::manual_seed(3);
+  PolicyNetwork net(Small(HeadKind::kFeedForward));
+  const torch::Tensor features = torch::rand({2, 3}).requires_grad_(true);
+  RecurrentState none;
+  const PolicyOutput out = net->Step(RandomMaps(2, 5, 5), features, &none);
+  (out.logits.sum() + out.values.sum()).backward();
+  for (int f = 0; f < 3; ++f) {
+    EXPECT_GT(features.grad().select(1, f).abs().sum().item<float>(), 0.0f) << f;
+  }
+}
+
+TEST(PolicyNetworkTest, InputEncodingsSeeTrapsAgentAndGoal) {
+  for (InputEncoding input : {InputEncoding::kPaper, InputEncoding::kPlanes}) {
+    torch::manual_seed(4);
+    PolicyNetworkConfig c = Small(HeadKind::kFeedForward);
+    c.input = input;
+    PolicyNetwork net(c);
+    torch::NoGradGuard no_grad;
+    const torch::Tensor maps = RandomMaps(1, 5, 5);
+    torch::Tensor moved = maps.clone();
+    moved[0][1][1] = 0.0f;
+    moved[0][2][2] = 2.0f;
+    const torch::Tensor f = torch::rand({1, 3});
+    RecurrentState none;
+    EXPECT_FALSE(
+        torch::allclose(net->Step(maps, f, &none).logits, net->Step(moved, f, &none).logits));
+  }
+}
+
+TEST(PolicyNetworkTest, BadSizesAreRefusedNamingTheField) {
+  PolicyNetworkConfig c = Small(HeadKind::kFeedForward);
+  c.norm_groups = 3;  // 8 channels are not divisible by 3
+  try {
+    PolicyNetwork net(c);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("norm_groups = 3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PolicyNetworkTest, MultiplyAddsMatchTheLayerSizes) {
+  PolicyNetworkConfig c = Small(HeadKind::kFeedForward);
+  // conv0: 25 cells * 8 out * 3 in * 9; four 8->8 convs; FC (200 + 3) * 32; heads 32 * 9.
+  const int64_t expected = 25 * 8 * 3 * 9 + 4 * 25 * 8 * 8 * 9 + 203 * 32 + 32 * 9;
+  EXPECT_EQ(MultiplyAddsPerState(c), expected);
+}
+
+}  // namespace
+}  // namespace rilo::model
