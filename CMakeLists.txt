@@ -50,6 +50,7 @@ add_subdirectory(env)             # grid worlds and the shortest-path planner
 add_subdirectory(trajectory_log)  # trajectory logs: LogRecord files in TFRecord framing
 add_subdirectory(expert)          # experts that record state-only demos
 add_subdirectory(model)           # LibTorch networks shared by actors and the learner
+add_subdirectory(actor)           # actors: batched environments and inference
 add_subdirectory(learner)         # A2C learner
 add_subdirectory(cli)             # the `rilo` command
 if(RILO_BUILD_BENCHMARKS)

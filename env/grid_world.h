@@ -1,10 +1,8 @@
 // grid-f and grid-p (paper appendix A) behind the Environment interface. Every Reset draws a
 // new solvable map (map_generator.h); Step moves the agent by one move of its style, landing
 // only counting (knight and 16-way jump); a trap, a wall or leaving the grid ends the episode
-// with -1, the goal with +1. Observations use the paper's encoding: grid-f sees the whole map
-// (one 13x13 plane), grid-p a view_size x view_size window centred on the agent in which cells
-// beyond the grid read as walls; both add the agent's (x, y) = ((col + 0.5) / width,
-// (row + 0.5) / height). Thread safety: one GridWorld per thread.
+// with -1, the goal with +1. Observations: grid_observation.h.
+// Thread safety: one GridWorld per thread.
 #ifndef RILO_ENV_GRID_WORLD_H_
 #define RILO_ENV_GRID_WORLD_H_
 
@@ -14,6 +12,7 @@
 #include "env/environment.h"
 #include "env/grid_config.h"
 #include "env/grid_map.h"
+#include "env/grid_observation.h"
 #include "env/map_generator.h"
 #include "env/planner.h"
 
@@ -49,18 +48,14 @@ class GridWorld final : public Environment {
 
   GridConfig config_;
   MapGenerator generator_;
+  GridObservationEncoder encoder_;
   std::span<const Move> moves_;
   GridMap map_;
   int agent_ = -1;
   int agent_row_ = -1;  // kept beside agent_ so steps need no division
   int agent_col_ = -1;
-  // The map in the paper's encoding, without the agent; 16 floats of slack for PrepareEpisode.
-  std::array<float, kMaxCells + 16> plane_{};
   DistanceField distances_{};
 };
-
-// The observation spec of a config (without building a world).
-ObservationSpec GridObservationSpec(const GridConfig& config);
 
 }  // namespace rilo::env
 

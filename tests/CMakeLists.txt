@@ -10,3 +10,6 @@ add_test(NAME cli_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rilo>
                  ${PROJECT_SOURCE_DIR}/proto ${RILO_SYSTEM_PYTHON})
 set_tests_properties(cli_test PROPERTIES TIMEOUT 300)
+
+# Actor and learner wired directly: a seeded A2C run on a small task must learn.
+rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)

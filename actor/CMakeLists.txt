@@ -1,0 +1,4 @@
+# rilo_actor: batched environments and inference; emits finished episodes.
+rilo_library(rilo_actor
+  SRCS actor.cc
+  DEPS rilo_env rilo_model rilo_trajectory_log)

@@ -1,0 +1,153 @@
+#include "actor/actor.h"
+
+#include <torch/torch.h>
+
+#include <cmath>
+#include <random>
+
+#include "common/check.h"
+#include "common/error.h"
+#include "model/policy_network.h"
+#include "model/weights.h"
+#include "trajectory_log/trajectory_log.h"
+
+namespace rilo::actor {
+
+void ValidateActorConfig(const ActorConfig& c) {
+  if (c.num_envs < 1 || c.num_envs > 4096) {
+    throw InputError("actor config: num_envs = " + std::to_string(c.num_envs) +
+                     " is invalid; accepted: 1 to 4096");
+  }
+  if (!(c.epsilon >= 0.0 && c.epsilon <= 1.0)) {
+    throw InputError("actor config: epsilon = " + std::to_string(c.epsilon) +
+                     " is invalid; accepted: 0 to 1");
+  }
+}
+
+model::PolicyNetworkConfig NetworkConfigFor(const env::GridConfig& env,
+                                            model::PolicyNetworkConfig sizes) {
+  const env::GridConfig valid = env::ValidateGridConfig(env);
+  const env::ObservationSpec spec = env::GridObservationSpec(valid);
+  sizes.height = spec.height;
+  sizes.width = spec.width;
+  sizes.num_features = spec.num_features + 1;  // (x, y) and the tau bit
+  sizes.num_actions = env::NumActions(valid.moves);
+  return sizes;
+}
+
+struct Actor::Impl {
+  explicit Impl(const model::PolicyNetworkConfig& c) : net(c) {}
+  model::PolicyNetwork net;
+  model::RecurrentState state;
+  torch::Tensor maps;      // [N, H, W]
+  torch::Tensor features;  // [N, F]
+};
+
+Actor::Actor(const ActorConfig& config, const model::PolicyNetworkConfig& network)
+    : config_(config),
+      rng_(DeriveSeed(config.seed, 1000 + static_cast<uint64_t>(config.actor_id))) {
+  ValidateActorConfig(config_);
+  config_.env = env::ValidateGridConfig(config_.env);
+  impl_ = std::make_unique<Impl>(network);
+  impl_->net->eval();
+  const env::ObservationSpec spec = env::GridObservationSpec(config_.env);
+  RILO_CHECK_EQ(network.num_features, spec.num_features + 1);
+  RILO_CHECK_EQ(network.num_actions, env::NumActions(config_.env.moves));
+  const int n = config_.num_envs;
+  impl_->maps = torch::zeros({n, spec.height, spec.width});
+  impl_->features = torch::zeros({n, network.num_features});
+  impl_->state = impl_->net->InitialState(n);
+  std::random_device device;
+  incarnation_ = (static_cast<uint64_t>(device()) << 32) ^ device() ^ rng_.Next();
+  running_.resize(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    envs_.push_back(std::make_unique<env::GridWorld>(
+        config_.env,
+        DeriveSeed(config_.seed, static_cast<uint64_t>(config_.actor_id) * 65536 + i)));
+    StartEpisode(i);
+  }
+}
+
+Actor::~Actor() = default;
+
+bool Actor::ApplyUpdate(const PolicyUpdate& update) {
+  if (update.version() <= version_) return false;
+  model::LoadWeights(update, impl_->net.ptr().get());
+  version_ = update.version();
+  success_rate_ = update.success_rate();
+  return true;
+}
+
+void Actor::StartEpisode(int i) {
+  env::GridWorld& world = *envs_[i];
+  world.Reset();
+  TrajectoryMessage& m = running_[i];
+  trajlog::BeginGridTrajectory(world.map(), m.mutable_trajectory());
+  m.clear_behaviour_log_probs();
+  const bool tau = !config_.self_explore || rng_.UniformDouble() >= success_rate_;
+  m.mutable_trajectory()->set_tau(tau);
+  m.mutable_trajectory()->set_policy_version(version_);
+  if (impl_->state.h.defined()) {
+    impl_->state.h[i].zero_();
+    impl_->state.c[i].zero_();
+  }
+}
+
+void Actor::Step(std::vector<TrajectoryMessage>* finished) {
+  const int n = config_.num_envs;
+  float* maps = impl_->maps.data_ptr<float>();
+  float* features = impl_->features.data_ptr<float>();
+  const size_t map_floats = static_cast<size_t>(impl_->maps[0].numel());
+  const int64_t f = impl_->features.size(1);
+  for (int i = 0; i < n; ++i) {
+    envs_[i]->WriteObservation(maps + i * map_floats, features + i * f);
+    features[i * f + f - 1] = running_[i].trajectory().tau() ? 1.0f : 0.0f;
+  }
+  torch::Tensor probs;
+  {
+    torch::NoGradGuard no_grad;
+    const model::PolicyOutput out = impl_->net->Step(impl_->maps, impl_->features, &impl_->state);
+    probs = torch::softmax(out.logits, -1).contiguous();
+  }
+  const float* p = probs.data_ptr<float>();
+  const int k = static_cast<int>(probs.size(1));
+  const double eps = config_.epsilon;
+  for (int i = 0; i < n; ++i) {
+    const float* pi = p + static_cast<size_t>(i) * k;
+    int action = 0;
+    if (rng_.UniformDouble() < eps) {
+      action = static_cast<int>(rng_.Uniform(static_cast<uint32_t>(k)));
+    } else {
+      double u = rng_.UniformDouble();
+      action = k - 1;
+      for (int a = 0; a < k; ++a) {
+        u -= pi[a];
+        if (u < 0) {
+          action = a;
+          break;
+        }
+      }
+    }
+    env::GridWorld& world = *envs_[i];
+    const env::StepResult r = world.Step(action);
+    ++env_steps_;
+    Trajectory* t = running_[i].mutable_trajectory();
+    t->add_actions(action);
+    t->add_rewards(r.reward);
+    t->add_positions(world.agent());
+    running_[i].add_behaviour_log_probs(
+        static_cast<float>(std::log((1.0 - eps) * pi[action] + eps / k)));
+    if (r.done()) {
+      t->set_outcome(trajlog::ToProtoOutcome(r.outcome));
+      Stamp* stamp = running_[i].mutable_stamp();
+      stamp->set_actor_id(config_.actor_id);
+      stamp->set_incarnation(incarnation_);
+      stamp->set_sequence(sequence_++);
+      finished->push_back(std::move(running_[i]));
+      running_[i] = TrajectoryMessage();
+      StartEpisode(i);
+    }
+  }
+}
+
+}  // namespace rilo::actor

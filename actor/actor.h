@@ -1,0 +1,75 @@
+// The actor role: a batch of environments stepped together, one batched forward of its own
+// copy of the policy per step, epsilon-greedy exploration on top of sampling, the LSTM state
+// carried per environment and reset at episode starts, and every finished episode emitted as
+// one TrajectoryMessage stamped (actor id, incarnation, sequence number, policy version).
+// Weights arrive as PolicyUpdate messages between steps; an older version is never applied.
+// Thread safety: an Actor is used by one thread.
+#ifndef RILO_ACTOR_ACTOR_H_
+#define RILO_ACTOR_ACTOR_H_
+
+#include <memory>
+#include <vector>
+
+#include "common/rng.h"
+#include "env/grid_world.h"
+#include "model/network_config.h"
+#include "rilo/messages.pb.h"
+
+namespace rilo::actor {
+
+struct ActorConfig {
+  env::GridConfig env;
+  int num_envs = 64;
+  // Chance of a uniformly random action instead of a sample from the policy (paper: 0.05).
+  double epsilon = 0.05;
+  // Self-exploration: each episode's tau ~ Bernoulli(1 - v); otherwise tau = 1.
+  bool self_explore = false;
+  int actor_id = 0;
+  uint64_t seed = 1;
+};
+
+// Throws InputError naming the field.
+void ValidateActorConfig(const ActorConfig& config);
+
+// The network config an actor's observations call for (sizes, actions, features x, y, tau).
+model::PolicyNetworkConfig NetworkConfigFor(const env::GridConfig& env,
+                                            model::PolicyNetworkConfig sizes);
+
+class Actor {
+ public:
+  Actor(const ActorConfig& config, const model::PolicyNetworkConfig& network);
+  ~Actor();
+  Actor(const Actor&) = delete;
+  Actor& operator=(const Actor&) = delete;
+
+  // Applies weights newer than the current ones; returns false (and changes nothing) for an
+  // older or equal version. Throws InputError for weights that do not fit the network.
+  bool ApplyUpdate(const PolicyUpdate& update);
+
+  // Steps every environment once; episodes that finish are appended to `finished`.
+  void Step(std::vector<TrajectoryMessage>* finished);
+
+  int64_t policy_version() const { return version_; }
+  // The success-rate moving average v the learner sent last.
+  float success_rate() const { return success_rate_; }
+  uint64_t env_steps() const { return env_steps_; }
+
+ private:
+  struct Impl;  // keeps LibTorch out of this header
+  void StartEpisode(int i);
+
+  ActorConfig config_;
+  std::unique_ptr<Impl> impl_;
+  std::vector<std::unique_ptr<env::GridWorld>> envs_;
+  std::vector<TrajectoryMessage> running_;
+  Rng rng_;
+  uint64_t incarnation_;
+  uint64_t sequence_ = 0;
+  int64_t version_ = 0;
+  float success_rate_ = 0.0f;
+  uint64_t env_steps_ = 0;
+};
+
+}  // namespace rilo::actor
+
+#endif  // RILO_ACTOR_ACTOR_H_

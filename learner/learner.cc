@@ -1,0 +1,184 @@
+#include "learner/learner.h"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+
+#include "common/error.h"
+#include "env/grid_map.h"
+#include "env/grid_observation.h"
+#include "learner/a2c_loss.h"
+#include "learner/returns.h"
+#include "model/policy_network.h"
+#include "model/weights.h"
+
+namespace rilo::learner {
+
+void ValidateLearnerConfig(const LearnerConfig& c) {
+  auto require = [](bool ok, const char* field, double value, const char* accepted) {
+    if (!ok) {
+      throw InputError(std::string("learner config: ") + field + " = " + std::to_string(value) +
+                       " is invalid; accepted: " + accepted);
+    }
+  };
+  require(c.gamma > 0 && c.gamma <= 1, "gamma", c.gamma, "(0, 1]");
+  require(c.learning_rate > 0 && c.learning_rate < 1, "learning_rate", c.learning_rate, "(0, 1)");
+  require(c.value_coef >= 0, "value_coef", c.value_coef, ">= 0");
+  require(c.entropy_coef >= 0, "entropy_coef", c.entropy_coef, ">= 0");
+  require(c.trace_lambda >= 0 && c.trace_lambda <= 1, "trace_lambda", c.trace_lambda, "[0, 1]");
+  require(c.rho_bar > 0, "rho_bar", c.rho_bar, "> 0");
+  require(c.c_bar > 0, "c_bar", c.c_bar, "> 0");
+  require(c.value_clip > 0, "value_clip", c.value_clip, "> 0");
+  require(c.grad_clip > 0, "grad_clip", c.grad_clip, "> 0");
+  require(c.epsilon >= 0 && c.epsilon < 1, "epsilon", c.epsilon, "[0, 1)");
+  require(c.success_rate_step > 0 && c.success_rate_step <= 1, "success_rate_step",
+          c.success_rate_step, "(0, 1]");
+}
+
+struct Learner::Impl {
+  Impl(const env::GridConfig& env_config, const model::PolicyNetworkConfig& network, double lr)
+      : env(env::ValidateGridConfig(env_config)),
+        encoder(env),
+        net(network),
+        optimizer(net->parameters(), torch::optim::AdamOptions(lr)) {}
+  env::GridConfig env;
+  env::GridObservationEncoder encoder;
+  model::PolicyNetwork net;
+  torch::optim::Adam optimizer;
+};
+
+Learner::Learner(const env::GridConfig& env, const model::PolicyNetworkConfig& network,
+                 const LearnerConfig& config, uint64_t seed)
+    : config_(config) {
+  ValidateLearnerConfig(config_);
+  torch::manual_seed(seed);
+  impl_ = std::make_unique<Impl>(env, network, config_.learning_rate);
+}
+
+Learner::~Learner() = default;
+
+void Learner::MakePolicyUpdate(PolicyUpdate* update) const {
+  model::SaveWeights(*impl_->net, update);
+  update->set_version(version_);
+  update->set_success_rate(static_cast<float>(v_));
+}
+
+UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
+  if (batch.empty()) throw InputError("learner update needs at least one trajectory");
+  const env::ObservationSpec spec = impl_->encoder.spec();
+  const int64_t b_size = static_cast<int64_t>(batch.size());
+  int64_t t_len = 0;
+  for (const TrajectoryMessage& m : batch) {
+    const Trajectory& t = m.trajectory();
+    const int n = t.actions_size();
+    if (n < 1 || t.positions_size() != n + 1 || t.rewards_size() != n ||
+        m.behaviour_log_probs_size() != n) {
+      throw InputError("trajectory with " + std::to_string(t.positions_size()) + " states, " +
+                       std::to_string(n) + " actions, " + std::to_string(t.rewards_size()) +
+                       " rewards, " + std::to_string(m.behaviour_log_probs_size()) +
+                       " behaviour log-probs; expected n + 1, n, n, n with n >= 1");
+    }
+    if (t.layout().width() != impl_->env.size || t.layout().height() != impl_->env.size) {
+      throw InputError("trajectory layout " + std::to_string(t.layout().width()) + "x" +
+                       std::to_string(t.layout().height()) + " does not fit the learner's " +
+                       std::to_string(impl_->env.size) + "x" + std::to_string(impl_->env.size));
+    }
+    t_len = std::max<int64_t>(t_len, n);
+  }
+  const int64_t f = impl_->net->config().num_features;
+  torch::Tensor maps = torch::zeros({t_len, b_size, spec.height, spec.width});
+  torch::Tensor features = torch::zeros({t_len, b_size, f});
+  torch::Tensor actions = torch::zeros({t_len, b_size}, torch::kInt64);
+  torch::Tensor rewards = torch::zeros({t_len, b_size});
+  torch::Tensor behaviour = torch::zeros({t_len, b_size});
+  torch::Tensor mask = torch::zeros({t_len, b_size});
+  float* map_data = maps.data_ptr<float>();
+  float* feature_data = features.data_ptr<float>();
+  int64_t* action_data = actions.data_ptr<int64_t>();
+  float* reward_data = rewards.data_ptr<float>();
+  float* behaviour_data = behaviour.data_ptr<float>();
+  float* mask_data = mask.data_ptr<float>();
+  const auto map_floats = static_cast<int64_t>(spec.map_floats());
+  const int num_actions = impl_->net->config().num_actions;
+
+  UpdateMetrics metrics;
+  int64_t successes = 0;
+  double total_return = 0;
+  double total_lag = 0;
+  for (int64_t b = 0; b < b_size; ++b) {
+    const TrajectoryMessage& m = batch[static_cast<size_t>(b)];
+    const Trajectory& t = m.trajectory();
+    const env::GridMap map =
+        env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
+    impl_->encoder.SetMap(map);
+    const int n = t.actions_size();
+    for (int s = 0; s < n; ++s) {
+      const int64_t at = s * b_size + b;
+      const int cell = t.positions(s);
+      if (cell < 0 || cell >= map.width * map.height) {
+        throw InputError("trajectory position " + std::to_string(cell) + " outside the grid");
+      }
+      if (t.actions(s) < 0 || t.actions(s) >= num_actions) {
+        throw InputError("trajectory action " + std::to_string(t.actions(s)) + " outside [0, " +
+                         std::to_string(num_actions) + ")");
+      }
+      impl_->encoder.Write(cell / map.width, cell % map.width, map_data + at * map_floats,
+                           feature_data + at * f);
+      feature_data[at * f + f - 1] = t.tau() ? 1.0f : 0.0f;
+      action_data[at] = t.actions(s);
+      reward_data[at] = t.rewards(s);
+      behaviour_data[at] = m.behaviour_log_probs(s);
+      mask_data[at] = 1.0f;
+      total_return += t.rewards(s);
+    }
+    const bool success = t.outcome() == OUTCOME_GOAL;
+    successes += success;
+    v_ += config_.success_rate_step * ((success ? 1.0 : 0.0) - v_);
+    const int64_t lag = version_ - t.policy_version();
+    total_lag += static_cast<double>(lag);
+    metrics.max_policy_lag = std::max(metrics.max_policy_lag, lag);
+    metrics.states += n;
+  }
+
+  impl_->net->train();
+  const model::PolicyOutput out = impl_->net->Sequence(maps, features);
+  const torch::Tensor log_pi = BehaviourLogProbs(out.logits, actions, config_.epsilon);
+  const VTraceTargets targets =
+      VTrace(log_pi.detach() - behaviour, rewards, out.values.detach(), mask, config_.gamma,
+             config_.rho_bar, config_.c_bar, config_.trace_lambda);
+  torch::Tensor advantages = targets.pg_advantages;
+  if (config_.normalize_advantages) {
+    const torch::Tensor count = mask.sum().clamp_min(1.0);
+    const torch::Tensor mean = (advantages * mask).sum() / count;
+    const torch::Tensor var = ((advantages - mean).pow(2) * mask).sum() / count;
+    advantages = (advantages - mean) / (var.sqrt() + 1e-6) * mask;
+  }
+  A2CLossOptions loss_options;
+  loss_options.value_coef = config_.value_coef;
+  loss_options.entropy_coef = config_.entropy_coef;
+  loss_options.huber_delta = config_.huber_delta;
+  loss_options.behaviour_epsilon = config_.epsilon;
+  const A2CLossTerms loss =
+      A2CLoss(out.logits, out.values, actions, advantages,
+              targets.vs.clamp(-config_.value_clip, config_.value_clip), mask, loss_options);
+  impl_->optimizer.zero_grad();
+  loss.total.backward();
+  metrics.grad_norm =
+      torch::nn::utils::clip_grad_norm_(impl_->net->parameters(), config_.grad_clip);
+  impl_->optimizer.step();
+  ++version_;
+
+  metrics.version = version_;
+  metrics.episodes = b_size;
+  metrics.success = static_cast<double>(successes) / static_cast<double>(b_size);
+  metrics.v = v_;
+  metrics.mean_length = static_cast<double>(metrics.states) / static_cast<double>(b_size);
+  metrics.mean_return = total_return / static_cast<double>(b_size);
+  metrics.policy_loss = loss.policy.item<double>();
+  metrics.value_loss = loss.value.item<double>();
+  metrics.entropy = loss.entropy.item<double>();
+  metrics.policy_lag = total_lag / static_cast<double>(b_size);
+  return metrics;
+}
+
+}  // namespace rilo::learner

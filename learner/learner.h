@@ -1,0 +1,86 @@
+// The learner role: A2C updates on batches of finished episodes. Each batch is rebuilt into
+// padded [T, B] tensors from the logged layout and positions (env::GridObservationEncoder,
+// the same code the actors observed with), corrected for policy lag with V-trace using the
+// behaviour log-probabilities the actors sent, and applied with Adam and gradient clipping.
+// It keeps the success-rate moving average v and publishes it with the weights.
+// Thread safety: a Learner is used by one thread.
+#ifndef RILO_LEARNER_LEARNER_H_
+#define RILO_LEARNER_LEARNER_H_
+
+#include <memory>
+#include <vector>
+
+#include "env/grid_config.h"
+#include "model/network_config.h"
+#include "rilo/messages.pb.h"
+
+namespace rilo::learner {
+
+struct LearnerConfig {
+  double gamma = 0.9;
+  double learning_rate = 3e-4;
+  double value_coef = 0.25;
+  double entropy_coef = 0.01;
+  double huber_delta = 1.0;
+  // V-trace: lambda of the trace, and the truncation of the importance ratios.
+  double trace_lambda = 0.95;
+  double rho_bar = 1.0;
+  double c_bar = 1.0;
+  // Value targets are clipped to +-value_clip: true discounted returns lie within about
+  // +-1.3 here, and an unclipped target let the critic run away in our prototype.
+  double value_clip = 2.0;
+  double grad_clip = 0.5;
+  bool normalize_advantages = true;
+  // The actors' epsilon, for the behaviour log-probability of the policy gradient.
+  double epsilon = 0.05;
+  // v <- v + success_rate_step * (success - v) per episode.
+  double success_rate_step = 0.01;
+};
+
+void ValidateLearnerConfig(const LearnerConfig& config);
+
+struct UpdateMetrics {
+  int64_t version = 0;
+  int64_t episodes = 0;
+  int64_t states = 0;
+  double success = 0;      // share of this batch's episodes that reached the goal
+  double v = 0;            // the moving average after this batch
+  double mean_length = 0;  // actions per episode
+  double mean_return = 0;  // undiscounted env reward per episode
+  double policy_loss = 0;
+  double value_loss = 0;
+  double entropy = 0;
+  double grad_norm = 0;
+  double policy_lag = 0;  // mean (current version - acting version) over episodes
+  int64_t max_policy_lag = 0;
+};
+
+class Learner {
+ public:
+  Learner(const env::GridConfig& env, const model::PolicyNetworkConfig& network,
+          const LearnerConfig& config, uint64_t seed);
+  ~Learner();
+  Learner(const Learner&) = delete;
+  Learner& operator=(const Learner&) = delete;
+
+  // One update from a batch of finished episodes (all from this learner's env). Throws
+  // InputError for a trajectory that does not fit (wrong layout size, lengths).
+  UpdateMetrics Update(const std::vector<TrajectoryMessage>& batch);
+
+  // The current weights, version and v.
+  void MakePolicyUpdate(PolicyUpdate* update) const;
+
+  int64_t version() const { return version_; }
+  double success_rate() const { return v_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  LearnerConfig config_;
+  int64_t version_ = 0;
+  double v_ = 0.0;
+};
+
+}  // namespace rilo::learner
+
+#endif  // RILO_LEARNER_LEARNER_H_

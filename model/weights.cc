@@ -1,0 +1,83 @@
+#include "model/weights.h"
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "common/error.h"
+
+namespace rilo::model {
+namespace {
+
+std::vector<std::pair<std::string, torch::Tensor>> NamedTensors(const torch::nn::Module& module) {
+  std::vector<std::pair<std::string, torch::Tensor>> out;
+  for (const auto& p : module.named_parameters(/*recurse=*/true))
+    out.emplace_back(p.key(), p.value());
+  for (const auto& b : module.named_buffers(/*recurse=*/true)) out.emplace_back(b.key(), b.value());
+  return out;
+}
+
+std::string ShapeString(const std::vector<int64_t>& shape) {
+  std::string s = "[";
+  for (size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+void SaveWeights(const torch::nn::Module& module, PolicyUpdate* update) {
+  update->clear_names();
+  update->clear_tensors();
+  for (const auto& [name, value] : NamedTensors(module)) {
+    const torch::Tensor t = value.detach().to(torch::kFloat32).contiguous();
+    update->add_names(name);
+    Tensor* out = update->add_tensors();
+    out->set_dtype(Tensor::DTYPE_FLOAT32);
+    for (int64_t d : t.sizes()) out->add_shape(d);
+    out->set_data(t.data_ptr(), static_cast<size_t>(t.numel()) * sizeof(float));
+  }
+}
+
+void LoadWeights(const PolicyUpdate& update, torch::nn::Module* module) {
+  const auto named = NamedTensors(*module);
+  if (update.names_size() != update.tensors_size()) {
+    throw InputError("policy update has " + std::to_string(update.names_size()) + " names for " +
+                     std::to_string(update.tensors_size()) + " tensors");
+  }
+  if (static_cast<size_t>(update.names_size()) != named.size()) {
+    throw InputError("policy update has " + std::to_string(update.names_size()) +
+                     " tensors, the network " + std::to_string(named.size()));
+  }
+  // Check everything before changing anything.
+  for (size_t i = 0; i < named.size(); ++i) {
+    const std::string& name = named[i].first;
+    const Tensor& t = update.tensors(static_cast<int>(i));
+    if (update.names(static_cast<int>(i)) != name) {
+      throw InputError("policy update tensor " + std::to_string(i) + " is '" +
+                       update.names(static_cast<int>(i)) + "', the network expects '" + name + "'");
+    }
+    const std::vector<int64_t> want = named[i].second.sizes().vec();
+    const std::vector<int64_t> got(t.shape().begin(), t.shape().end());
+    if (t.dtype() != Tensor::DTYPE_FLOAT32 || got != want ||
+        t.data().size() != static_cast<size_t>(named[i].second.numel()) * sizeof(float)) {
+      throw InputError("policy update tensor '" + name + "' is " + ShapeString(got) +
+                       ", the network expects float32 " + ShapeString(want));
+    }
+  }
+  torch::NoGradGuard no_grad;
+  for (size_t i = 0; i < named.size(); ++i) {
+    const Tensor& t = update.tensors(static_cast<int>(i));
+    const torch::Tensor source = torch::from_blob(const_cast<char*>(t.data().data()),
+                                                  named[i].second.sizes(), torch::kFloat32);
+    if (!torch::isfinite(source).all().item<bool>()) {
+      throw InputError("policy update tensor '" + named[i].first + "' holds NaN or infinity");
+    }
+  }
+  for (size_t i = 0; i < named.size(); ++i) {
+    const Tensor& t = update.tensors(static_cast<int>(i));
+    torch::Tensor target = named[i].second;
+    std::memcpy(target.data_ptr(), t.data().data(), t.data().size());
+  }
+}
+
+}  // namespace rilo::model

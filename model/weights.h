@@ -1,0 +1,24 @@
+// Policy weights in and out of PolicyUpdate messages: every named parameter and buffer of a
+// module as a float32 Tensor message, in registration order. Loading checks names and shapes
+// against the receiving module and refuses a mismatch (a learner and an actor built from
+// different configs) without touching the module. Thread safety: the module must not be in
+// use by another thread during either call.
+#ifndef RILO_MODEL_WEIGHTS_H_
+#define RILO_MODEL_WEIGHTS_H_
+
+#include <torch/torch.h>
+
+#include "rilo/messages.pb.h"
+
+namespace rilo::model {
+
+// Fills update's names and tensors (version and success rate are the caller's).
+void SaveWeights(const torch::nn::Module& module, PolicyUpdate* update);
+
+// Copies the update's tensors into the module. Throws InputError naming the first parameter
+// that is missing, extra, of another shape or not float32, or holds NaN / infinity.
+void LoadWeights(const PolicyUpdate& update, torch::nn::Module* module);
+
+}  // namespace rilo::model
+
+#endif  // RILO_MODEL_WEIGHTS_H_
