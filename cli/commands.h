@@ -11,6 +11,7 @@ namespace rilo::cli {
 void AddEnvCommand(CLI::App& app);    // rilo env show
 void AddDemosCommand(CLI::App& app);  // rilo demos
 void AddLogCommand(CLI::App& app);    // rilo log stat | cat
+void AddTrainCommand(CLI::App& app);  // rilo train
 
 // Flags shared by commands that build a grid world.
 struct GridFlags {

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -89,6 +90,22 @@ void WriteStringToFile(const std::string& path, const std::string& data) {
   UniqueFd fd = OpenOrThrow(path, O_WRONLY | O_CREAT | O_TRUNC);
   WriteAll(fd.get(), data.data(), data.size(), path);
   if (fd.Close() != 0) throw IoError(ErrnoMessage("cannot close", path, errno));
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& data) {
+  const std::string temp = path + ".tmp." + std::to_string(::getpid());
+  {
+    UniqueFd fd = OpenOrThrow(temp, O_WRONLY | O_CREAT | O_TRUNC);
+    WriteAll(fd.get(), data.data(), data.size(), temp);
+    if (::fsync(fd.get()) != 0) throw IoError(ErrnoMessage("cannot fsync", temp, errno));
+    if (fd.Close() != 0) throw IoError(ErrnoMessage("cannot close", temp, errno));
+  }
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const int saved = errno;
+    ::unlink(temp.c_str());
+    throw IoError(ErrnoMessage("cannot rename " + temp + " to", path, saved));
+  }
+  SyncParentDirectory(path);
 }
 
 }  // namespace rilo

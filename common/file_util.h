@@ -45,6 +45,11 @@ std::string ReadFileToString(const std::string& path);
 // Writes a whole file (truncating); throws IoError.
 void WriteStringToFile(const std::string& path, const std::string& data);
 
+// Replaces `path` with `data` so that a crash leaves either the old or the new file, never a
+// mix: write a temporary file beside it, fsync it, rename it over `path`, fsync the
+// directory. Throws IoError.
+void WriteFileAtomically(const std::string& path, const std::string& data);
+
 }  // namespace rilo
 
 #endif  // RILO_COMMON_FILE_UTIL_H_

@@ -32,16 +32,20 @@ ProgressReporter::ProgressReporter(std::string label, uint64_t total, std::strin
       start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 
-void ProgressReporter::Update(uint64_t done) {
+bool ProgressReporter::Due() const { return std::chrono::steady_clock::now() - last_ >= interval_; }
+
+void ProgressReporter::Update(uint64_t done, const std::string& detail) {
   const auto now = std::chrono::steady_clock::now();
   if (now - last_ < interval_) return;
   last_ = now;
-  Print(done, false);
+  Print(done, false, detail);
 }
 
-void ProgressReporter::Finish(uint64_t done) { Print(done, true); }
+void ProgressReporter::Finish(uint64_t done, const std::string& detail) {
+  Print(done, true, detail);
+}
 
-void ProgressReporter::Print(uint64_t done, bool final) {
+void ProgressReporter::Print(uint64_t done, bool final, const std::string& detail) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
@@ -51,11 +55,11 @@ void ProgressReporter::Print(uint64_t done, bool final) {
   if (!final && rate > 0 && total_ > done) {
     remaining = ", ~" + FormatDuration(static_cast<double>(total_ - done) / rate) + " left";
   }
-  std::fprintf(out_, "%s%s: %llu/%llu %s (%.1f%%), %.0f %s/s, %s elapsed%s%s", tty_ ? "\r" : "",
+  std::fprintf(out_, "%s%s: %llu/%llu %s (%.1f%%), %.0f %s/s, %s elapsed%s%s%s%s", tty_ ? "\r" : "",
                label_.c_str(), static_cast<unsigned long long>(done),
                static_cast<unsigned long long>(total_), unit_.c_str(), pct, rate, unit_.c_str(),
-               FormatDuration(elapsed).c_str(), remaining.c_str(),
-               tty_ && !final ? "\033[K" : "\n");
+               FormatDuration(elapsed).c_str(), remaining.c_str(), detail.empty() ? "" : ", ",
+               detail.c_str(), tty_ && !final ? "\033[K" : "\n");
   std::fflush(out_);
 }
 

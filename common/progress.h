@@ -14,13 +14,15 @@ namespace rilo {
 class ProgressReporter {
  public:
   ProgressReporter(std::string label, uint64_t total, std::string unit, std::FILE* out = stderr);
-  // Cheap when nothing is due: one clock read.
-  void Update(uint64_t done);
+  // Cheap when nothing is due: one clock read. `detail` is appended to the line.
+  void Update(uint64_t done, const std::string& detail = {});
   // Prints the final line (always).
-  void Finish(uint64_t done);
+  void Finish(uint64_t done, const std::string& detail = {});
+  // Whether the next Update would print (to skip building an expensive detail).
+  bool Due() const;
 
  private:
-  void Print(uint64_t done, bool final);
+  void Print(uint64_t done, bool final, const std::string& detail);
 
   std::string label_;
   uint64_t total_;

@@ -1,7 +1,7 @@
 # rilo_learner: the A2C learner: value targets, advantages and V-trace, the loss.
 rilo_library(rilo_learner
-  SRCS a2c_loss.cc learner.cc returns.cc
-  DEPS rilo_env rilo_model)
+  SRCS a2c_loss.cc learner.cc learner_service.cc returns.cc
+  DEPS rilo_env rilo_model rilo_transport)
 
 rilo_test(learner_test
   SRCS a2c_loss_test.cc returns_test.cc

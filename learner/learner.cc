@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "common/error.h"
 #include "env/grid_map.h"
@@ -63,27 +64,51 @@ void Learner::MakePolicyUpdate(PolicyUpdate* update) const {
   update->set_success_rate(static_cast<float>(v_));
 }
 
+void Learner::CheckTrajectory(const TrajectoryMessage& m) const {
+  const Trajectory& t = m.trajectory();
+  const int n = t.actions_size();
+  if (n < 1 || t.positions_size() != n + 1 || t.rewards_size() != n ||
+      m.behaviour_log_probs_size() != n) {
+    throw InputError("trajectory with " + std::to_string(t.positions_size()) + " states, " +
+                     std::to_string(n) + " actions, " + std::to_string(t.rewards_size()) +
+                     " rewards, " + std::to_string(m.behaviour_log_probs_size()) +
+                     " behaviour log-probs; expected n + 1, n, n, n with n >= 1");
+  }
+  if (t.layout().width() != impl_->env.size || t.layout().height() != impl_->env.size) {
+    throw InputError("trajectory layout " + std::to_string(t.layout().width()) + "x" +
+                     std::to_string(t.layout().height()) + " does not fit the learner's " +
+                     std::to_string(impl_->env.size) + "x" + std::to_string(impl_->env.size));
+  }
+  env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());  // throws
+  const int cells = t.layout().width() * t.layout().height();
+  const int num_actions = impl_->net->config().num_actions;
+  for (int s = 0; s <= n; ++s) {
+    if (t.positions(s) < 0 || t.positions(s) >= cells) {
+      throw InputError("trajectory position " + std::to_string(t.positions(s)) +
+                       " outside the grid");
+    }
+  }
+  for (int s = 0; s < n; ++s) {
+    if (t.actions(s) < 0 || t.actions(s) >= num_actions) {
+      throw InputError("trajectory action " + std::to_string(t.actions(s)) + " outside [0, " +
+                       std::to_string(num_actions) + ")");
+    }
+    if (!std::isfinite(t.rewards(s)) || !std::isfinite(m.behaviour_log_probs(s)) ||
+        m.behaviour_log_probs(s) > 0.0f) {
+      throw InputError("trajectory step " + std::to_string(s) +
+                       ": reward or behaviour log-probability is not a finite number (log <= 0)");
+    }
+  }
+}
+
 UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   if (batch.empty()) throw InputError("learner update needs at least one trajectory");
   const env::ObservationSpec spec = impl_->encoder.spec();
   const int64_t b_size = static_cast<int64_t>(batch.size());
   int64_t t_len = 0;
   for (const TrajectoryMessage& m : batch) {
-    const Trajectory& t = m.trajectory();
-    const int n = t.actions_size();
-    if (n < 1 || t.positions_size() != n + 1 || t.rewards_size() != n ||
-        m.behaviour_log_probs_size() != n) {
-      throw InputError("trajectory with " + std::to_string(t.positions_size()) + " states, " +
-                       std::to_string(n) + " actions, " + std::to_string(t.rewards_size()) +
-                       " rewards, " + std::to_string(m.behaviour_log_probs_size()) +
-                       " behaviour log-probs; expected n + 1, n, n, n with n >= 1");
-    }
-    if (t.layout().width() != impl_->env.size || t.layout().height() != impl_->env.size) {
-      throw InputError("trajectory layout " + std::to_string(t.layout().width()) + "x" +
-                       std::to_string(t.layout().height()) + " does not fit the learner's " +
-                       std::to_string(impl_->env.size) + "x" + std::to_string(impl_->env.size));
-    }
-    t_len = std::max<int64_t>(t_len, n);
+    CheckTrajectory(m);
+    t_len = std::max<int64_t>(t_len, m.trajectory().actions_size());
   }
   const int64_t f = impl_->net->config().num_features;
   torch::Tensor maps = torch::zeros({t_len, b_size, spec.height, spec.width});
@@ -99,7 +124,6 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   float* behaviour_data = behaviour.data_ptr<float>();
   float* mask_data = mask.data_ptr<float>();
   const auto map_floats = static_cast<int64_t>(spec.map_floats());
-  const int num_actions = impl_->net->config().num_actions;
 
   UpdateMetrics metrics;
   int64_t successes = 0;
@@ -114,14 +138,7 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
     const int n = t.actions_size();
     for (int s = 0; s < n; ++s) {
       const int64_t at = s * b_size + b;
-      const int cell = t.positions(s);
-      if (cell < 0 || cell >= map.width * map.height) {
-        throw InputError("trajectory position " + std::to_string(cell) + " outside the grid");
-      }
-      if (t.actions(s) < 0 || t.actions(s) >= num_actions) {
-        throw InputError("trajectory action " + std::to_string(t.actions(s)) + " outside [0, " +
-                         std::to_string(num_actions) + ")");
-      }
+      const int cell = t.positions(s);  // range checked by CheckTrajectory
       impl_->encoder.Write(cell / map.width, cell % map.width, map_data + at * map_floats,
                            feature_data + at * f);
       feature_data[at * f + f - 1] = t.tau() ? 1.0f : 0.0f;

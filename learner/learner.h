@@ -63,8 +63,12 @@ class Learner {
   Learner(const Learner&) = delete;
   Learner& operator=(const Learner&) = delete;
 
-  // One update from a batch of finished episodes (all from this learner's env). Throws
-  // InputError for a trajectory that does not fit (wrong layout size, lengths).
+  // Throws InputError saying why a trajectory cannot be learned from: lengths that do not
+  // agree, another map size, bad cells, positions or actions out of range, NaN.
+  void CheckTrajectory(const TrajectoryMessage& message) const;
+
+  // One update from a batch of finished episodes, each passing CheckTrajectory (else
+  // InputError and no update).
   UpdateMetrics Update(const std::vector<TrajectoryMessage>& batch);
 
   // The current weights, version and v.

@@ -1,0 +1,66 @@
+#include "actor/actor_service.h"
+
+#include <vector>
+
+#include "common/error.h"
+#include "rilo/messages.pb.h"
+
+namespace rilo::actor {
+
+ActorService::ActorService(zmq::context_t& context, ActorServiceConfig config, Actor* actor)
+    : context_(context), config_(std::move(config)), actor_(actor) {}
+
+void ActorService::TakeNewestWeights(zmq::socket_t& weights) {
+  zmq::message_t frame;
+  // CONFLATE keeps only the newest message, so at most one is waiting.
+  while (weights.recv(frame, zmq::recv_flags::dontwait)) {
+    Envelope envelope;
+    if (frame.more() || !envelope.ParseFromArray(frame.data(), static_cast<int>(frame.size())) ||
+        envelope.protocol_version() != PROTOCOL_VERSION_1 || !envelope.has_policy_update()) {
+      ++counters_.updates_malformed;
+      continue;
+    }
+    try {
+      if (actor_->ApplyUpdate(envelope.policy_update())) {
+        ++counters_.updates_applied;
+      } else {
+        ++counters_.updates_ignored;
+      }
+    } catch (const InputError&) {
+      ++counters_.updates_malformed;
+    }
+  }
+}
+
+void ActorService::Run(const std::atomic<bool>& stop) {
+  zmq::socket_t trajectories =
+      transport::MakeSocket(context_, zmq::socket_type::push, config_.sockets);
+  zmq::socket_t weights = transport::MakeSocket(context_, zmq::socket_type::sub, config_.sockets);
+  weights.set(zmq::sockopt::conflate, 1);
+  weights.set(zmq::sockopt::subscribe, "");
+  trajectories.connect(config_.trajectory_endpoint);
+  weights.connect(config_.weights_endpoint);
+
+  std::vector<TrajectoryMessage> finished;
+  Envelope envelope;
+  envelope.set_protocol_version(PROTOCOL_VERSION_1);
+  std::string bytes;
+  while (!stop.load()) {
+    TakeNewestWeights(weights);
+    const uint64_t before = actor_->env_steps();
+    actor_->Step(&finished);
+    counters_.env_steps += actor_->env_steps() - before;
+    for (TrajectoryMessage& m : finished) {
+      envelope.mutable_trajectory()->Swap(&m);
+      envelope.SerializeToString(&bytes);
+      while (!transport::SendFrame(trajectories, bytes)) {
+        ++counters_.send_retries;
+        if (stop.load()) return;
+      }
+      ++counters_.episodes_sent;
+    }
+    finished.clear();
+  }
+}
+
+}  // namespace rilo::actor

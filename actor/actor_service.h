@@ -1,0 +1,56 @@
+// The actor as a message-passing component: steps its Actor, pushes every finished episode
+// as a single-frame TrajectoryMessage envelope, and between steps takes the newest weights
+// from a conflating SUB socket (never blocking a step for them). A full trajectory queue
+// makes it wait and retry, counted, so nothing is dropped on its side.
+// Thread safety: Run is called on one thread, which creates, uses and closes the sockets;
+// counters() may be read from any thread.
+#ifndef RILO_ACTOR_ACTOR_SERVICE_H_
+#define RILO_ACTOR_ACTOR_SERVICE_H_
+
+#include <atomic>
+#include <string>
+
+#include <zmq.hpp>
+
+#include "actor/actor.h"
+#include "transport/socket.h"
+
+namespace rilo::actor {
+
+struct ActorServiceConfig {
+  std::string trajectory_endpoint = "inproc://rilo-trajectories";
+  std::string weights_endpoint = "inproc://rilo-weights";
+  transport::SocketOptions sockets;
+};
+
+struct ActorServiceCounters {
+  std::atomic<uint64_t> episodes_sent{0};
+  std::atomic<uint64_t> send_retries{0};  // sends that waited out a full queue
+  std::atomic<uint64_t> updates_applied{0};
+  std::atomic<uint64_t> updates_ignored{0};  // not newer than the current weights
+  std::atomic<uint64_t> updates_malformed{0};
+  std::atomic<uint64_t> env_steps{0};
+};
+
+class ActorService {
+ public:
+  // `actor` must outlive the service.
+  ActorService(zmq::context_t& context, ActorServiceConfig config, Actor* actor);
+
+  // Acts until `stop` is set.
+  void Run(const std::atomic<bool>& stop);
+
+  const ActorServiceCounters& counters() const { return counters_; }
+
+ private:
+  void TakeNewestWeights(zmq::socket_t& weights);
+
+  zmq::context_t& context_;
+  ActorServiceConfig config_;
+  Actor* actor_;
+  ActorServiceCounters counters_;
+};
+
+}  // namespace rilo::actor
+
+#endif  // RILO_ACTOR_ACTOR_SERVICE_H_

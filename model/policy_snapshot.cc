@@ -1,0 +1,70 @@
+#include "model/policy_snapshot.h"
+
+#include <filesystem>
+
+#include "common/error.h"
+#include "common/file_util.h"
+
+namespace rilo::model {
+
+PolicySnapshot MakeSnapshot(const env::GridConfig& env, const PolicyNetworkConfig& network,
+                            const PolicyUpdate& weights, uint64_t env_steps) {
+  PolicySnapshot s;
+  s.set_env(std::string(env::GridKindName(env.kind)));
+  s.set_move_style(std::string(env::MoveStyleName(env.moves)));
+  s.set_grid_size(env.size);
+  s.set_max_actions(env.max_actions);
+  s.set_trap_probability(env.trap_probability);
+  s.set_input_encoding(network.input == InputEncoding::kPlanes ? "planes" : "paper");
+  s.set_conv_layers(network.conv_layers);
+  s.set_channels(network.channels);
+  s.set_norm_groups(network.norm_groups);
+  s.set_head(network.head == HeadKind::kLstm ? "lstm" : "ff");
+  s.set_hidden(network.hidden);
+  *s.mutable_weights() = weights;
+  s.set_env_steps(env_steps);
+  return s;
+}
+
+void WriteSnapshot(const std::string& path, const PolicySnapshot& snapshot) {
+  WriteFileAtomically(path, snapshot.SerializeAsString());
+}
+
+LoadedPolicy ReadSnapshot(const std::string& path) {
+  std::string file = path;
+  if (std::filesystem::is_directory(path))
+    file = (std::filesystem::path(path) / "policy.pb").string();
+  PolicySnapshot s;
+  if (!s.ParseFromString(ReadFileToString(file))) {
+    throw InputError(file + ": not a rilo policy snapshot");
+  }
+  LoadedPolicy p;
+  try {
+    p.env.kind = env::ParseGridKind(s.env());
+    p.env.moves = env::ParseMoveStyle(s.move_style());
+    p.env.size = s.grid_size();
+    p.env.max_actions = s.max_actions();
+    p.env.trap_probability = s.trap_probability();
+    p.env = env::ValidateGridConfig(p.env);
+    if (s.input_encoding() != "planes" && s.input_encoding() != "paper") {
+      throw InputError("input_encoding '" + s.input_encoding() + "'; accepted: planes, paper");
+    }
+    if (s.head() != "ff" && s.head() != "lstm") {
+      throw InputError("head '" + s.head() + "'; accepted: ff, lstm");
+    }
+    p.network.input =
+        s.input_encoding() == "planes" ? InputEncoding::kPlanes : InputEncoding::kPaper;
+    p.network.conv_layers = s.conv_layers();
+    p.network.channels = s.channels();
+    p.network.norm_groups = s.norm_groups();
+    p.network.head = s.head() == "lstm" ? HeadKind::kLstm : HeadKind::kFeedForward;
+    p.network.hidden = s.hidden();
+  } catch (const InputError& e) {
+    throw InputError(file + ": " + e.what());
+  }
+  p.weights = s.weights();
+  p.env_steps = s.env_steps();
+  return p;
+}
+
+}  // namespace rilo::model
