@@ -1,4 +1,4 @@
 # rilo_actor: batched environments and inference; emits finished episodes.
 rilo_library(rilo_actor
-  SRCS actor.cc actor_service.cc
+  SRCS actor.cc actor_service.cc evaluation.cc
   DEPS rilo_env rilo_model rilo_trajectory_log rilo_transport)

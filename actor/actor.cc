@@ -117,6 +117,10 @@ void Actor::Step(std::vector<TrajectoryMessage>* finished) {
     int action = 0;
     if (rng_.UniformDouble() < eps) {
       action = static_cast<int>(rng_.Uniform(static_cast<uint32_t>(k)));
+    } else if (config_.greedy) {
+      for (int a = 1; a < k; ++a) {
+        if (pi[a] > pi[action]) action = a;
+      }
     } else {
       double u = rng_.UniformDouble();
       action = k - 1;

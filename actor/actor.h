@@ -22,6 +22,8 @@ struct ActorConfig {
   int num_envs = 64;
   // Chance of a uniformly random action instead of a sample from the policy (paper: 0.05).
   double epsilon = 0.05;
+  // Take the most probable action instead of a sample (evaluation).
+  bool greedy = false;
   // Self-exploration: each episode's tau ~ Bernoulli(1 - v); otherwise tau = 1.
   bool self_explore = false;
   int actor_id = 0;

@@ -12,6 +12,7 @@ void AddEnvCommand(CLI::App& app);    // rilo env show
 void AddDemosCommand(CLI::App& app);  // rilo demos
 void AddLogCommand(CLI::App& app);    // rilo log stat | cat
 void AddTrainCommand(CLI::App& app);  // rilo train
+void AddEvalCommand(CLI::App& app);   // rilo eval
 
 // Flags shared by commands that build a grid world.
 struct GridFlags {

@@ -1,0 +1,52 @@
+// Evaluation of a policy: play episodes with an Actor (no training) and measure what the
+// paper reports: success rate, mean steps on success, those steps against the planner's
+// optimum on the same maps, and the share of moves outside an expert's move set.
+// Thread safety: one call per thread.
+#ifndef RILO_ACTOR_EVALUATION_H_
+#define RILO_ACTOR_EVALUATION_H_
+
+#include <cstdint>
+#include <optional>
+
+#include "env/grid_config.h"
+#include "env/move_style.h"
+#include "model/network_config.h"
+#include "rilo/messages.pb.h"
+
+namespace rilo::actor {
+
+struct EvaluationConfig {
+  uint64_t episodes = 1000;
+  uint64_t seed = 12345;  // evaluation maps, independent of training seeds
+  bool greedy = false;    // argmax actions instead of samples
+  double epsilon = 0.0;   // exploration during evaluation
+  int num_envs = 64;
+  std::optional<env::MoveStyle> expert_moves;  // for the share of moves outside its set
+};
+
+struct EvaluationResult {
+  uint64_t episodes = 0;
+  uint64_t successes = 0;
+  uint64_t traps = 0;
+  uint64_t timeouts = 0;
+  double mean_steps_on_success = 0;
+  double mean_optimal_steps = 0;  // the planner's, on the successful episodes' maps
+  double steps_to_optimum = 0;    // ratio of the two
+  uint64_t moves = 0;
+  uint64_t moves_outside_expert = 0;
+  double success_rate() const {
+    return episodes ? static_cast<double>(successes) / static_cast<double>(episodes) : 0.0;
+  }
+  double outside_expert_share() const {
+    return moves ? static_cast<double>(moves_outside_expert) / static_cast<double>(moves) : 0.0;
+  }
+};
+
+// Plays `config.episodes` episodes of `env` with the given weights. Throws InputError when
+// the weights do not fit the network.
+EvaluationResult Evaluate(const env::GridConfig& env, const model::PolicyNetworkConfig& network,
+                          const PolicyUpdate& weights, const EvaluationConfig& config);
+
+}  // namespace rilo::actor
+
+#endif  // RILO_ACTOR_EVALUATION_H_

@@ -1,0 +1,81 @@
+// rilo eval: play a trained policy and report success, steps and moves against the planner
+// and an expert's move set.
+#include <cstdio>
+#include <memory>
+
+#include <torch/torch.h>
+
+#include "actor/actor.h"
+#include "actor/evaluation.h"
+#include "cli/commands.h"
+#include "model/policy_snapshot.h"
+
+namespace rilo::cli {
+namespace {
+
+struct EvalFlags {
+  std::string policy;
+  uint64_t episodes = 1000;
+  uint64_t seed = 12345;
+  bool greedy = false;
+  double epsilon = 0.0;
+  std::string expert_moves;
+};
+
+void RunEval(const EvalFlags& f) {
+  torch::set_num_threads(1);
+  const model::LoadedPolicy policy = model::ReadSnapshot(f.policy);
+  actor::EvaluationConfig config;
+  config.episodes = f.episodes;
+  config.seed = f.seed;
+  config.greedy = f.greedy;
+  config.epsilon = f.epsilon;
+  if (!f.expert_moves.empty()) config.expert_moves = env::ParseMoveStyle(f.expert_moves);
+  const model::PolicyNetworkConfig network = actor::NetworkConfigFor(policy.env, policy.network);
+  const actor::EvaluationResult r = actor::Evaluate(policy.env, network, policy.weights, config);
+  std::printf("policy %s: %s, %s moves, %dx%d, version %lld, %llu env steps learned\n",
+              f.policy.c_str(), std::string(env::GridKindName(policy.env.kind)).c_str(),
+              std::string(env::MoveStyleName(policy.env.moves)).c_str(), policy.env.size,
+              policy.env.size, static_cast<long long>(policy.weights.version()),
+              static_cast<unsigned long long>(policy.env_steps));
+  std::printf("episodes %llu (%s, epsilon %.3f, seed %llu)\n",
+              static_cast<unsigned long long>(r.episodes), f.greedy ? "greedy" : "sampled",
+              f.epsilon, static_cast<unsigned long long>(f.seed));
+  std::printf("success rate %.4f (goal %llu, trap %llu, timeout %llu)\n", r.success_rate(),
+              static_cast<unsigned long long>(r.successes),
+              static_cast<unsigned long long>(r.traps),
+              static_cast<unsigned long long>(r.timeouts));
+  if (r.successes > 0) {
+    std::printf("mean steps on success %.3f, planner optimum %.3f on the same maps, ratio %.3f\n",
+                r.mean_steps_on_success, r.mean_optimal_steps, r.steps_to_optimum);
+  }
+  if (config.expert_moves) {
+    std::printf("moves outside the %s set: %.4f (%llu of %llu)\n", f.expert_moves.c_str(),
+                r.outside_expert_share(), static_cast<unsigned long long>(r.moves_outside_expert),
+                static_cast<unsigned long long>(r.moves));
+  }
+}
+
+}  // namespace
+
+void AddEvalCommand(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("eval", "evaluate a trained policy");
+  auto f = std::make_shared<EvalFlags>();
+  cmd->add_option("--policy", f->policy, "run folder (holding policy.pb) or snapshot file")
+      ->required()
+      ->check(CLI::ExistingPath);
+  cmd->add_option("--episodes", f->episodes, "episodes to play")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))
+      ->capture_default_str();
+  cmd->add_option("--seed", f->seed, "seed of the evaluation maps")->capture_default_str();
+  cmd->add_flag("--greedy", f->greedy, "take the most probable action");
+  cmd->add_option("--epsilon", f->epsilon, "random-action rate while evaluating")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option("--expert-moves", f->expert_moves,
+                  "also report the share of moves outside this move style's set")
+      ->check(CLI::IsMember(env::MoveStyleNames()));
+  cmd->callback([f] { RunEval(*f); });
+}
+
+}  // namespace rilo::cli
