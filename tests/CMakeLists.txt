@@ -13,3 +13,6 @@ set_tests_properties(cli_test PROPERTIES TIMEOUT 300)
 
 # Actor and learner wired directly: a seeded A2C run on a small task must learn.
 rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
+
+# Learner and actors over inproc and tcp in one process.
+rilo_test(pipeline_test SRCS pipeline_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)

@@ -36,7 +36,7 @@ expect_ok() {
 }
 
 # Help everywhere.
-for cmd in "" "env" "env show" "demos" "log" "log stat" "log cat"; do
+for cmd in "" "env" "env show" "demos" "log" "log stat" "log cat" "train" "eval"; do
   # shellcheck disable=SC2086
   if "$rilo" $cmd --help | grep -q "Usage"; then ok; else bad "rilo $cmd --help"; fi
 done
@@ -110,6 +110,24 @@ grep -q "knight moves, 13x13" <<<"$show" && ok || bad "env show: $show"
 [ "$(head -c 8 "$tmp/map.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] && ok \
   || bad "env show --png wrote no PNG"
 expect_ok env show --env grid-p --moves 16-way --seed 3
+
+# train and eval, tiny: a run folder with metrics and a policy that eval can play.
+run="$tmp/run"
+small=(--env grid-f --moves king --size 7 --channels 4 --hidden 16 --batch 16 --envs 8)
+expect_fail "--out" train "${small[@]}" --steps 500
+"$rilo" train "${small[@]}" --print-config | grep -q "head ff" && ok || bad "train --print-config"
+expect_fail "learning_rate = 5" train "${small[@]}" --lr 5 --out "$run"
+expect_ok train "${small[@]}" --steps 3000 --out "$run"
+[ -s "$run/policy.pb" ] && ok || bad "train wrote no policy.pb"
+rows=$(($(wc -l <"$run/metrics.csv") - 1))
+[ "$rows" -ge 3 ] && ok || bad "metrics.csv has $rows rows"
+head -1 "$run/metrics.csv" | grep -q "^version,env_steps" && ok || bad "metrics.csv header"
+expect_fail "--force" train "${small[@]}" --steps 500 --out "$run"
+eval_out=$("$rilo" eval --policy "$run" --episodes 50 --expert-moves 4-way 2>&1)
+grep -q "^success rate" <<<"$eval_out" && ok || bad "eval: $eval_out"
+grep -q "moves outside the 4-way set" <<<"$eval_out" && ok || bad "eval --expert-moves: $eval_out"
+expect_fail "bishop" eval --policy "$run" --expert-moves bishop
+expect_fail "not a rilo policy" eval --policy "$log"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

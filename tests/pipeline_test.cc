@@ -1,0 +1,124 @@
+// The learner and two actors as message-passing components in one process, over inproc://
+// and over tcp://127.0.0.1: weights reach every actor, updates happen, nothing is lost, and
+// bad messages are counted without stopping the learner. Waits are on conditions with
+// deadlines.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "actor/actor.h"
+#include "actor/actor_service.h"
+#include "learner/learner.h"
+#include "learner/learner_service.h"
+#include "transport/socket.h"
+
+namespace rilo {
+namespace {
+
+class PipelineTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
+  const bool tcp = GetParam() == "tcp";
+  env::GridConfig grid;
+  grid.size = 7;
+  grid.reward = env::RewardKind::kDense;
+  model::PolicyNetworkConfig sizes;
+  sizes.channels = 4;
+  sizes.norm_groups = 2;
+  sizes.hidden = 16;
+  const model::PolicyNetworkConfig network = actor::NetworkConfigFor(grid, sizes);
+
+  zmq::context_t context;
+  learner::Learner learner(grid, network, learner::LearnerConfig{}, 1);
+  learner::LearnerServiceConfig service_config;
+  service_config.batch_episodes = 16;
+  service_config.trajectory_endpoint = tcp ? "tcp://127.0.0.1:*" : "inproc://pipeline-traj";
+  service_config.weights_endpoint = tcp ? "tcp://127.0.0.1:*" : "inproc://pipeline-weights";
+  std::mutex mu;
+  std::condition_variable cv;
+  int64_t version = 0;
+  learner::LearnerService service(context, service_config, &learner,
+                                  [&](const learner::UpdateMetrics& m) {
+                                    std::lock_guard<std::mutex> lock(mu);
+                                    version = m.version;
+                                    cv.notify_all();
+                                  });
+  std::atomic<bool> stop_learner{false};
+  std::promise<std::pair<std::string, std::string>> bound;
+  std::thread learner_thread([&] {
+    service.Run(stop_learner, [&](const std::string& t, const std::string& w) {
+      bound.set_value({t, w});
+    });
+  });
+  auto future = bound.get_future();
+  ASSERT_EQ(future.wait_for(std::chrono::seconds(30)), std::future_status::ready);
+  const auto [trajectory_endpoint, weights_endpoint] = future.get();
+
+  std::vector<std::unique_ptr<actor::Actor>> actors;
+  std::vector<std::unique_ptr<actor::ActorService>> services;
+  std::atomic<bool> stop_actors{false};
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 2; ++i) {
+    actor::ActorConfig config;
+    config.env = grid;
+    config.num_envs = 8;
+    config.actor_id = i;
+    actors.push_back(std::make_unique<actor::Actor>(config, network));
+    actor::ActorServiceConfig sc;
+    sc.trajectory_endpoint = trajectory_endpoint;
+    sc.weights_endpoint = weights_endpoint;
+    services.push_back(std::make_unique<actor::ActorService>(context, sc, actors.back().get()));
+    threads.emplace_back([&stop_actors, s = services.back().get()] { s->Run(stop_actors); });
+  }
+
+  // A stranger sends garbage: counted, and learning goes on. (It stays open until the end:
+  // with LINGER 0 a socket closed at once may drop what it has not yet sent over tcp.)
+  zmq::socket_t stranger = transport::MakeSocket(context, zmq::socket_type::push);
+  stranger.connect(trajectory_endpoint);
+  ASSERT_TRUE(transport::SendFrame(stranger, "not an envelope"));
+
+  {
+    std::unique_lock<std::mutex> lock(mu);
+    ASSERT_TRUE(cv.wait_for(lock, std::chrono::seconds(120), [&] { return version >= 5; }))
+        << "learner reached version " << version;
+  }
+  // Every actor has taken some version newer than the initial one.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  for (const auto& a : actors) {
+    while (a->policy_version() < 2 && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::yield();
+    }
+    EXPECT_GE(a->policy_version(), 2);
+  }
+  while (service.counters().malformed.load() == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::yield();
+  }
+  stop_actors = true;
+  for (std::thread& t : threads) t.join();
+  stop_learner = true;
+  learner_thread.join();
+
+  const learner::LearnerServiceCounters& c = service.counters();
+  EXPECT_GE(c.published.load(), 6u);
+  EXPECT_EQ(c.malformed.load(), 1u);
+  EXPECT_EQ(c.rejected.load(), 0u);
+  EXPECT_EQ(c.lost.load(), 0u);
+  EXPECT_GT(c.env_steps.load(), 0u);
+  for (const auto& s : services) {
+    EXPECT_GE(s->counters().updates_applied.load(), 1u);
+    EXPECT_EQ(s->counters().updates_malformed.load(), 0u);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Transports, PipelineTest, ::testing::Values("inproc", "tcp"),
+                         [](const auto& param) { return param.param; });
+
+}  // namespace
+}  // namespace rilo
