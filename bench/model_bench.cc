@@ -1,0 +1,84 @@
+// Policy network tight loops, one intra-op thread: inference (what an actor does per step)
+// and a training step (forward, backward, Adam; what the learner does per batch).
+// items_per_second is states; GFLOP/s counts 2 FLOPs per multiply-add, 3x the forward for a
+// training step (forward + backward).
+#include <benchmark/benchmark.h>
+
+#include <torch/torch.h>
+
+#include "model/policy_network.h"
+
+namespace rilo::bench {
+namespace {
+
+model::PolicyNetworkConfig GridF(int channels) {
+  model::PolicyNetworkConfig c;
+  c.height = 13;
+  c.width = 13;
+  c.num_features = 3;
+  c.num_actions = 8;
+  c.channels = channels;
+  c.norm_groups = channels >= 4 ? 4 : 0;
+  c.hidden = 256;
+  return c;
+}
+
+torch::Tensor Maps(int64_t n) { return torch::randint(-1, 4, {n, 13, 13}).to(torch::kFloat32); }
+
+void Inference(benchmark::State& state) {
+  torch::set_num_threads(1);
+  const int64_t batch = state.range(0);
+  const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)));
+  model::PolicyNetwork net(config);
+  net->eval();
+  const torch::Tensor maps = Maps(batch);
+  const torch::Tensor features = torch::rand({batch, 3});
+  torch::NoGradGuard no_grad;
+  model::RecurrentState none;
+  for (auto _ : state) benchmark::DoNotOptimize(net->Step(maps, features, &none).logits);
+  state.SetItemsProcessed(state.iterations() * batch);
+  state.counters["GFLOP/s"] = benchmark::Counter(
+      2.0 * static_cast<double>(model::MultiplyAddsPerState(config) * batch) * 1e-9,
+      benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void TrainStep(benchmark::State& state) {
+  torch::set_num_threads(1);
+  const int64_t steps = 8;
+  const int64_t batch = state.range(0) / steps;
+  const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)));
+  model::PolicyNetwork net(config);
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
+  const torch::Tensor maps = Maps(steps * batch).view({steps, batch, 13, 13});
+  const torch::Tensor features = torch::rand({steps, batch, 3});
+  for (auto _ : state) {
+    const model::PolicyOutput out = net->Sequence(maps, features);
+    const torch::Tensor loss = out.logits.logsumexp(-1).mean() + out.values.pow(2).mean();
+    adam.zero_grad();
+    loss.backward();
+    adam.step();
+  }
+  state.SetItemsProcessed(state.iterations() * steps * batch);
+  state.counters["GFLOP/s"] = benchmark::Counter(
+      6.0 * static_cast<double>(model::MultiplyAddsPerState(config) * steps * batch) * 1e-9,
+      benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// {batch states, channels}
+BENCHMARK(Inference)
+    ->Name("BM_PolicyInference")
+    ->ArgNames({"batch", "channels"})
+    ->Args({64, 16})
+    ->Args({256, 16})
+    ->Args({64, 8})
+    ->Args({64, 32});
+BENCHMARK(TrainStep)
+    ->Name("BM_PolicyTrainStep")
+    ->ArgNames({"states", "channels"})
+    ->Args({640, 16})
+    ->Args({640, 8})
+    ->Args({640, 32})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace rilo::bench
