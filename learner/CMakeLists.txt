@@ -4,5 +4,5 @@ rilo_library(rilo_learner
   DEPS rilo_env rilo_model rilo_transport)
 
 rilo_test(learner_test
-  SRCS a2c_loss_test.cc returns_test.cc
-  DEPS rilo_learner)
+  SRCS a2c_loss_test.cc learner_test.cc returns_test.cc
+  DEPS rilo_learner rilo_trajectory_log)

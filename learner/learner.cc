@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "common/error.h"
 #include "env/grid_map.h"
@@ -99,6 +100,70 @@ void Learner::CheckTrajectory(const TrajectoryMessage& m) const {
                        ": reward or behaviour log-probability is not a finite number (log <= 0)");
     }
   }
+}
+
+std::string Learner::SaveCheckpoint(const std::map<std::string, int64_t>& counters) const {
+  torch::serialize::OutputArchive archive;
+  torch::serialize::OutputArchive policy;
+  impl_->net->save(policy);
+  archive.write("policy", policy);
+  torch::serialize::OutputArchive optimizer;
+  impl_->optimizer.save(optimizer);
+  archive.write("optimizer", optimizer);
+  archive.write("version", torch::tensor({version_}, torch::kInt64));
+  archive.write("v", torch::tensor({v_}, torch::kFloat64));
+  for (const auto& [name, value] : counters) {
+    archive.write("counter." + name, torch::tensor({value}, torch::kInt64));
+  }
+  std::ostringstream out;
+  archive.save_to(out);
+  return out.str();
+}
+
+std::map<std::string, int64_t> Learner::LoadCheckpoint(const std::string& bytes) {
+  std::map<std::string, int64_t> counters;
+  try {
+    torch::serialize::InputArchive archive;
+    std::istringstream in(bytes);
+    archive.load_from(in);
+    // Load into a fresh network first: Module::load would silently take tensors of another
+    // shape, so shapes are compared before anything is copied.
+    torch::serialize::InputArchive policy;
+    archive.read("policy", policy);
+    model::PolicyNetwork loaded(impl_->net->config());
+    loaded->load(policy);
+    const auto want = impl_->net->named_parameters();
+    const auto got = loaded->named_parameters();
+    for (const auto& p : want) {
+      const torch::Tensor* q = got.find(p.key());
+      if (q == nullptr || q->sizes() != p.value().sizes()) {
+        throw InputError("checkpoint parameter '" + p.key() + "' is missing or of another shape");
+      }
+    }
+    torch::serialize::InputArchive optimizer;
+    archive.read("optimizer", optimizer);
+    {
+      torch::NoGradGuard no_grad;
+      for (auto& p : impl_->net->named_parameters()) p.value().copy_(*got.find(p.key()));
+    }
+    impl_->optimizer.load(optimizer);
+    torch::Tensor version;
+    archive.read("version", version);
+    version_ = version.item<int64_t>();
+    torch::Tensor v;
+    archive.read("v", v);
+    v_ = v.item<double>();
+    for (const std::string& key : archive.keys()) {
+      if (key.rfind("counter.", 0) == 0) {
+        torch::Tensor c;
+        archive.read(key, c);
+        counters[key.substr(8)] = c.item<int64_t>();
+      }
+    }
+  } catch (const c10::Error& e) {
+    throw InputError(std::string("checkpoint does not load: ") + e.what_without_backtrace());
+  }
+  return counters;
 }
 
 UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {

@@ -7,7 +7,9 @@
 #ifndef RILO_LEARNER_LEARNER_H_
 #define RILO_LEARNER_LEARNER_H_
 
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "env/grid_config.h"
@@ -73,6 +75,14 @@ class Learner {
 
   // The current weights, version and v.
   void MakePolicyUpdate(PolicyUpdate* update) const;
+
+  // Everything an exact resume needs: policy, Adam state, version, v, plus the caller's
+  // counters, as one LibTorch archive.
+  std::string SaveCheckpoint(const std::map<std::string, int64_t>& counters) const;
+  // Restores a SaveCheckpoint archive and returns its counters. Throws InputError when the
+  // bytes are damaged or come from a network of another shape; the learner is then unusable
+  // only if the failure happened midway, so callers load into a fresh learner.
+  std::map<std::string, int64_t> LoadCheckpoint(const std::string& bytes);
 
   int64_t version() const { return version_; }
   double success_rate() const { return v_; }

@@ -1,7 +1,8 @@
 # rilo_proto: generated C++ for the wire formats. Only protobuf headers leak from here.
 set(RILO_PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/rilo/trajectory.proto
                      ${CMAKE_CURRENT_SOURCE_DIR}/rilo/messages.proto
-                     ${CMAKE_CURRENT_SOURCE_DIR}/rilo/policy.proto)
+                     ${CMAKE_CURRENT_SOURCE_DIR}/rilo/policy.proto
+                     ${CMAKE_CURRENT_SOURCE_DIR}/rilo/train_config.proto)
 set(RILO_PROTO_OUT ${PROJECT_BINARY_DIR}/proto)
 file(MAKE_DIRECTORY ${RILO_PROTO_OUT}/rilo)
 

@@ -1,0 +1,122 @@
+#include "learner/learner.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "common/error.h"
+#include "env/grid_world.h"
+#include "trajectory_log/trajectory_log.h"
+
+namespace rilo::learner {
+namespace {
+
+env::GridConfig Grid() {
+  env::GridConfig g;
+  g.size = 7;
+  g.reward = env::RewardKind::kDense;
+  return g;
+}
+
+model::PolicyNetworkConfig Network() {
+  model::PolicyNetworkConfig c;
+  c.height = 7;
+  c.width = 7;
+  c.num_features = 3;
+  c.num_actions = 4;
+  c.channels = 4;
+  c.norm_groups = 2;
+  c.hidden = 16;
+  return c;
+}
+
+// Random-walk episodes with uniform behaviour log-probabilities.
+std::vector<TrajectoryMessage> Episodes(int count, uint64_t seed) {
+  env::GridWorld world(Grid(), seed);
+  Rng rng(seed);
+  std::vector<TrajectoryMessage> out;
+  for (int i = 0; i < count; ++i) {
+    world.Reset();
+    TrajectoryMessage m;
+    trajlog::BeginGridTrajectory(world.map(), m.mutable_trajectory());
+    env::StepResult r;
+    do {
+      const int a = static_cast<int>(rng.Uniform(4));
+      r = world.Step(a);
+      m.mutable_trajectory()->add_actions(a);
+      m.mutable_trajectory()->add_rewards(r.reward);
+      m.mutable_trajectory()->add_positions(world.agent());
+      m.add_behaviour_log_probs(std::log(0.25f));
+    } while (!r.done());
+    m.mutable_trajectory()->set_outcome(trajlog::ToProtoOutcome(r.outcome));
+    out.push_back(m);
+  }
+  return out;
+}
+
+TEST(LearnerTest, CheckpointRoundTripContinuesBitExactly) {
+  Learner a(Grid(), Network(), LearnerConfig{}, 7);
+  for (int i = 0; i < 3; ++i) a.Update(Episodes(8, 10 + i));
+  const std::string bytes = a.SaveCheckpoint({{"env_steps", 1234}});
+
+  Learner b(Grid(), Network(), LearnerConfig{}, 99);  // other initial weights
+  const auto counters = b.LoadCheckpoint(bytes);
+  EXPECT_EQ(counters.at("env_steps"), 1234);
+  EXPECT_EQ(b.version(), a.version());
+  EXPECT_EQ(b.success_rate(), a.success_rate());
+
+  const auto batch = Episodes(8, 20);
+  a.Update(batch);
+  b.Update(batch);
+  PolicyUpdate wa;
+  PolicyUpdate wb;
+  a.MakePolicyUpdate(&wa);
+  b.MakePolicyUpdate(&wb);
+  ASSERT_EQ(wa.tensors_size(), wb.tensors_size());
+  for (int i = 0; i < wa.tensors_size(); ++i) {
+    EXPECT_EQ(wa.tensors(i).data(), wb.tensors(i).data()) << wa.names(i);  // same bytes
+  }
+  EXPECT_EQ(wa.version(), wb.version());
+}
+
+TEST(LearnerTest, DamagedCheckpointsAreRefused) {
+  Learner a(Grid(), Network(), LearnerConfig{}, 7);
+  std::string bytes = a.SaveCheckpoint({});
+  Learner b(Grid(), Network(), LearnerConfig{}, 7);
+  EXPECT_THROW(b.LoadCheckpoint(bytes.substr(0, bytes.size() / 2)), InputError);
+  model::PolicyNetworkConfig wider = Network();
+  wider.hidden = 32;
+  Learner c(Grid(), wider, LearnerConfig{}, 7);
+  EXPECT_THROW(c.LoadCheckpoint(bytes), InputError);
+}
+
+TEST(LearnerTest, BadTrajectoriesAreRefusedNamingTheProblem) {
+  Learner a(Grid(), Network(), LearnerConfig{}, 7);
+  TrajectoryMessage good = Episodes(1, 3)[0];
+  a.CheckTrajectory(good);
+  TrajectoryMessage nan = good;
+  nan.mutable_trajectory()->set_rewards(0, std::nanf(""));
+  EXPECT_THROW(a.CheckTrajectory(nan), InputError);
+  TrajectoryMessage bad_action = good;
+  bad_action.mutable_trajectory()->set_actions(0, 9);
+  EXPECT_THROW(a.CheckTrajectory(bad_action), InputError);
+  TrajectoryMessage short_log_probs = good;
+  short_log_probs.clear_behaviour_log_probs();
+  EXPECT_THROW(a.CheckTrajectory(short_log_probs), InputError);
+  EXPECT_THROW(a.Update({good, nan}), InputError);
+  EXPECT_EQ(a.version(), 0);  // no update happened
+}
+
+TEST(LearnerTest, SuccessRateAverageFollowsOutcomes) {
+  LearnerConfig config;
+  config.success_rate_step = 0.5;
+  Learner a(Grid(), Network(), config, 7);
+  std::vector<TrajectoryMessage> batch = Episodes(2, 4);
+  for (auto& m : batch) m.mutable_trajectory()->set_outcome(OUTCOME_GOAL);
+  a.Update(batch);
+  EXPECT_DOUBLE_EQ(a.success_rate(), 0.75);  // 0 -> 0.5 -> 0.75
+}
+
+}  // namespace
+}  // namespace rilo::learner
