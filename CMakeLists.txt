@@ -52,6 +52,7 @@ add_subdirectory(expert)          # experts that record state-only demos
 add_subdirectory(model)           # LibTorch networks shared by actors and the learner
 add_subdirectory(actor)           # actors: batched environments and inference
 add_subdirectory(learner)         # A2C learner
+add_subdirectory(runner)          # wiring: a training run of learner + actors in one process
 add_subdirectory(cli)             # the `rilo` command
 if(RILO_BUILD_BENCHMARKS)
   add_subdirectory(bench)

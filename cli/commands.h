@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "rilo/train_config.pb.h"
+
 namespace rilo::cli {
 
 void AddEnvCommand(CLI::App& app);    // rilo env show
@@ -13,6 +15,9 @@ void AddDemosCommand(CLI::App& app);  // rilo demos
 void AddLogCommand(CLI::App& app);    // rilo log stat | cat
 void AddTrainCommand(CLI::App& app);  // rilo train
 void AddEvalCommand(CLI::App& app);   // rilo eval
+
+// The default TrainConfig, built once (flag defaults of rilo train).
+const TrainConfig& DefaultTrainConfigCached();
 
 // Flags shared by commands that build a grid world.
 struct GridFlags {

@@ -63,7 +63,7 @@ void LearnerService::Run(
   batch.reserve(static_cast<size_t>(config_.batch_episodes));
   Envelope envelope;
   auto last_publish = std::chrono::steady_clock::now();
-  while (!stop.load()) {
+  while (!stop.load() && !stop_requested_.load()) {
     if (config_.max_env_steps > 0 && counters_.env_steps.load() >= config_.max_env_steps) break;
     std::optional<zmq::message_t> frame = transport::ReceiveFrame(trajectories, &receive);
     if (!frame) {

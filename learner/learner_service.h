@@ -56,6 +56,9 @@ class LearnerService {
   void Run(const std::atomic<bool>& stop,
            const std::function<void(const std::string&, const std::string&)>& on_bound = {});
 
+  // Makes Run return soon, as if `stop` were set (from any thread).
+  void RequestStop() { stop_requested_.store(true); }
+
   const LearnerServiceCounters& counters() const { return counters_; }
 
  private:
@@ -68,6 +71,7 @@ class LearnerService {
   Learner* learner_;
   UpdateCallback on_update_;
   LearnerServiceCounters counters_;
+  std::atomic<bool> stop_requested_{false};
   // Next expected sequence number per (actor id, incarnation).
   std::map<std::pair<int, uint64_t>, uint64_t> next_sequence_;
 };

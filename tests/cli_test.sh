@@ -115,7 +115,12 @@ expect_ok env show --env grid-p --moves 16-way --seed 3
 run="$tmp/run"
 small=(--env grid-f --moves king --size 7 --channels 4 --hidden 16 --batch 16 --envs 8)
 expect_fail "--out" train "${small[@]}" --steps 500
-"$rilo" train "${small[@]}" --print-config | grep -q "head ff" && ok || bad "train --print-config"
+"$rilo" train "${small[@]}" --print-config | grep -q "^hidden: 16$" && ok || bad "train --print-config"
+printf 'channels: 4\nhidden: 16\nbogus_field: 3\n' >"$tmp/bad.pbtxt"
+expect_fail "bogus_field" train --config "$tmp/bad.pbtxt" --out "$tmp/never"
+printf 'env: "grid-f"\nsize: 7\nchannels: 4\nhidden: 12\n' >"$tmp/good.pbtxt"
+"$rilo" train --config "$tmp/good.pbtxt" --hidden 16 --print-config | grep -q "^hidden: 16$" \
+  && ok || bad "flags do not override the config file"
 expect_fail "learning_rate = 5" train "${small[@]}" --lr 5 --out "$run"
 expect_ok train "${small[@]}" --steps 3000 --out "$run"
 [ -s "$run/policy.pb" ] && ok || bad "train wrote no policy.pb"
@@ -123,6 +128,23 @@ rows=$(($(wc -l <"$run/metrics.csv") - 1))
 [ "$rows" -ge 3 ] && ok || bad "metrics.csv has $rows rows"
 head -1 "$run/metrics.csv" | grep -q "^version,env_steps" && ok || bad "metrics.csv header"
 expect_fail "--force" train "${small[@]}" --steps 500 --out "$run"
+# Resume continues the version count; a damaged newest checkpoint falls back to the one before.
+last=$(tail -1 "$run/metrics.csv" | cut -d, -f1)
+newest=$(ls "$run/checkpoints" | sort | tail -1)
+printf 'garbage' >"$run/checkpoints/ckpt-9999999999.pt"
+resumed=$("$rilo" train --resume "$run" --steps 6000 --quiet 2>&1) && ok || bad "resume failed: $resumed"
+grep -q "is damaged" <<<"$resumed" && ok || bad "damaged checkpoint not reported: $resumed"
+grep -q "resuming from .*$newest" <<<"$resumed" && ok || bad "did not resume from $newest: $resumed"
+first=$(awk -F, -v last="$last" 'NR > 1 && $1 == last + 1 {print $1; exit}' "$run/metrics.csv")
+[ -n "$first" ] && ok || bad "no update $((last + 1)) after resuming at $last"
+# SIGINT stops cleanly with a final checkpoint.
+"$rilo" train "${small[@]}" --steps 100000000 --out "$tmp/sigint" --quiet >"$tmp/sigint.log" 2>&1 &
+pid=$!
+for _ in $(seq 1 300); do [ -s "$tmp/sigint/metrics.csv" ] && [ "$(wc -l <"$tmp/sigint/metrics.csv")" -gt 3 ] && break; sleep 0.1; done
+kill -INT "$pid"
+if wait "$pid"; then ok; else bad "train after SIGINT exited non-zero: $(cat "$tmp/sigint.log")"; fi
+grep -q "^stopped after" "$tmp/sigint.log" && ok || bad "no clean stop: $(cat "$tmp/sigint.log")"
+ls "$tmp/sigint/checkpoints/" | grep -q "ckpt-" && ok || bad "no checkpoint after SIGINT"
 eval_out=$("$rilo" eval --policy "$run" --episodes 50 --expert-moves 4-way 2>&1)
 grep -q "^success rate" <<<"$eval_out" && ok || bad "eval: $eval_out"
 grep -q "moves outside the 4-way set" <<<"$eval_out" && ok || bad "eval --expert-moves: $eval_out"

@@ -1,0 +1,174 @@
+#include "runner/train_config.h"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include "common/error.h"
+#include "common/file_util.h"
+
+namespace rilo::runner {
+namespace {
+
+class ErrorCollector final : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    if (first_.empty()) {
+      first_ = "line " + std::to_string(line + 1) + ", column " + std::to_string(column + 1) +
+               ": " + message;
+    }
+  }
+  const std::string& first() const { return first_; }
+
+ private:
+  std::string first_;
+};
+
+void Require(bool ok, const std::string& field, const std::string& value,
+             const std::string& accepted) {
+  if (!ok) {
+    throw InputError("train config: " + field + " = " + value +
+                     " is invalid; accepted: " + accepted);
+  }
+}
+
+}  // namespace
+
+TrainConfig DefaultTrainConfig() {
+  const env::GridConfig grid;
+  const model::PolicyNetworkConfig net;
+  const actor::ActorConfig actor;
+  const learner::LearnerConfig learner;
+  TrainConfig c;
+  c.set_env("grid-f");
+  c.set_moves("4-way");
+  c.set_size(grid.size);
+  c.set_reward("dense");
+  c.set_trap_probability(grid.trap_probability);
+  c.set_max_actions(0);
+  c.set_input_encoding("planes");
+  c.set_conv_layers(net.conv_layers);
+  c.set_channels(net.channels);
+  c.set_norm_groups(net.norm_groups);
+  c.set_head("auto");
+  c.set_hidden(net.hidden);
+  c.set_actors(1);
+  c.set_envs_per_actor(actor.num_envs);
+  c.set_epsilon(actor.epsilon);
+  c.set_batch_episodes(64);
+  c.set_gamma(learner.gamma);
+  c.set_learning_rate(learner.learning_rate);
+  c.set_value_coef(learner.value_coef);
+  c.set_entropy_coef(learner.entropy_coef);
+  c.set_huber_delta(learner.huber_delta);
+  c.set_trace_lambda(learner.trace_lambda);
+  c.set_rho_bar(learner.rho_bar);
+  c.set_c_bar(learner.c_bar);
+  c.set_value_clip(learner.value_clip);
+  c.set_grad_clip(learner.grad_clip);
+  c.set_max_policy_lag(20);
+  c.set_success_rate_step(learner.success_rate_step);
+  c.set_env_steps(2000000);
+  c.set_seed(1);
+  c.set_checkpoint_every(100);
+  c.set_keep_checkpoints(3);
+  return c;
+}
+
+void MergeTrainConfigFile(const std::string& path, TrainConfig* config) {
+  const std::string text = ReadFileToString(path);
+  google::protobuf::TextFormat::Parser parser;
+  ErrorCollector errors;
+  parser.RecordErrorsTo(&errors);
+  if (!parser.MergeFromString(text, config)) {
+    throw InputError(path + ": " + errors.first() +
+                     " (fields: see proto/rilo/train_config.proto or rilo train --print-config)");
+  }
+}
+
+std::string FormatTrainConfig(const TrainConfig& config) {
+  google::protobuf::TextFormat::Printer printer;
+  printer.SetPrintMessageFieldsInIndexOrder(true);
+  std::string out;
+  printer.PrintToString(config, &out);
+  return out;
+}
+
+env::GridConfig GridConfigOf(const TrainConfig& c) {
+  env::GridConfig g;
+  g.kind = env::ParseGridKind(c.env());
+  g.moves = env::ParseMoveStyle(c.moves());
+  g.size = c.size();
+  g.reward = env::ParseRewardKind(c.reward());
+  g.trap_probability = c.trap_probability();
+  g.max_actions = c.max_actions();
+  return env::ValidateGridConfig(g);
+}
+
+model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& c) {
+  Require(c.input_encoding() == "planes" || c.input_encoding() == "paper", "input_encoding",
+          c.input_encoding(), "planes, paper");
+  Require(c.head() == "auto" || c.head() == "ff" || c.head() == "lstm", "head", c.head(),
+          "auto, ff, lstm");
+  const env::GridConfig grid = GridConfigOf(c);
+  model::PolicyNetworkConfig n;
+  n.input =
+      c.input_encoding() == "planes" ? model::InputEncoding::kPlanes : model::InputEncoding::kPaper;
+  n.conv_layers = c.conv_layers();
+  n.channels = c.channels();
+  n.norm_groups = c.norm_groups();
+  const bool lstm =
+      c.head() == "lstm" || (c.head() == "auto" && grid.kind == env::GridKind::kPartial);
+  n.head = lstm ? model::HeadKind::kLstm : model::HeadKind::kFeedForward;
+  n.hidden = c.hidden();
+  n = actor::NetworkConfigFor(grid, n);
+  model::ValidatePolicyNetworkConfig(n);
+  return n;
+}
+
+learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
+  learner::LearnerConfig l;
+  l.gamma = c.gamma();
+  l.learning_rate = c.learning_rate();
+  l.value_coef = c.value_coef();
+  l.entropy_coef = c.entropy_coef();
+  l.huber_delta = c.huber_delta();
+  l.trace_lambda = c.trace_lambda();
+  l.rho_bar = c.rho_bar();
+  l.c_bar = c.c_bar();
+  l.value_clip = c.value_clip();
+  l.grad_clip = c.grad_clip();
+  l.epsilon = c.epsilon();
+  l.success_rate_step = c.success_rate_step();
+  learner::ValidateLearnerConfig(l);
+  return l;
+}
+
+actor::ActorConfig ActorConfigOf(const TrainConfig& c, int actor_id) {
+  actor::ActorConfig a;
+  a.env = GridConfigOf(c);
+  a.num_envs = c.envs_per_actor();
+  a.epsilon = c.epsilon();
+  a.actor_id = actor_id;
+  a.seed = c.seed();
+  actor::ValidateActorConfig(a);
+  return a;
+}
+
+void ValidateTrainConfig(const TrainConfig& c) {
+  GridConfigOf(c);
+  NetworkConfigOf(c);
+  LearnerConfigOf(c);
+  ActorConfigOf(c, 0);
+  Require(c.actors() >= 1 && c.actors() <= 64, "actors", std::to_string(c.actors()), "1 to 64");
+  Require(c.batch_episodes() >= 1 && c.batch_episodes() <= 100000, "batch_episodes",
+          std::to_string(c.batch_episodes()), "1 to 100000");
+  Require(c.max_policy_lag() >= 0, "max_policy_lag", std::to_string(c.max_policy_lag()), ">= 0");
+  Require(c.env_steps() >= 1, "env_steps", std::to_string(c.env_steps()), ">= 1");
+  Require(c.checkpoint_every() >= 1, "checkpoint_every", std::to_string(c.checkpoint_every()),
+          ">= 1");
+  Require(c.keep_checkpoints() >= 1 && c.keep_checkpoints() <= 1000, "keep_checkpoints",
+          std::to_string(c.keep_checkpoints()), "1 to 1000");
+}
+
+}  // namespace rilo::runner

@@ -1,0 +1,37 @@
+// The one config schema of a training run (proto/rilo/train_config.proto): defaults, the
+// text-format file, validation with messages naming the field, and the conversion into the
+// settings of each component. Thread safety: pure functions.
+#ifndef RILO_RUNNER_TRAIN_CONFIG_H_
+#define RILO_RUNNER_TRAIN_CONFIG_H_
+
+#include <string>
+
+#include "actor/actor.h"
+#include "env/grid_config.h"
+#include "learner/learner.h"
+#include "model/network_config.h"
+#include "rilo/train_config.pb.h"
+
+namespace rilo::runner {
+
+// Every field set to its default.
+TrainConfig DefaultTrainConfig();
+
+// Merges a text-format file over `config`; throws InputError naming the file, line and
+// column of a syntax error or unknown field.
+void MergeTrainConfigFile(const std::string& path, TrainConfig* config);
+
+// The text form, as --print-config shows it and runs store it (config.pbtxt).
+std::string FormatTrainConfig(const TrainConfig& config);
+
+env::GridConfig GridConfigOf(const TrainConfig& config);  // validated
+model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& config);
+learner::LearnerConfig LearnerConfigOf(const TrainConfig& config);
+actor::ActorConfig ActorConfigOf(const TrainConfig& config, int actor_id);
+
+// Checks every field (through each component's validation); throws InputError.
+void ValidateTrainConfig(const TrainConfig& config);
+
+}  // namespace rilo::runner
+
+#endif  // RILO_RUNNER_TRAIN_CONFIG_H_

@@ -1,0 +1,232 @@
+#include "runner/training_run.h"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <future>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "actor/actor.h"
+#include "actor/actor_service.h"
+#include "common/error.h"
+#include "common/file_util.h"
+#include "common/progress.h"
+#include "learner/learner.h"
+#include "learner/learner_service.h"
+#include "model/policy_snapshot.h"
+#include "runner/train_config.h"
+
+namespace rilo::runner {
+namespace fs = std::filesystem;
+namespace {
+
+// Checkpoint files of a run, newest first.
+std::vector<fs::path> Checkpoints(const fs::path& dir) {
+  std::vector<fs::path> out;
+  if (!fs::exists(dir)) return out;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("ckpt-", 0) == 0 && entry.path().extension() == ".pt") {
+      out.push_back(entry.path());
+    }
+  }
+  std::sort(out.begin(), out.end(), std::greater<>());
+  return out;
+}
+
+std::string CheckpointName(int64_t version) {
+  char name[32];
+  std::snprintf(name, sizeof name, "ckpt-%010lld.pt", static_cast<long long>(version));
+  return name;
+}
+
+}  // namespace
+
+TrainConfig StoredTrainConfig(const std::string& out) {
+  const fs::path path = fs::path(out) / "config.pbtxt";
+  if (!fs::exists(path)) throw InputError(out + " holds no run to resume (no config.pbtxt)");
+  TrainConfig config;
+  MergeTrainConfigFile(path.string(), &config);
+  return config;
+}
+
+TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions& options,
+                            const std::atomic<bool>& stop) {
+  ValidateTrainConfig(config);
+  const env::GridConfig grid = GridConfigOf(config);
+  const model::PolicyNetworkConfig network = NetworkConfigOf(config);
+  if (options.out.empty()) throw InputError("a run folder (--out) is required");
+  const fs::path out(options.out);
+  const fs::path checkpoint_dir = out / "checkpoints";
+  if (!options.resume && fs::exists(out / "config.pbtxt") && !options.overwrite) {
+    throw InputError(options.out +
+                     " already holds a run; resume it (--resume) or start over (--force)");
+  }
+  fs::create_directories(checkpoint_dir);
+  if (!options.resume) {
+    for (const fs::path& old : Checkpoints(checkpoint_dir)) fs::remove(old);
+  }
+  WriteFileAtomically((out / "config.pbtxt").string(), FormatTrainConfig(config));
+
+  torch::set_num_threads(1);
+  learner::Learner learner(grid, network, LearnerConfigOf(config), config.seed());
+  TrainingSummary summary;
+  uint64_t learned_steps = 0;
+  if (options.resume) {
+    for (const fs::path& path : Checkpoints(checkpoint_dir)) {
+      try {
+        learner::Learner candidate(grid, network, LearnerConfigOf(config), config.seed());
+        const auto counters = candidate.LoadCheckpoint(ReadFileToString(path.string()));
+        learner.LoadCheckpoint(ReadFileToString(path.string()));
+        learned_steps =
+            static_cast<uint64_t>(counters.count("env_steps") ? counters.at("env_steps") : 0);
+        summary.resumed_from = path.string();
+        break;
+      } catch (const InputError& e) {
+        std::fprintf(stderr, "rilo: warning: checkpoint %s is damaged (%s); trying an older one\n",
+                     path.c_str(), e.what());
+      }
+    }
+    if (summary.resumed_from.empty()) {
+      throw InputError(options.out + " has no checkpoint that loads; cannot resume");
+    }
+    std::fprintf(options.log, "resuming from %s: version %lld, %llu env steps, v %.3f\n",
+                 summary.resumed_from.c_str(), static_cast<long long>(learner.version()),
+                 static_cast<unsigned long long>(learned_steps), learner.success_rate());
+  }
+
+  const fs::path metrics_path = out / "metrics.csv";
+  const bool append = options.resume && fs::exists(metrics_path);
+  std::FILE* csv = std::fopen(metrics_path.c_str(), append ? "a" : "w");
+  if (csv == nullptr) throw IoError("cannot open " + metrics_path.string());
+  if (!append) {
+    std::fprintf(csv,
+                 "version,env_steps,elapsed_s,states_per_s,episodes,success,v,mean_length,"
+                 "mean_return,policy_loss,value_loss,entropy,grad_norm,policy_lag,"
+                 "max_policy_lag\n");
+  }
+
+  PolicyUpdate weights;
+  auto checkpoint = [&] {
+    WriteFileAtomically(
+        (checkpoint_dir / CheckpointName(learner.version())).string(),
+        learner.SaveCheckpoint({{"env_steps", static_cast<int64_t>(learned_steps)}}));
+    const std::vector<fs::path> all = Checkpoints(checkpoint_dir);
+    for (size_t i = static_cast<size_t>(config.keep_checkpoints()); i < all.size(); ++i) {
+      fs::remove(all[i]);
+    }
+    learner.MakePolicyUpdate(&weights);
+    model::WriteSnapshot((out / "policy.pb").string(),
+                         model::MakeSnapshot(grid, network, weights, learned_steps));
+    std::fflush(csv);
+  };
+
+  // A short trajectory queue keeps the policy lag small: when the learner falls behind, the
+  // actors wait instead of acting on ever older weights (inproc capacity is both marks).
+  transport::SocketOptions sockets;
+  sockets.send_high_water_mark = std::max(1, config.batch_episodes() / 2);
+  sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
+
+  ProgressReporter progress("train", config.env_steps(), "steps");
+  const auto start = std::chrono::steady_clock::now();
+  const uint64_t start_steps = learned_steps;
+  learner::LearnerServiceConfig service_config;
+  service_config.batch_episodes = config.batch_episodes();
+  service_config.max_policy_lag = config.max_policy_lag();
+  service_config.max_env_steps =
+      config.env_steps() > learned_steps ? config.env_steps() - learned_steps : 1;
+  service_config.sockets = sockets;
+  zmq::context_t context;
+  learner::LearnerService service(
+      context, service_config, &learner, [&](const learner::UpdateMetrics& m) {
+        learned_steps += static_cast<uint64_t>(m.states);
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double rate =
+            elapsed > 0 ? static_cast<double>(learned_steps - start_steps) / elapsed : 0;
+        std::fprintf(
+            csv, "%lld,%llu,%.3f,%.1f,%lld,%.4f,%.4f,%.3f,%.4f,%.5f,%.5f,%.4f,%.4f,%.3f,%lld\n",
+            static_cast<long long>(m.version), static_cast<unsigned long long>(learned_steps),
+            elapsed, rate, static_cast<long long>(m.episodes), m.success, m.v, m.mean_length,
+            m.mean_return, m.policy_loss, m.value_loss, m.entropy, m.grad_norm, m.policy_lag,
+            static_cast<long long>(m.max_policy_lag));
+        if (m.version % config.checkpoint_every() == 0) checkpoint();
+        if (options.progress && progress.Due()) {
+          char detail[160];
+          std::snprintf(detail, sizeof detail, "update %lld, success %.3f, v %.3f, entropy %.2f",
+                        static_cast<long long>(m.version), m.success, m.v, m.entropy);
+          progress.Update(learned_steps, detail);
+        }
+      });
+
+  std::atomic<bool> actors_stop{false};
+  std::vector<std::unique_ptr<actor::Actor>> actors;
+  std::vector<std::unique_ptr<actor::ActorService>> actor_services;
+  for (int i = 0; i < config.actors(); ++i) {
+    actor::ActorConfig actor_config = ActorConfigOf(config, i);
+    // A resumed run's actors draw new episodes, not a replay of the first run's.
+    actor_config.seed = DeriveSeed(config.seed(), static_cast<uint64_t>(learner.version()));
+    actors.push_back(std::make_unique<actor::Actor>(actor_config, network));
+    actor::ActorServiceConfig actor_service_config;
+    actor_service_config.sockets = sockets;
+    actor_services.push_back(
+        std::make_unique<actor::ActorService>(context, actor_service_config, actors.back().get()));
+  }
+  // The learner binds before any actor connects; every thread catches at its top and stops
+  // the others.
+  std::promise<void> bound;
+  std::exception_ptr failure;
+  std::thread learner_thread([&] {
+    try {
+      service.Run(stop, [&](const std::string&, const std::string&) { bound.set_value(); });
+    } catch (...) {
+      failure = std::current_exception();
+      try {
+        bound.set_value();  // unblock the caller if the failure came before binding
+      } catch (const std::future_error&) {
+      }
+    }
+    actors_stop.store(true);
+  });
+  bound.get_future().wait();
+  std::vector<std::thread> threads;
+  for (auto& svc : actor_services) {
+    threads.emplace_back([&, s = svc.get()] {
+      try {
+        s->Run(actors_stop);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "rilo: actor failed: %s\n", e.what());
+        service.RequestStop();
+      }
+    });
+  }
+  learner_thread.join();
+  actors_stop.store(true);
+  for (std::thread& t : threads) t.join();
+  if (failure) {
+    std::fclose(csv);
+    std::rethrow_exception(failure);
+  }
+  checkpoint();
+  std::fclose(csv);
+  if (options.progress) progress.Finish(learned_steps);
+
+  const learner::LearnerServiceCounters& c = service.counters();
+  summary.env_steps = learned_steps;
+  summary.version = learner.version();
+  summary.success_rate = learner.success_rate();
+  summary.stopped = stop.load() || learned_steps < config.env_steps();
+  summary.received = c.received.load();
+  summary.malformed = c.malformed.load();
+  summary.rejected = c.rejected.load();
+  summary.stale = c.stale.load();
+  summary.lost = c.lost.load();
+  summary.published = c.published.load();
+  return summary;
+}
+
+}  // namespace rilo::runner

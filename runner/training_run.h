@@ -1,0 +1,54 @@
+// A training run in one process: the learner service and N actor services as threads over
+// inproc:// ZeroMQ (the same components the distributed deployment starts as processes), with
+// a run folder holding
+//   config.pbtxt            the effective TrainConfig
+//   metrics.csv             one row per update
+//   checkpoints/ckpt-V.pt   learner checkpoints (policy, Adam, version, v, counters), written
+//                           atomically every checkpoint_every updates and at the end; the last
+//                           keep_checkpoints are kept
+//   policy.pb               the latest weights as a PolicySnapshot (for eval and demos)
+// Resuming restores the newest checkpoint that loads (a damaged one falls back to the one
+// before, with a warning); the learner continues bit-exactly from it, and the actors start
+// fresh environments seeded from (seed, version).
+// Thread safety: RunTraining blocks its caller; `stop` may be set from any thread or a
+// signal handler.
+#ifndef RILO_RUNNER_TRAINING_RUN_H_
+#define RILO_RUNNER_TRAINING_RUN_H_
+
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+#include "rilo/train_config.pb.h"
+
+namespace rilo::runner {
+
+struct TrainingRunOptions {
+  std::string out;         // the run folder
+  bool resume = false;     // continue the run in `out`
+  bool overwrite = false;  // start over in a folder that holds a run
+  bool progress = true;    // progress line on stderr
+  std::FILE* log = stdout;
+};
+
+struct TrainingSummary {
+  uint64_t env_steps = 0;
+  int64_t version = 0;
+  double success_rate = 0;   // v
+  bool stopped = false;      // by `stop`, before the budget
+  std::string resumed_from;  // the checkpoint a resumed run started from
+  uint64_t received = 0, malformed = 0, rejected = 0, stale = 0, lost = 0, published = 0;
+};
+
+// For a resume: the config stored in the run folder. Throws InputError when there is none.
+TrainConfig StoredTrainConfig(const std::string& out);
+
+// Runs until the env-step budget is learned from or `stop` is set. Throws InputError /
+// IoError for a bad config or folder.
+TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions& options,
+                            const std::atomic<bool>& stop);
+
+}  // namespace rilo::runner
+
+#endif  // RILO_RUNNER_TRAINING_RUN_H_
