@@ -31,8 +31,10 @@ find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
-find_package(cppzmq CONFIG REQUIRED)
-find_package(Torch REQUIRED)
+if(NOT RILO_FUZZ)
+  find_package(cppzmq CONFIG REQUIRED)
+  find_package(Torch REQUIRED)
+endif()
 if(RILO_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
 endif()
@@ -41,6 +43,19 @@ if(RILO_BUILD_TESTS OR RILO_FUZZ)
 endif()
 if(RILO_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
+endif()
+
+if(RILO_FUZZ)
+  # The fuzz build (clang) covers what reads outside input from files: the record framing and
+  # the trajectory logs. clang 14 cannot parse the LibTorch headers against libstdc++ 12, so
+  # nothing that needs LibTorch is configured here.
+  add_subdirectory(proto)
+  add_subdirectory(common)
+  add_subdirectory(env)
+  add_subdirectory(trajectory_log)
+  add_subdirectory(expert)
+  add_subdirectory(fuzz)
+  return()
 endif()
 
 add_subdirectory(proto)           # wire formats and log schema
@@ -56,9 +71,6 @@ add_subdirectory(runner)          # wiring: a training run of learner + actors i
 add_subdirectory(cli)             # the `rilo` command
 if(RILO_BUILD_BENCHMARKS)
   add_subdirectory(bench)
-endif()
-if(RILO_FUZZ)
-  add_subdirectory(fuzz)
 endif()
 if(RILO_BUILD_TESTS)
   add_subdirectory(tests)
