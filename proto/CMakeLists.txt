@@ -2,16 +2,20 @@
 set(RILO_PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/rilo/trajectory.proto
                      ${CMAKE_CURRENT_SOURCE_DIR}/rilo/messages.proto
                      ${CMAKE_CURRENT_SOURCE_DIR}/rilo/policy.proto
-                     ${CMAKE_CURRENT_SOURCE_DIR}/rilo/train_config.proto)
+                     ${CMAKE_CURRENT_SOURCE_DIR}/rilo/train_config.proto
+                     ${CMAKE_CURRENT_SOURCE_DIR}/tensorboard/event.proto)
 set(RILO_PROTO_OUT ${PROJECT_BINARY_DIR}/proto)
-file(MAKE_DIRECTORY ${RILO_PROTO_OUT}/rilo)
+file(MAKE_DIRECTORY ${RILO_PROTO_OUT}/rilo ${RILO_PROTO_OUT}/tensorboard)
 
 set(generated)
 foreach(proto ${RILO_PROTO_FILES})
   get_filename_component(stem ${proto} NAME_WE)
-  list(APPEND generated ${RILO_PROTO_OUT}/rilo/${stem}.pb.cc ${RILO_PROTO_OUT}/rilo/${stem}.pb.h)
+  get_filename_component(dir ${proto} DIRECTORY)
+  get_filename_component(package ${dir} NAME)
+  set(out ${RILO_PROTO_OUT}/${package}/${stem})
+  list(APPEND generated ${out}.pb.cc ${out}.pb.h)
   add_custom_command(
-    OUTPUT ${RILO_PROTO_OUT}/rilo/${stem}.pb.cc ${RILO_PROTO_OUT}/rilo/${stem}.pb.h
+    OUTPUT ${out}.pb.cc ${out}.pb.h
     COMMAND protobuf::protoc --cpp_out=${RILO_PROTO_OUT} -I ${CMAKE_CURRENT_SOURCE_DIR} ${proto}
     DEPENDS ${RILO_PROTO_FILES} protobuf::protoc
     COMMENT "protoc ${stem}.proto"

@@ -18,6 +18,7 @@
 #include "learner/learner.h"
 #include "learner/learner_service.h"
 #include "model/policy_snapshot.h"
+#include "runner/metrics_writer.h"
 #include "runner/train_config.h"
 
 namespace rilo::runner {
@@ -99,16 +100,11 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
                  static_cast<unsigned long long>(learned_steps), learner.success_rate());
   }
 
-  const fs::path metrics_path = out / "metrics.csv";
-  const bool append = options.resume && fs::exists(metrics_path);
-  std::FILE* csv = std::fopen(metrics_path.c_str(), append ? "a" : "w");
-  if (csv == nullptr) throw IoError("cannot open " + metrics_path.string());
-  if (!append) {
-    std::fprintf(csv,
-                 "version,env_steps,elapsed_s,states_per_s,episodes,success,v,mean_length,"
-                 "mean_return,policy_loss,value_loss,entropy,grad_norm,policy_lag,"
-                 "max_policy_lag\n");
-  }
+  MetricsWriter metrics(options.out,
+                        {"env_steps", "elapsed_s", "states_per_s", "episodes", "success", "v",
+                         "mean_length", "mean_return", "policy_loss", "value_loss", "entropy",
+                         "grad_norm", "policy_lag", "max_policy_lag"},
+                        options.resume);
 
   PolicyUpdate weights;
   auto checkpoint = [&] {
@@ -122,7 +118,7 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
     learner.MakePolicyUpdate(&weights);
     model::WriteSnapshot((out / "policy.pb").string(),
                          model::MakeSnapshot(grid, network, weights, learned_steps));
-    std::fflush(csv);
+    metrics.Flush();
   };
 
   // A short trajectory queue keeps the policy lag small: when the learner falls behind, the
@@ -148,12 +144,11 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double rate =
             elapsed > 0 ? static_cast<double>(learned_steps - start_steps) / elapsed : 0;
-        std::fprintf(
-            csv, "%lld,%llu,%.3f,%.1f,%lld,%.4f,%.4f,%.3f,%.4f,%.5f,%.5f,%.4f,%.4f,%.3f,%lld\n",
-            static_cast<long long>(m.version), static_cast<unsigned long long>(learned_steps),
-            elapsed, rate, static_cast<long long>(m.episodes), m.success, m.v, m.mean_length,
-            m.mean_return, m.policy_loss, m.value_loss, m.entropy, m.grad_norm, m.policy_lag,
-            static_cast<long long>(m.max_policy_lag));
+        metrics.Write(
+            m.version,
+            {static_cast<double>(learned_steps), elapsed, rate, static_cast<double>(m.episodes),
+             m.success, m.v, m.mean_length, m.mean_return, m.policy_loss, m.value_loss, m.entropy,
+             m.grad_norm, m.policy_lag, static_cast<double>(m.max_policy_lag)});
         if (m.version % config.checkpoint_every() == 0) checkpoint();
         if (options.progress && progress.Due()) {
           char detail[160];
@@ -207,12 +202,8 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   learner_thread.join();
   actors_stop.store(true);
   for (std::thread& t : threads) t.join();
-  if (failure) {
-    std::fclose(csv);
-    std::rethrow_exception(failure);
-  }
+  if (failure) std::rethrow_exception(failure);
   checkpoint();
-  std::fclose(csv);
   if (options.progress) progress.Finish(learned_steps);
 
   const learner::LearnerServiceCounters& c = service.counters();

@@ -126,8 +126,16 @@ expect_ok train "${small[@]}" --steps 3000 --out "$run"
 [ -s "$run/policy.pb" ] && ok || bad "train wrote no policy.pb"
 rows=$(($(wc -l <"$run/metrics.csv") - 1))
 [ "$rows" -ge 3 ] && ok || bad "metrics.csv has $rows rows"
-head -1 "$run/metrics.csv" | grep -q "^version,env_steps" && ok || bad "metrics.csv header"
+head -1 "$run/metrics.csv" | grep -q "^step,env_steps" && ok || bad "metrics.csv header"
 expect_fail "--force" train "${small[@]}" --steps 500 --out "$run"
+# The TensorBoard event file holds one event per metrics row, plus the version event.
+events=$(ls "$run"/events.out.tfevents.* | head -1)
+if tb=$("$python" "$here/independent_reader.py" --events "$proto_dir" "$events" 2>&1); then
+  [ "$(awk '/^events/ {print $2}' <<<"$tb")" -eq $((rows + 1)) ] && ok || bad "events: $tb"
+  grep -q "success" <<<"$tb" && grep -q "policy_lag" <<<"$tb" && ok || bad "event tags: $tb"
+else
+  bad "event file unreadable: $tb"
+fi
 # Resume continues the version count; a damaged newest checkpoint falls back to the one before.
 last=$(tail -1 "$run/metrics.csv" | cut -d, -f1)
 newest=$(ls "$run/checkpoints" | sort | tail -1)

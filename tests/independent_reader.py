@@ -6,6 +6,7 @@ public definitions, and the messages come from protoc's Python output for our .p
 Prints the same summary figures `rilo log stat` prints, so the test can compare them.
 
 usage: independent_reader.py PROTO_DIR LOG_FILE
+       independent_reader.py --events PROTO_DIR EVENTS_FILE   (a TensorBoard event file)
 """
 import importlib
 import os
@@ -59,13 +60,38 @@ def records(path):
         pos += 16 + length
 
 
-def main():
-    proto_dir, log_file = sys.argv[1], sys.argv[2]
+def compile_proto(proto_dir, name):
     out_dir = tempfile.mkdtemp()
     subprocess.run(["protoc", f"--python_out={out_dir}", "-I", proto_dir,
-                    os.path.join(proto_dir, "rilo", "trajectory.proto")], check=True)
+                    os.path.join(proto_dir, *name.split("/"))], check=True)
     sys.path.insert(0, out_dir)
-    pb = importlib.import_module("rilo.trajectory_pb2")
+    return importlib.import_module(name.replace("/", ".").replace(".proto", "_pb2"))
+
+
+def read_events(proto_dir, events_file):
+    """TensorBoard event file: prints the event count and the scalar tags."""
+    pb = compile_proto(proto_dir, "tensorboard/event.proto")
+    events = 0
+    tags = set()
+    for i, payload in enumerate(records(events_file)):
+        e = pb.Event()
+        e.ParseFromString(payload)
+        if i == 0:
+            assert e.file_version == "brain.Event:2", "first event must name the file version"
+        else:
+            assert e.WhichOneof("what") == "summary"
+            tags.update(v.tag for v in e.summary.value)
+        events += 1
+    print(f"events {events}")
+    print("tags " + " ".join(sorted(tags)))
+
+
+def main():
+    if sys.argv[1] == "--events":
+        read_events(sys.argv[2], sys.argv[3])
+        return
+    proto_dir, log_file = sys.argv[1], sys.argv[2]
+    pb = compile_proto(proto_dir, "rilo/trajectory.proto")
 
     it = records(log_file)
     first = pb.LogRecord()

@@ -1,0 +1,40 @@
+// Training curves: one row of named scalars per update, to <dir>/metrics.csv and to a
+// TensorBoard event file <dir>/events.out.tfevents.<time>.<pid>.rilo (TFRecord framing of
+// Event protos, proto/tensorboard/event.proto), so `tensorboard --logdir runs/` shows them.
+// Thread safety: one writer per run, used by one thread.
+#ifndef RILO_RUNNER_METRICS_WRITER_H_
+#define RILO_RUNNER_METRICS_WRITER_H_
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/record_io.h"
+
+namespace rilo::runner {
+
+class MetricsWriter {
+ public:
+  // `columns` name the values of every row; the CSV gets "step" first. `append` continues an
+  // existing metrics.csv (a resumed run) instead of starting a new one.
+  MetricsWriter(const std::string& dir, std::vector<std::string> columns, bool append);
+  ~MetricsWriter();
+  MetricsWriter(const MetricsWriter&) = delete;
+  MetricsWriter& operator=(const MetricsWriter&) = delete;
+
+  void Write(int64_t step, const std::vector<double>& values);
+  // Flushes the CSV and fsyncs the event file.
+  void Flush();
+
+  const std::string& events_path() const { return events_->path(); }
+
+ private:
+  std::vector<std::string> columns_;
+  std::FILE* csv_ = nullptr;
+  std::unique_ptr<RecordWriter> events_;
+};
+
+}  // namespace rilo::runner
+
+#endif  // RILO_RUNNER_METRICS_WRITER_H_
