@@ -63,9 +63,9 @@ add_subdirectory(common)          # checks, RNG, CRC32C, record framing, files, 
 add_subdirectory(transport)       # ZeroMQ sockets with deadlines and caps
 add_subdirectory(env)             # grid worlds and the shortest-path planner
 add_subdirectory(trajectory_log)  # trajectory logs: LogRecord files in TFRecord framing
-add_subdirectory(expert)          # experts that record state-only demos
 add_subdirectory(model)           # LibTorch networks shared by actors and the learner
 add_subdirectory(actor)           # actors: batched environments and inference
+add_subdirectory(expert)          # experts that record state-only demos
 add_subdirectory(learner)         # A2C learner
 add_subdirectory(runner)          # wiring: a training run of learner + actors in one process
 add_subdirectory(cli)             # the `rilo` command

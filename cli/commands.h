@@ -6,6 +6,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <string>
+#include <vector>
+
 #include "rilo/train_config.pb.h"
 
 namespace rilo::cli {
@@ -24,6 +27,13 @@ struct GridFlags {
   std::string env = "grid-f";
   std::string moves = "4-way";
   int size = 13;
+  std::vector<CLI::Option*> options;  // to tell whether any was given
+  bool given() const {
+    for (const CLI::Option* o : options) {
+      if (o->count() > 0) return true;
+    }
+    return false;
+  }
 };
 void AddGridFlags(CLI::App* command, GridFlags* flags);
 

@@ -1,11 +1,13 @@
 // rilo demos: record expert demonstrations (states only) to a trajectory log.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "cli/commands.h"
 #include "common/error.h"
 #include "common/progress.h"
 #include "expert/demo_recorder.h"
+#include "expert/policy_demos.h"
 
 namespace rilo::cli {
 namespace {
@@ -21,9 +23,14 @@ struct DemosFlags {
 };
 
 void RunDemos(const DemosFlags& flags) {
-  if (flags.expert != "planner") {
+  const bool planner = flags.expert == "planner";
+  if (!planner && !std::filesystem::exists(flags.expert)) {
     throw InputError("--expert " + flags.expert +
-                     ": accepted: planner (trained policies arrive with the learner)");
+                     ": accepted: planner, or a trained run folder / policy.pb");
+  }
+  if (!planner && flags.grid.given()) {
+    throw InputError("--env, --moves and --size come from the policy " + flags.expert +
+                     "; drop them");
   }
   expert::DemoRecording recording;
   recording.env.kind = env::ParseGridKind(flags.grid.env);
@@ -33,28 +40,34 @@ void RunDemos(const DemosFlags& flags) {
   recording.seed = flags.seed;
   recording.out = flags.out;
   recording.overwrite = flags.force;
-  recording.producer = "rilo demos --expert planner";
+  recording.producer = "rilo demos --expert " + flags.expert;
 
   std::unique_ptr<ProgressReporter> progress;
   if (!flags.quiet)
     progress = std::make_unique<ProgressReporter>("demos", flags.episodes, "episodes");
-  const expert::DemoSummary summary = expert::RecordPlannerDemos(recording, [&](uint64_t done) {
+  const auto report = [&](uint64_t done) {
     if (progress) progress->Update(done);
-  });
+  };
+  const expert::DemoSummary summary =
+      planner ? expert::RecordPlannerDemos(recording, report)
+              : expert::RecordPolicyDemos(flags.expert, recording, report);
   if (progress) progress->Finish(flags.episodes);
 
   const trajlog::LogStats& s = summary.stats;
-  std::printf("wrote %s: %llu %s %s demos by the planner expert, %llu bytes\n", flags.out.c_str(),
-              static_cast<unsigned long long>(s.trajectories), flags.grid.env.c_str(),
-              flags.grid.moves.c_str(), static_cast<unsigned long long>(summary.bytes));
+  std::printf("wrote %s: %llu %s %s demos by the %s expert, %llu bytes\n", flags.out.c_str(),
+              static_cast<unsigned long long>(s.trajectories), summary.env.c_str(),
+              summary.moves.c_str(), planner ? "planner" : flags.expert.c_str(),
+              static_cast<unsigned long long>(summary.bytes));
   std::printf(
       "success rate %.4f (goal %llu, trap %llu, timeout %llu), mean actions %.2f, "
       "mean actions on success %.2f\n",
       s.success_rate(), static_cast<unsigned long long>(s.goals),
       static_cast<unsigned long long>(s.traps), static_cast<unsigned long long>(s.timeouts),
       s.mean_actions(), s.mean_success_actions());
-  std::printf("layouts redrawn because the goal was out of reach: %llu\n",
-              static_cast<unsigned long long>(summary.maps_redrawn));
+  if (planner) {
+    std::printf("layouts redrawn because the goal was out of reach: %llu\n",
+                static_cast<unsigned long long>(summary.maps_redrawn));
+  }
 }
 
 }  // namespace
@@ -63,7 +76,8 @@ void AddDemosCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("demos", "record expert demonstrations (states only)");
   auto flags = std::make_shared<DemosFlags>();
   AddGridFlags(cmd, &flags->grid);
-  cmd->add_option("--expert", flags->expert, "the expert: planner (optimal shortest paths)")
+  cmd->add_option("--expert", flags->expert,
+                  "the expert: planner (optimal shortest paths), or a trained run folder")
       ->capture_default_str();
   cmd->add_option("--episodes", flags->episodes, "episodes to record")
       ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))

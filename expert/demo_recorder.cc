@@ -22,6 +22,8 @@ DemoSummary RecordPlannerDemos(const DemoRecording& recording,
       options);
 
   DemoSummary summary;
+  summary.env = std::string(env::GridKindName(world.config().kind));
+  summary.moves = std::string(env::MoveStyleName(world.config().moves));
   Trajectory trajectory;
   for (uint64_t episode = 0; episode < recording.episodes; ++episode) {
     world.Reset();

@@ -23,6 +23,8 @@ struct DemoRecording {
 };
 
 struct DemoSummary {
+  std::string env;  // what the demos were recorded in
+  std::string moves;
   trajlog::LogStats stats;
   uint64_t bytes = 0;
   uint64_t maps_redrawn = 0;  // layouts drawn again because the goal was out of reach

@@ -45,7 +45,6 @@ done
 expect_fail "bishop" demos --moves bishop --out "$tmp/x.tfrecord"
 expect_fail "grid-x" demos --env grid-x --out "$tmp/x.tfrecord"
 expect_fail "--out" demos --episodes 3
-expect_fail "planner" demos --expert runs/nothing --out "$tmp/x.tfrecord"
 expect_fail "--episodes" demos --episodes 0 --out "$tmp/x.tfrecord"
 expect_fail "size = 40" demos --size 40 --out "$tmp/x.tfrecord"
 expect_fail "size = 12" env show --env grid-p --size 12
@@ -158,6 +157,15 @@ grep -q "^success rate" <<<"$eval_out" && ok || bad "eval: $eval_out"
 grep -q "moves outside the 4-way set" <<<"$eval_out" && ok || bad "eval --expert-moves: $eval_out"
 expect_fail "bishop" eval --policy "$run" --expert-moves bishop
 expect_fail "not a rilo policy" eval --policy "$log"
+# Demos from the trained policy: states only, in the policy's own environment.
+expect_ok demos --expert "$run" --episodes 40 --out "$tmp/policy-demos.tfrecord" --quiet
+pstat=$("$rilo" log stat "$tmp/policy-demos.tfrecord")
+grep -q "1 header + 40 trajectories" <<<"$pstat" && grep -q "move style:  king" <<<"$pstat" \
+  && ok || bad "policy demos: $pstat"
+"$rilo" log cat "$tmp/policy-demos.tfrecord" --json | grep -q '"actions"' \
+  && bad "policy demos hold actions" || ok
+expect_fail "come from the policy" demos --expert "$run" --moves knight --out "$tmp/x.tfrecord"
+expect_fail "accepted: planner" demos --expert "$tmp/no-such-run" --out "$tmp/x.tfrecord"
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
