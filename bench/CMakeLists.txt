@@ -10,4 +10,5 @@ if(RILO_BUILD_TESTS)
   add_test(NAME bench_smoke COMMAND rilo_bench --benchmark_min_time=0.001
            --benchmark_filter=grid-f/knight|BM_ObservationEncoding|BM_ReadFramingOnly)
   set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120)
+  rilo_sanitizer_environment(bench_smoke)
 endif()

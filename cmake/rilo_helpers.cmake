@@ -33,6 +33,14 @@ function(rilo_library name)
   rilo_target_settings(${name})
 endfunction()
 
+# Sanitizer runtime settings for a test (ASan builds only): our LeakSanitizer suppressions.
+function(rilo_sanitizer_environment test)
+  if(RILO_SANITIZE)
+    set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT
+                 "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
+  endif()
+endfunction()
+
 # rilo_test(NAME SRCS ... DEPS ... [LABELS ...]): a GoogleTest binary registered with ctest.
 function(rilo_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SRCS;DEPS;LABELS" ${ARGN})
@@ -47,6 +55,7 @@ function(rilo_test name)
     set(ARG_TIMEOUT 300)
   endif()
   set_tests_properties(${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  rilo_sanitizer_environment(${name})
   if(ARG_LABELS)
     set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}")
   endif()

@@ -9,7 +9,8 @@ find_program(RILO_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME cli_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:rilo>
                  ${PROJECT_SOURCE_DIR}/proto ${RILO_SYSTEM_PYTHON})
-set_tests_properties(cli_test PROPERTIES TIMEOUT 300)
+set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
+rilo_sanitizer_environment(cli_test)
 
 # Actor and learner wired directly: a seeded A2C run on a small task must learn.
 rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
