@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "env/grid_world.h"
+#include "model/test_networks.h"
 #include "trajectory_log/trajectory_log.h"
 
 namespace rilo::learner {
@@ -19,17 +20,7 @@ env::GridConfig Grid() {
   return g;
 }
 
-model::PolicyNetworkConfig Network() {
-  model::PolicyNetworkConfig c;
-  c.height = 7;
-  c.width = 7;
-  c.num_features = 3;
-  c.num_actions = 4;
-  c.channels = 4;
-  c.norm_groups = 2;
-  c.hidden = 16;
-  return c;
-}
+model::PolicyNetworkConfig Network() { return model::testing::TinyNetwork(7, 4); }
 
 // Random-walk episodes with uniform behaviour log-probabilities.
 std::vector<TrajectoryMessage> Episodes(int count, uint64_t seed) {

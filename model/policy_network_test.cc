@@ -3,20 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "model/test_networks.h"
 
 namespace rilo::model {
 namespace {
 
 PolicyNetworkConfig Small(HeadKind head) {
-  PolicyNetworkConfig c;
-  c.height = 5;
-  c.width = 5;
-  c.num_features = 3;
-  c.num_actions = 8;
-  c.channels = 8;
+  PolicyNetworkConfig c = testing::TinyNetwork(5, 8, 8, head);
   c.norm_groups = 4;
-  c.hidden = 32;
-  c.head = head;
   return c;
 }
 

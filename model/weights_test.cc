@@ -6,21 +6,12 @@
 
 #include "common/error.h"
 #include "model/policy_network.h"
+#include "model/test_networks.h"
 
 namespace rilo::model {
 namespace {
 
-PolicyNetworkConfig Tiny() {
-  PolicyNetworkConfig c;
-  c.height = 5;
-  c.width = 5;
-  c.num_features = 3;
-  c.num_actions = 4;
-  c.channels = 4;
-  c.norm_groups = 2;
-  c.hidden = 16;
-  return c;
-}
+PolicyNetworkConfig Tiny() { return testing::TinyNetwork(5, 4); }
 
 torch::Tensor Forward(PolicyNetwork& net, const torch::Tensor& maps, const torch::Tensor& f) {
   torch::NoGradGuard no_grad;
