@@ -223,7 +223,24 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   }
 
   impl_->net->train();
-  const model::PolicyOutput out = impl_->net->Sequence(maps, features);
+  model::PolicyOutput out;
+  if (impl_->net->config().head == model::HeadKind::kFeedForward) {
+    // Episodes differ in length (grid-f: 1 to 26 steps, mean about 6 for a young policy), so
+    // most of the padded [T, B] batch is padding: run the network on the real steps only and
+    // scatter the outputs back.
+    const torch::Tensor real = mask.flatten().nonzero().squeeze(1);
+    model::RecurrentState none;
+    const model::PolicyOutput packed =
+        impl_->net->Step(maps.flatten(0, 1).index_select(0, real),
+                         features.flatten(0, 1).index_select(0, real), &none);
+    out.logits = torch::zeros({t_len * b_size, packed.logits.size(1)})
+                     .index_copy(0, real, packed.logits)
+                     .view({t_len, b_size, -1});
+    out.values =
+        torch::zeros({t_len * b_size}).index_copy(0, real, packed.values).view({t_len, b_size});
+  } else {
+    out = impl_->net->Sequence(maps, features);
+  }
   const torch::Tensor log_pi = BehaviourLogProbs(out.logits, actions, config_.epsilon);
   const VTraceTargets targets =
       VTrace(log_pi.detach() - behaviour, rewards, out.values.detach(), mask, config_.gamma,
