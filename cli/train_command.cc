@@ -136,8 +136,17 @@ void AddTrainCommand(CLI::App& app) {
                     &TrainConfig::set_hidden);
   Override<double>(cmd, f.get(), "lr", "Adam learning rate", &TrainConfig::learning_rate,
                    &TrainConfig::set_learning_rate);
+  Override<double>(cmd, f.get(), "lr-end", "learning rate at the end of its decay",
+                   &TrainConfig::learning_rate_end, &TrainConfig::set_learning_rate_end);
+  Override<uint64_t>(cmd, f.get(), "lr-decay-steps", "env steps of the learning-rate decay",
+                     &TrainConfig::learning_rate_decay_steps,
+                     &TrainConfig::set_learning_rate_decay_steps);
   Override<double>(cmd, f.get(), "entropy", "entropy bonus", &TrainConfig::entropy_coef,
                    &TrainConfig::set_entropy_coef);
+  Override<double>(cmd, f.get(), "entropy-end", "entropy bonus at the end of its decay",
+                   &TrainConfig::entropy_coef_end, &TrainConfig::set_entropy_coef_end);
+  Override<uint64_t>(cmd, f.get(), "entropy-decay-steps", "env steps of the entropy decay",
+                     &TrainConfig::entropy_decay_steps, &TrainConfig::set_entropy_decay_steps);
   Override<double>(cmd, f.get(), "epsilon", "epsilon-greedy rate", &TrainConfig::epsilon,
                    &TrainConfig::set_epsilon);
   Override<int32_t>(cmd, f.get(), "checkpoint-every", "updates between checkpoints",

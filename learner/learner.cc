@@ -11,6 +11,7 @@
 #include "env/grid_observation.h"
 #include "learner/a2c_loss.h"
 #include "learner/returns.h"
+#include "learner/schedule.h"
 #include "model/policy_network.h"
 #include "model/weights.h"
 
@@ -27,6 +28,9 @@ void ValidateLearnerConfig(const LearnerConfig& c) {
   require(c.learning_rate > 0 && c.learning_rate < 1, "learning_rate", c.learning_rate, "(0, 1)");
   require(c.value_coef >= 0, "value_coef", c.value_coef, ">= 0");
   require(c.entropy_coef >= 0, "entropy_coef", c.entropy_coef, ">= 0");
+  require(c.entropy_coef_end >= 0, "entropy_coef_end", c.entropy_coef_end, ">= 0");
+  require(c.learning_rate_end > 0 && c.learning_rate_end < 1, "learning_rate_end",
+          c.learning_rate_end, "(0, 1)");
   require(c.trace_lambda >= 0 && c.trace_lambda <= 1, "trace_lambda", c.trace_lambda, "[0, 1]");
   require(c.rho_bar > 0, "rho_bar", c.rho_bar, "> 0");
   require(c.c_bar > 0, "c_bar", c.c_bar, "> 0");
@@ -112,6 +116,8 @@ std::string Learner::SaveCheckpoint(const std::map<std::string, int64_t>& counte
   archive.write("optimizer", optimizer);
   archive.write("version", torch::tensor({version_}, torch::kInt64));
   archive.write("v", torch::tensor({v_}, torch::kFloat64));
+  archive.write("learned_steps",
+                torch::tensor({static_cast<int64_t>(learned_steps_)}, torch::kInt64));
   for (const auto& [name, value] : counters) {
     archive.write("counter." + name, torch::tensor({value}, torch::kInt64));
   }
@@ -153,6 +159,9 @@ std::map<std::string, int64_t> Learner::LoadCheckpoint(const std::string& bytes)
     torch::Tensor v;
     archive.read("v", v);
     v_ = v.item<double>();
+    torch::Tensor learned;
+    archive.read("learned_steps", learned);
+    learned_steps_ = static_cast<uint64_t>(learned.item<int64_t>());
     for (const std::string& key : archive.keys()) {
       if (key.rfind("counter.", 0) == 0) {
         torch::Tensor c;
@@ -252,9 +261,16 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
     const torch::Tensor var = ((advantages - mean).pow(2) * mask).sum() / count;
     advantages = (advantages - mean) / (var.sqrt() + 1e-6) * mask;
   }
+  const double lr = LinearSchedule(config_.learning_rate, config_.learning_rate_end,
+                                   config_.learning_rate_decay_steps, learned_steps_);
+  const double entropy_coef = LinearSchedule(config_.entropy_coef, config_.entropy_coef_end,
+                                             config_.entropy_decay_steps, learned_steps_);
+  for (auto& group : impl_->optimizer.param_groups()) {
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+  }
   A2CLossOptions loss_options;
   loss_options.value_coef = config_.value_coef;
-  loss_options.entropy_coef = config_.entropy_coef;
+  loss_options.entropy_coef = entropy_coef;
   loss_options.huber_delta = config_.huber_delta;
   loss_options.behaviour_epsilon = config_.epsilon;
   const A2CLossTerms loss =
@@ -266,6 +282,9 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
       torch::nn::utils::clip_grad_norm_(impl_->net->parameters(), config_.grad_clip);
   impl_->optimizer.step();
   ++version_;
+  learned_steps_ += static_cast<uint64_t>(metrics.states);
+  metrics.learning_rate = lr;
+  metrics.entropy_coef = entropy_coef;
 
   metrics.version = version_;
   metrics.episodes = b_size;

@@ -20,9 +20,16 @@ namespace rilo::learner {
 
 struct LearnerConfig {
   double gamma = 0.9;
+  // Adam's learning rate, moving linearly to learning_rate_end over learning_rate_decay_steps
+  // env steps (0: constant).
   double learning_rate = 3e-4;
+  double learning_rate_end = 3e-4;
+  uint64_t learning_rate_decay_steps = 0;
   double value_coef = 0.25;
+  // The entropy bonus, scheduled the same way.
   double entropy_coef = 0.01;
+  double entropy_coef_end = 0.01;
+  uint64_t entropy_decay_steps = 0;
   double huber_delta = 1.0;
   // V-trace: lambda of the trace, and the truncation of the importance ratios.
   double trace_lambda = 0.95;
@@ -53,6 +60,8 @@ struct UpdateMetrics {
   double value_loss = 0;
   double entropy = 0;
   double grad_norm = 0;
+  double learning_rate = 0;  // as scheduled for this update
+  double entropy_coef = 0;
   double policy_lag = 0;  // mean (current version - acting version) over episodes
   int64_t max_policy_lag = 0;
 };
@@ -86,6 +95,8 @@ class Learner {
 
   int64_t version() const { return version_; }
   double success_rate() const { return v_; }
+  // Env steps (states) learned from so far; drives the schedules.
+  uint64_t learned_steps() const { return learned_steps_; }
 
  private:
   struct Impl;
@@ -93,6 +104,7 @@ class Learner {
   LearnerConfig config_;
   int64_t version_ = 0;
   double v_ = 0.0;
+  uint64_t learned_steps_ = 0;
 };
 
 }  // namespace rilo::learner

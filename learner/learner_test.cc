@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "env/grid_world.h"
+#include "learner/schedule.h"
 #include "model/test_networks.h"
 #include "trajectory_log/trajectory_log.h"
 
@@ -97,6 +98,37 @@ TEST(LearnerTest, BadTrajectoriesAreRefusedNamingTheProblem) {
   EXPECT_THROW(a.CheckTrajectory(short_log_probs), InputError);
   EXPECT_THROW(a.Update({good, nan}), InputError);
   EXPECT_EQ(a.version(), 0);  // no update happened
+}
+
+TEST(LearnerTest, ScheduleFunction) {
+  EXPECT_DOUBLE_EQ(LinearSchedule(1.0, 0.0, 0, 5), 1.0);  // no decay
+  EXPECT_DOUBLE_EQ(LinearSchedule(1.0, 0.0, 100, 0), 1.0);
+  EXPECT_DOUBLE_EQ(LinearSchedule(1.0, 0.0, 100, 25), 0.75);
+  EXPECT_DOUBLE_EQ(LinearSchedule(1.0, 0.0, 100, 100), 0.0);
+  EXPECT_DOUBLE_EQ(LinearSchedule(1.0, 0.0, 100, 1000), 0.0);
+}
+
+TEST(LearnerTest, LearningRateAndEntropyFollowTheirSchedulesOverLearnedSteps) {
+  LearnerConfig config;
+  config.learning_rate = 1e-3;
+  config.learning_rate_end = 1e-4;
+  config.learning_rate_decay_steps = 200;
+  config.entropy_coef = 0.05;
+  config.entropy_coef_end = 0.0;
+  config.entropy_decay_steps = 100;
+  Learner a(Grid(), Network(), config, 7);
+  uint64_t steps = 0;
+  for (int i = 0; i < 6; ++i) {
+    const UpdateMetrics m = a.Update(Episodes(8, 30 + i));
+    EXPECT_DOUBLE_EQ(m.learning_rate, LinearSchedule(1e-3, 1e-4, 200, steps));
+    EXPECT_DOUBLE_EQ(m.entropy_coef, LinearSchedule(0.05, 0.0, 100, steps));
+    steps += static_cast<uint64_t>(m.states);
+    EXPECT_EQ(a.learned_steps(), steps);
+  }
+  // The schedules' position survives a checkpoint.
+  Learner b(Grid(), Network(), config, 8);
+  b.LoadCheckpoint(a.SaveCheckpoint({}));
+  EXPECT_EQ(b.learned_steps(), steps);
 }
 
 TEST(LearnerTest, SuccessRateAverageFollowsOutcomes) {

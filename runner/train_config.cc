@@ -68,6 +68,10 @@ TrainConfig DefaultTrainConfig() {
   c.set_grad_clip(learner.grad_clip);
   c.set_max_policy_lag(20);
   c.set_success_rate_step(learner.success_rate_step);
+  c.set_learning_rate_end(learner.learning_rate_end);
+  c.set_learning_rate_decay_steps(learner.learning_rate_decay_steps);
+  c.set_entropy_coef_end(learner.entropy_coef_end);
+  c.set_entropy_decay_steps(learner.entropy_decay_steps);
   c.set_env_steps(2000000);
   c.set_seed(1);
   c.set_checkpoint_every(100);
@@ -140,6 +144,10 @@ learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
   l.grad_clip = c.grad_clip();
   l.epsilon = c.epsilon();
   l.success_rate_step = c.success_rate_step();
+  l.learning_rate_end = c.learning_rate_end();
+  l.learning_rate_decay_steps = c.learning_rate_decay_steps();
+  l.entropy_coef_end = c.entropy_coef_end();
+  l.entropy_decay_steps = c.entropy_decay_steps();
   learner::ValidateLearnerConfig(l);
   return l;
 }

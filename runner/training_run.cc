@@ -100,11 +100,12 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
                  static_cast<unsigned long long>(learned_steps), learner.success_rate());
   }
 
-  MetricsWriter metrics(options.out,
-                        {"env_steps", "elapsed_s", "states_per_s", "episodes", "success", "v",
-                         "mean_length", "mean_return", "policy_loss", "value_loss", "entropy",
-                         "grad_norm", "policy_lag", "max_policy_lag"},
-                        options.resume);
+  MetricsWriter metrics(
+      options.out,
+      {"env_steps", "elapsed_s", "states_per_s", "episodes", "success", "v", "mean_length",
+       "mean_return", "policy_loss", "value_loss", "entropy", "grad_norm", "learning_rate",
+       "entropy_coef", "policy_lag", "max_policy_lag"},
+      options.resume);
 
   PolicyUpdate weights;
   auto checkpoint = [&] {
@@ -144,11 +145,11 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double rate =
             elapsed > 0 ? static_cast<double>(learned_steps - start_steps) / elapsed : 0;
-        metrics.Write(
-            m.version,
-            {static_cast<double>(learned_steps), elapsed, rate, static_cast<double>(m.episodes),
-             m.success, m.v, m.mean_length, m.mean_return, m.policy_loss, m.value_loss, m.entropy,
-             m.grad_norm, m.policy_lag, static_cast<double>(m.max_policy_lag)});
+        metrics.Write(m.version, {static_cast<double>(learned_steps), elapsed, rate,
+                                  static_cast<double>(m.episodes), m.success, m.v, m.mean_length,
+                                  m.mean_return, m.policy_loss, m.value_loss, m.entropy,
+                                  m.grad_norm, m.learning_rate, m.entropy_coef, m.policy_lag,
+                                  static_cast<double>(m.max_policy_lag)});
         if (m.version % config.checkpoint_every() == 0) checkpoint();
         if (options.progress && progress.Due()) {
           char detail[160];
