@@ -1,7 +1,8 @@
-# rilo_bench: Google Benchmark binary; items_per_second counts steps, maps or records.
-add_executable(rilo_bench env_bench.cc log_bench.cc model_bench.cc)
+# rilo_bench: Google Benchmark binary; items_per_second counts steps, maps or records;
+# BM_EndToEnd reports the embedded pipeline against the tight loops as counters.
+add_executable(rilo_bench env_bench.cc log_bench.cc model_bench.cc pipeline_bench.cc)
 target_include_directories(rilo_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rilo_bench PRIVATE rilo_model rilo_expert rilo_env rilo_common benchmark::benchmark
+target_link_libraries(rilo_bench PRIVATE rilo_runner rilo_model rilo_expert rilo_env rilo_common benchmark::benchmark
                       benchmark::benchmark_main)
 rilo_target_settings(rilo_bench)
 

@@ -6,6 +6,7 @@
 
 #include <torch/torch.h>
 
+#include "model/compute_threads.h"
 #include "model/policy_network.h"
 
 namespace rilo::bench {
@@ -26,7 +27,7 @@ model::PolicyNetworkConfig GridF(int channels) {
 torch::Tensor Maps(int64_t n) { return torch::randint(-1, 4, {n, 13, 13}).to(torch::kFloat32); }
 
 void Inference(benchmark::State& state) {
-  torch::set_num_threads(1);
+  model::UseOneComputeThread();
   const int64_t batch = state.range(0);
   const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)));
   model::PolicyNetwork net(config);
@@ -43,7 +44,7 @@ void Inference(benchmark::State& state) {
 }
 
 void TrainStep(benchmark::State& state) {
-  torch::set_num_threads(1);
+  model::UseOneComputeThread();
   const int64_t steps = 8;
   const int64_t batch = state.range(0) / steps;
   const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)));

@@ -5,6 +5,7 @@
 
 #include <torch/torch.h>
 
+#include "model/compute_threads.h"
 #include "actor/actor.h"
 #include "actor/evaluation.h"
 #include "cli/commands.h"
@@ -23,7 +24,7 @@ struct EvalFlags {
 };
 
 void RunEval(const EvalFlags& f) {
-  torch::set_num_threads(1);
+  model::UseOneComputeThread();
   const model::LoadedPolicy policy = model::ReadSnapshot(f.policy);
   actor::EvaluationConfig config;
   config.episodes = f.episodes;

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "actor/actor.h"
+#include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
 
 namespace rilo::expert {
@@ -10,6 +11,7 @@ namespace rilo::expert {
 DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecording& recording,
                               const std::function<void(uint64_t)>& progress) {
   if (recording.episodes == 0) throw InputError("episodes = 0; accepted: at least 1");
+  model::UseOneComputeThread();
   const model::LoadedPolicy policy = model::ReadSnapshot(policy_path);
   actor::ActorConfig config;
   config.env = policy.env;

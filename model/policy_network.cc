@@ -26,6 +26,14 @@ PolicyNetworkImpl::PolicyNetworkImpl(const PolicyNetworkConfig& config) : config
   }
   policy_ = register_module("policy", nn::Linear(config_.hidden, config_.num_actions));
   value_ = register_module("value", nn::Linear(config_.hidden, 1));
+  // Near-uniform initial policy: logits start at 1% of the default init. Adam's first steps
+  // move every weight by about the learning rate in the sign of its gradient; through the
+  // encoder's wide fan-in (16 x 13 x 13 inputs into the head) that coherent step moved the
+  // logits so far that a 16-channel learner's entropy fell from 1.36 to 0.61 in one update
+  // and to 3e-7 in 25 (docs/learning.md), and a collapsed policy gets no entropy gradient back.
+  torch::NoGradGuard no_grad;
+  policy_->weight.mul_(0.01);
+  policy_->bias.zero_();
 }
 
 int64_t PolicyNetworkImpl::encoding_size() const {

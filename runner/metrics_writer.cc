@@ -3,10 +3,13 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "common/check.h"
 #include "common/error.h"
+#include "common/file_util.h"
 #include "tensorboard/event.pb.h"
 
 namespace rilo::runner {
@@ -16,12 +19,34 @@ double WallTime() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+// Keeps the header and the rows whose step is at most `last_step`; returns whether the file
+// had a header to keep.
+bool TrimRows(const std::string& path, int64_t last_step) {
+  std::ifstream in(path);
+  std::string line, kept;
+  if (!std::getline(in, line)) return false;
+  kept = line + "\n";
+  int64_t dropped = 0;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (std::strtoll(line.c_str(), nullptr, 10) <= last_step) {
+      kept += line + "\n";
+    } else {
+      ++dropped;
+    }
+  }
+  if (dropped > 0) WriteFileAtomically(path, kept);
+  return true;
+}
+
 }  // namespace
 
-MetricsWriter::MetricsWriter(const std::string& dir, std::vector<std::string> columns, bool append)
+MetricsWriter::MetricsWriter(const std::string& dir, std::vector<std::string> columns,
+                             int64_t resumed_step)
     : columns_(std::move(columns)) {
   const std::filesystem::path csv_path = std::filesystem::path(dir) / "metrics.csv";
-  const bool had_rows = append && std::filesystem::exists(csv_path);
+  const bool had_rows = resumed_step >= 0 && std::filesystem::exists(csv_path) &&
+                        TrimRows(csv_path.string(), resumed_step);
   csv_ = std::fopen(csv_path.c_str(), had_rows ? "a" : "w");
   if (csv_ == nullptr) throw IoError("cannot open " + csv_path.string());
   if (!had_rows) {
@@ -53,7 +78,7 @@ void MetricsWriter::Write(int64_t step, const std::vector<double>& values) {
   event.set_step(step);
   tensorboard::Summary* summary = event.mutable_summary();
   for (size_t i = 0; i < values.size(); ++i) {
-    std::fprintf(csv_, ",%.6g", values[i]);
+    std::fprintf(csv_, ",%.10g", values[i]);  // counters stay exact to 1e10
     tensorboard::SummaryValue* v = summary->add_value();
     v->set_tag(columns_[i]);
     v->set_simple_value(static_cast<float>(values[i]));

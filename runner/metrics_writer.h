@@ -16,9 +16,11 @@ namespace rilo::runner {
 
 class MetricsWriter {
  public:
-  // `columns` name the values of every row; the CSV gets "step" first. `append` continues an
-  // existing metrics.csv (a resumed run) instead of starting a new one.
-  MetricsWriter(const std::string& dir, std::vector<std::string> columns, bool append);
+  // `columns` name the values of every row; the CSV gets "step" first. A fresh run
+  // (resumed_step < 0) starts a new metrics.csv. A resumed run continues the existing one
+  // after dropping its rows past `resumed_step`: a run killed between checkpoints wrote rows
+  // for updates that the resumed run does again, and a step must not appear twice.
+  MetricsWriter(const std::string& dir, std::vector<std::string> columns, int64_t resumed_step);
   ~MetricsWriter();
   MetricsWriter(const MetricsWriter&) = delete;
   MetricsWriter& operator=(const MetricsWriter&) = delete;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <future>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "common/progress.h"
 #include "learner/learner.h"
 #include "learner/learner_service.h"
+#include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
 #include "runner/metrics_writer.h"
 #include "runner/train_config.h"
@@ -73,10 +75,11 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   }
   WriteFileAtomically((out / "config.pbtxt").string(), FormatTrainConfig(config));
 
-  torch::set_num_threads(1);
+  model::UseOneComputeThread();
   learner::Learner learner(grid, network, LearnerConfigOf(config), config.seed());
   TrainingSummary summary;
   uint64_t learned_steps = 0;
+  int64_t earlier_ms = 0;  // training time of the runs this one resumes
   if (options.resume) {
     for (const fs::path& path : Checkpoints(checkpoint_dir)) {
       try {
@@ -85,6 +88,7 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
         learner.LoadCheckpoint(ReadFileToString(path.string()));
         learned_steps =
             static_cast<uint64_t>(counters.count("env_steps") ? counters.at("env_steps") : 0);
+        earlier_ms = counters.count("elapsed_ms") ? counters.at("elapsed_ms") : 0;
         summary.resumed_from = path.string();
         break;
       } catch (const InputError& e) {
@@ -105,13 +109,21 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
       {"env_steps", "elapsed_s", "states_per_s", "episodes", "success", "v", "mean_length",
        "mean_return", "policy_loss", "value_loss", "entropy", "grad_norm", "learning_rate",
        "entropy_coef", "policy_lag", "max_policy_lag"},
-      options.resume);
+      options.resume ? learner.version() : -1);
 
+  const auto start = std::chrono::steady_clock::now();
+  // Training time over all the runs of this folder (what elapsed_s in metrics.csv counts).
+  auto elapsed_seconds = [&] {
+    return 1e-3 * static_cast<double>(earlier_ms) +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   PolicyUpdate weights;
   auto checkpoint = [&] {
     WriteFileAtomically(
         (checkpoint_dir / CheckpointName(learner.version())).string(),
-        learner.SaveCheckpoint({{"env_steps", static_cast<int64_t>(learned_steps)}}));
+        learner.SaveCheckpoint(
+            {{"env_steps", static_cast<int64_t>(learned_steps)},
+             {"elapsed_ms", static_cast<int64_t>(std::llround(1e3 * elapsed_seconds()))}}));
     const std::vector<fs::path> all = Checkpoints(checkpoint_dir);
     for (size_t i = static_cast<size_t>(config.keep_checkpoints()); i < all.size(); ++i) {
       fs::remove(all[i]);
@@ -129,7 +141,6 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
 
   ProgressReporter progress("train", config.env_steps(), "steps");
-  const auto start = std::chrono::steady_clock::now();
   const uint64_t start_steps = learned_steps;
   learner::LearnerServiceConfig service_config;
   service_config.batch_episodes = config.batch_episodes();
@@ -141,11 +152,11 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   learner::LearnerService service(
       context, service_config, &learner, [&](const learner::UpdateMetrics& m) {
         learned_steps += static_cast<uint64_t>(m.states);
-        const double elapsed =
+        const double session =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double rate =
-            elapsed > 0 ? static_cast<double>(learned_steps - start_steps) / elapsed : 0;
-        metrics.Write(m.version, {static_cast<double>(learned_steps), elapsed, rate,
+            session > 0 ? static_cast<double>(learned_steps - start_steps) / session : 0;
+        metrics.Write(m.version, {static_cast<double>(learned_steps), elapsed_seconds(), rate,
                                   static_cast<double>(m.episodes), m.success, m.v, m.mean_length,
                                   m.mean_return, m.policy_loss, m.value_loss, m.entropy,
                                   m.grad_norm, m.learning_rate, m.entropy_coef, m.policy_lag,

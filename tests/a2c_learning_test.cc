@@ -9,6 +9,7 @@
 
 #include <torch/torch.h>
 
+#include "model/compute_threads.h"
 #include "actor/actor.h"
 #include "learner/learner.h"
 
@@ -17,7 +18,7 @@ namespace {
 
 TEST(A2CLearningTest, FourWayOnAnOpenGridReachesHighSuccess) {
   // One intra-op thread: reductions in a fixed order, so the run is the same every time.
-  torch::set_num_threads(1);
+  model::UseOneComputeThread();
   env::GridConfig grid;
   grid.kind = env::GridKind::kFull;
   grid.size = 7;

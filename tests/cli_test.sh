@@ -137,13 +137,21 @@ else
 fi
 # Resume continues the version count; a damaged newest checkpoint falls back to the one before.
 last=$(tail -1 "$run/metrics.csv" | cut -d, -f1)
+last_elapsed=$(tail -1 "$run/metrics.csv" | cut -d, -f3)
 newest=$(ls "$run/checkpoints" | sort | tail -1)
 printf 'garbage' >"$run/checkpoints/ckpt-9999999999.pt"
+# A row past the newest checkpoint, as a run killed between checkpoints leaves behind.
+tail -1 "$run/metrics.csv" | sed "s/^$last,/$((last + 1)),/" >>"$run/metrics.csv"
 resumed=$("$rilo" train --resume "$run" --steps 6000 --quiet 2>&1) && ok || bad "resume failed: $resumed"
 grep -q "is damaged" <<<"$resumed" && ok || bad "damaged checkpoint not reported: $resumed"
 grep -q "resuming from .*$newest" <<<"$resumed" && ok || bad "did not resume from $newest: $resumed"
 first=$(awk -F, -v last="$last" 'NR > 1 && $1 == last + 1 {print $1; exit}' "$run/metrics.csv")
 [ -n "$first" ] && ok || bad "no update $((last + 1)) after resuming at $last"
+dups=$(cut -d, -f1 "$run/metrics.csv" | sort | uniq -d | wc -l)
+[ "$dups" -eq 0 ] && ok || bad "metrics.csv repeats $dups steps after resuming"
+# elapsed_s counts the training time of both runs.
+awk -F, -v last="$last" -v e="$last_elapsed" 'NR > 1 && $1 == last + 1 {exit !($3 >= e)}' \
+  "$run/metrics.csv" && ok || bad "elapsed_s restarted after resuming"
 # SIGINT stops cleanly with a final checkpoint.
 "$rilo" train "${small[@]}" --steps 100000000 --out "$tmp/sigint" --quiet >"$tmp/sigint.log" 2>&1 &
 pid=$!

@@ -1,0 +1,141 @@
+// End-to-end against the tight loops, in one run (the machine is noisy, so the figure that
+// matters is the ratio): the embedded training pipeline (learner + one actor thread over
+// inproc://, grid-f 4-way dense, the default config at the given width) learns from a fixed
+// env-step budget; then, in the same process and on the same network, the two tight loops
+// that bound it: batched inference at the actor's batch (one state per environment) and a
+// training step at the learner's measured mean states per update.
+//
+// With one intra-op thread per role, acting and learning run side by side on the two cores,
+// so the pipeline can go no faster than the slower of the two loops: `ceiling` =
+// min(act, learn) states/s and `ratio` = end_to_end / ceiling. `split` is the bound if the
+// work could be split perfectly over two cores, 2 / (1/act + 1/learn), shown for reference.
+#include <benchmark/benchmark.h>
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "model/compute_threads.h"
+#include "model/policy_network.h"
+#include "runner/train_config.h"
+#include "runner/training_run.h"
+#include "tests/testing/temp_path.h"
+
+namespace rilo::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// Runs `body` repeatedly for at least `min_seconds`; returns calls per second.
+template <typename Body>
+double CallsPerSecond(double min_seconds, Body body) {
+  body();  // warm-up: first-call allocations and lazy initialisation
+  int64_t calls = 0;
+  const Clock::time_point start = Clock::now();
+  while (Seconds(start) < min_seconds) {
+    body();
+    ++calls;
+  }
+  return static_cast<double>(calls) / Seconds(start);
+}
+
+// Random maps in the paper's cell codes (the network makes its input planes from them).
+torch::Tensor Maps(const model::PolicyNetworkConfig& config, int64_t n) {
+  return torch::randint(-1, 4, {n, config.height, config.width}).to(torch::kFloat32);
+}
+
+double InferenceStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t batch) {
+  model::PolicyNetwork net(config);
+  net->eval();
+  const torch::Tensor maps = Maps(config, batch);
+  const torch::Tensor features = torch::rand({batch, config.num_features});
+  torch::NoGradGuard no_grad;
+  model::RecurrentState none;
+  return static_cast<double>(batch) * CallsPerSecond(2.0, [&] {
+           benchmark::DoNotOptimize(net->Step(maps, features, &none).logits);
+         });
+}
+
+double TrainStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t states) {
+  model::PolicyNetwork net(config);
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
+  const torch::Tensor maps = Maps(config, states);
+  const torch::Tensor features = torch::rand({states, config.num_features});
+  model::RecurrentState none;
+  return static_cast<double>(states) * CallsPerSecond(2.0, [&] {
+           const model::PolicyOutput out = net->Step(maps, features, &none);
+           const torch::Tensor loss = out.logits.logsumexp(-1).mean() + out.values.pow(2).mean();
+           adam.zero_grad();
+           loss.backward();
+           adam.step();
+         });
+}
+
+void EndToEnd(benchmark::State& state) {
+  const int channels = static_cast<int>(state.range(0));
+  const int hidden = static_cast<int>(state.range(1));
+  const uint64_t budget = static_cast<uint64_t>(state.range(2));
+  TrainConfig config = runner::DefaultTrainConfig();
+  config.set_env("grid-f");
+  config.set_moves("4-way");
+  config.set_reward("dense");
+  config.set_channels(channels);
+  config.set_hidden(hidden);
+  config.set_env_steps(budget);
+  config.set_checkpoint_every(1 << 30);  // only the final checkpoint
+  const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
+
+  for (auto _ : state) {
+    const std::string dir = testing::TempPath("pipeline_bench_run");
+    runner::TrainingRunOptions options;
+    options.out = dir;
+    options.progress = false;
+    std::FILE* sink = std::fopen("/dev/null", "w");
+    options.log = sink;
+    const std::atomic<bool> stop{false};
+    const Clock::time_point start = Clock::now();
+    const runner::TrainingSummary summary = runner::RunTraining(config, options, stop);
+    const double seconds = Seconds(start);
+    std::fclose(sink);
+    std::filesystem::remove_all(dir);
+
+    model::UseOneComputeThread();
+    const int64_t states_per_update =
+        std::max<int64_t>(1, static_cast<int64_t>(summary.env_steps) / summary.version);
+    const double act = InferenceStatesPerSecond(network, config.envs_per_actor());
+    const double learn = TrainStatesPerSecond(network, states_per_update);
+    const double end_to_end = static_cast<double>(summary.env_steps) / seconds;
+    const double ceiling = std::min(act, learn);
+    state.counters["end_to_end"] = end_to_end;
+    state.counters["act"] = act;
+    state.counters["learn"] = learn;
+    state.counters["states_per_update"] = static_cast<double>(states_per_update);
+    state.counters["ceiling"] = ceiling;
+    state.counters["ratio"] = end_to_end / ceiling;
+    state.counters["split"] = 2.0 / (1.0 / act + 1.0 / learn);
+    state.counters["learn_GFLOP/s"] =
+        6.0 * static_cast<double>(model::MultiplyAddsPerState(network)) * learn * 1e-9;
+  }
+}
+
+// {channels, hidden, env-step budget}
+BENCHMARK(EndToEnd)
+    ->Name("BM_EndToEnd")
+    ->ArgNames({"channels", "hidden", "steps"})
+    ->Args({8, 128, 200000})
+    ->Args({16, 256, 200000})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace rilo::bench
