@@ -4,7 +4,7 @@ rilo_library(rilo_common
   DEPS Threads::Threads ZLIB::ZLIB)
 
 rilo_test(common_test
-  SRCS crc32c_test.cc record_io_test.cc rng_test.cc
+  SRCS crc32c_test.cc progress_test.cc record_io_test.cc rng_test.cc
   DEPS rilo_common)
 # Replaces operator new to watch allocation sizes, so it gets a binary of its own.
 rilo_test(record_io_alloc_test

@@ -48,7 +48,8 @@ void ProgressReporter::Finish(uint64_t done, const std::string& detail) {
 void ProgressReporter::Print(uint64_t done, bool final, const std::string& detail) {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  const uint64_t here = done > resumed_ ? done - resumed_ : 0;
+  const double rate = elapsed > 0 ? static_cast<double>(here) / elapsed : 0.0;
   const double pct =
       total_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total_) : 100.0;
   std::string remaining;

@@ -20,12 +20,16 @@ class ProgressReporter {
   void Finish(uint64_t done, const std::string& detail = {});
   // Whether the next Update would print (to skip building an expensive detail).
   bool Due() const;
+  // For work that continues an earlier run: `done` was reached before this reporter started,
+  // so the rate and the time left count only what is done from here.
+  void ResumeFrom(uint64_t done) { resumed_ = done; }
 
  private:
   void Print(uint64_t done, bool final, const std::string& detail);
 
   std::string label_;
   uint64_t total_;
+  uint64_t resumed_ = 0;
   std::string unit_;
   std::FILE* out_;
   bool tty_;

@@ -59,7 +59,6 @@ TrainConfig DefaultTrainConfig() {
   c.set_gamma(learner.gamma);
   c.set_learning_rate(learner.learning_rate);
   c.set_value_coef(learner.value_coef);
-  c.set_entropy_coef(learner.entropy_coef);
   c.set_huber_delta(learner.huber_delta);
   c.set_trace_lambda(learner.trace_lambda);
   c.set_rho_bar(learner.rho_bar);
@@ -68,11 +67,15 @@ TrainConfig DefaultTrainConfig() {
   c.set_grad_clip(learner.grad_clip);
   c.set_max_policy_lag(20);
   c.set_success_rate_step(learner.success_rate_step);
-  c.set_learning_rate_end(learner.learning_rate_end);
-  c.set_learning_rate_decay_steps(learner.learning_rate_decay_steps);
-  c.set_entropy_coef_end(learner.entropy_coef_end);
-  c.set_entropy_decay_steps(learner.entropy_decay_steps);
-  c.set_env_steps(2000000);
+  // The training recipe (docs/learning.md): a wide entropy bonus early that decays, and a
+  // learning rate that decays over the run. Constant entropy 0.01 and lr 3e-4 plateaued at
+  // 81% greedy success on grid-f 4-way after 2M steps; with these schedules 92.5% at 4M.
+  c.set_entropy_coef(0.05);
+  c.set_entropy_coef_end(0.005);
+  c.set_entropy_decay_steps(1500000);
+  c.set_learning_rate_end(3e-5);
+  c.set_learning_rate_decay_steps(5000000);
+  c.set_env_steps(5000000);
   c.set_seed(1);
   c.set_checkpoint_every(100);
   c.set_keep_checkpoints(3);

@@ -141,6 +141,7 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
 
   ProgressReporter progress("train", config.env_steps(), "steps");
+  progress.ResumeFrom(learned_steps);
   const uint64_t start_steps = learned_steps;
   learner::LearnerServiceConfig service_config;
   service_config.batch_episodes = config.batch_episodes();
