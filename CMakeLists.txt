@@ -66,6 +66,7 @@ add_subdirectory(trajectory_log)  # trajectory logs: LogRecord files in TFRecord
 add_subdirectory(model)           # LibTorch networks shared by actors and the learner
 add_subdirectory(actor)           # actors: batched environments and inference
 add_subdirectory(expert)          # experts that record state-only demos
+add_subdirectory(discriminator_service)  # imitation rewards: pairs, scores, the discriminator
 add_subdirectory(learner)         # A2C learner
 add_subdirectory(runner)          # wiring: a training run of learner + actors in one process
 add_subdirectory(cli)             # the `rilo` command
