@@ -1,9 +1,10 @@
-# rilo_discriminator: the discriminator service (between actors and learner): imitation-reward
-# arithmetic (pairs, scores, normalization), the discriminator network, and the service.
+# rilo_discriminator: the discriminator role (between actors and learner): imitation-reward
+# arithmetic (pairs, scores, normalization; no LibTorch), the discriminator network, and the
+# scoring and training core the service runs.
 rilo_library(rilo_discriminator
-  SRCS imitation_reward.cc
-  DEPS rilo_common)
+  SRCS discriminator.cc discriminator_network.cc imitation_reward.cc
+  DEPS rilo_model rilo_trajectory_log rilo_env rilo_common rilo_proto)
 
 rilo_test(discriminator_test
-  SRCS imitation_reward_test.cc
-  DEPS rilo_discriminator)
+  SRCS discriminator_test.cc imitation_reward_test.cc
+  DEPS rilo_discriminator rilo_expert)

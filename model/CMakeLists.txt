@@ -1,7 +1,7 @@
 # rilo_model: the LibTorch networks shared by actors (inference) and the learner (training).
 # Only files that need LibTorch include it; network_config.h does not.
 rilo_library(rilo_model
-  SRCS compute_threads.cc network_config.cc policy_network.cc policy_snapshot.cc weights.cc
+  SRCS compute_threads.cc network_config.cc policy_network.cc state_encoder.cc policy_snapshot.cc weights.cc
   DEPS rilo_common rilo_env rilo_proto ${TORCH_LIBRARIES})
 
 rilo_test(model_test

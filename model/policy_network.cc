@@ -8,17 +8,7 @@ namespace nn = torch::nn;
 
 PolicyNetworkImpl::PolicyNetworkImpl(const PolicyNetworkConfig& config) : config_(config) {
   ValidatePolicyNetworkConfig(config_);
-  const int64_t in_channels = config_.input == InputEncoding::kPlanes ? 3 : 1;
-  const int64_t c = config_.channels;
-  for (int i = 0; i < config_.conv_layers; ++i) {
-    convs_.push_back(
-        register_module("conv" + std::to_string(i),
-                        nn::Conv2d(nn::Conv2dOptions(i == 0 ? in_channels : c, c, 3).padding(1))));
-    if (i > 0 && config_.norm_groups > 0) {
-      norms_.push_back(register_module(
-          "norm" + std::to_string(i), nn::GroupNorm(nn::GroupNormOptions(config_.norm_groups, c))));
-    }
-  }
+  encoder_ = StateEncoder(*this, EncoderConfigOf(config_));
   if (config_.head == HeadKind::kFeedForward) {
     hidden_ = register_module("hidden", nn::Linear(encoding_size(), config_.hidden));
   } else {
@@ -36,27 +26,10 @@ PolicyNetworkImpl::PolicyNetworkImpl(const PolicyNetworkConfig& config) : config
   policy_->bias.zero_();
 }
 
-int64_t PolicyNetworkImpl::encoding_size() const {
-  return int64_t{config_.channels} * config_.height * config_.width + config_.num_features;
-}
-
-torch::Tensor PolicyNetworkImpl::InputPlanes(const torch::Tensor& maps) const {
-  if (config_.input == InputEncoding::kPaper) return (maps / 3.0).unsqueeze(1);
-  return torch::stack({maps.eq(-1.0), maps.eq(2.0), maps.eq(3.0)}, 1).to(torch::kFloat32);
-}
+int64_t PolicyNetworkImpl::encoding_size() const { return encoder_.output_size(); }
 
 torch::Tensor PolicyNetworkImpl::Encode(const torch::Tensor& maps, const torch::Tensor& features) {
-  RILO_CHECK_EQ(maps.dim(), 3);
-  RILO_CHECK_EQ(maps.size(1), config_.height);
-  RILO_CHECK_EQ(maps.size(2), config_.width);
-  RILO_CHECK_EQ(features.size(-1), config_.num_features);
-  torch::Tensor x = torch::relu(convs_[0]->forward(InputPlanes(maps)));
-  for (size_t i = 1; i < convs_.size(); ++i) {
-    torch::Tensor y = convs_[i]->forward(x);
-    if (!norms_.empty()) y = norms_[i - 1]->forward(y);
-    x = torch::relu(x + y);
-  }
-  return torch::cat({x.flatten(1), features}, 1);
+  return encoder_.Forward(maps, features);
 }
 
 RecurrentState PolicyNetworkImpl::InitialState(int64_t batch) const {
@@ -104,11 +77,8 @@ PolicyOutput PolicyNetworkImpl::Sequence(const torch::Tensor& maps, const torch:
 }
 
 int64_t MultiplyAddsPerState(const PolicyNetworkConfig& c) {
-  const int64_t cells = int64_t{c.height} * c.width;
-  const int64_t in = c.input == InputEncoding::kPlanes ? 3 : 1;
-  int64_t macs = cells * c.channels * in * 9;
-  macs += int64_t{c.conv_layers - 1} * cells * c.channels * c.channels * 9;
-  const int64_t enc = cells * c.channels + c.num_features;
+  int64_t macs = EncoderMultiplyAdds(EncoderConfigOf(c));
+  const int64_t enc = int64_t{c.height} * c.width * c.channels + c.num_features;
   macs += c.head == HeadKind::kFeedForward ? enc * c.hidden : 4 * c.hidden * (enc + c.hidden);
   macs += int64_t{c.hidden} * (c.num_actions + 1);
   return macs;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "model/network_config.h"
+#include "model/state_encoder.h"
 
 namespace rilo::model {
 
@@ -48,13 +49,10 @@ class PolicyNetworkImpl : public torch::nn::Module {
   int64_t encoding_size() const;
 
  private:
-  torch::Tensor InputPlanes(const torch::Tensor& maps) const;
-
   PolicyNetworkConfig config_;
-  std::vector<torch::nn::Conv2d> convs_;     // registered as conv0, conv1, ...
-  std::vector<torch::nn::GroupNorm> norms_;  // norm1, norm2, ... (one per residual layer)
-  torch::nn::Linear hidden_{nullptr};        // feed-forward head
-  torch::nn::LSTMCell lstm_{nullptr};        // recurrent head
+  StateEncoder encoder_;               // registers conv0, conv1, ..., norm1, ... here
+  torch::nn::Linear hidden_{nullptr};  // feed-forward head
+  torch::nn::LSTMCell lstm_{nullptr};  // recurrent head
   torch::nn::Linear policy_{nullptr};
   torch::nn::Linear value_{nullptr};
 };

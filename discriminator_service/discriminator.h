@@ -1,0 +1,90 @@
+// The discriminator role's core, without sockets: it holds the expert demos (states only), and
+// for a batch of learner trajectories scores the tau = 1 ones with D, attaches their
+// normalized imitation rewards, and takes one Adam step of D on expert pairs (label 1) against
+// the same batch's learner pairs (label 0), as the paper's Algorithm 1 does: the rewards come
+// from D before its update. tau = 0 trajectories pass through untouched.
+// Thread safety: one thread at a time.
+#ifndef RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_H_
+#define RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/rng.h"
+#include "discriminator_service/imitation_reward.h"
+#include "env/grid_config.h"
+#include "model/state_encoder.h"
+#include "rilo/messages.pb.h"
+#include "rilo/trajectory.pb.h"
+
+namespace rilo::discriminator {
+
+struct DiscriminatorConfig {
+  ImitationMethod method = ImitationMethod::kAtd;
+  Normalization normalization = Normalization::kFixed;
+  PairOptions pairs;
+  double learning_rate = 1e-4;  // Adam, the paper's
+  int hidden = 256;             // D's MLP and pair layer width, the paper's
+  // D's encoder sizes (its own weights; the policy's design).
+  int conv_layers = 5;
+  int channels = 16;
+  int norm_groups = 4;
+  uint64_t seed = 1;
+};
+
+// Throws InputError naming the field.
+void ValidateDiscriminatorConfig(const DiscriminatorConfig& config);
+
+struct ScoreMetrics {
+  int64_t scored = 0;           // tau = 1 trajectories scored
+  int64_t passed = 0;           // tau = 0 trajectories passed through
+  double loss = 0;              // BCE of this update
+  double expert_accuracy = 0;   // share of expert pairs with D > 0.5
+  double learner_accuracy = 0;  // share of learner pairs with D < 0.5
+  double mean_mu = 0;           // mu_t over the scored steps
+  double stddev_mu = 0;
+  double imitation_reward = 0;  // mean r_imt summed per scored episode
+  double offset = 0;            // what normalization subtracted
+};
+
+// Loads the demos of a trajectory log for `env`: refuses a log of another environment or map
+// size (InputError naming both). Returns at least one trajectory with at least one action.
+std::vector<Trajectory> LoadExpertDemos(const std::string& path, const env::GridConfig& env);
+
+class Discriminator {
+ public:
+  Discriminator(const env::GridConfig& env, const DiscriminatorConfig& config,
+                std::vector<Trajectory> expert_demos);
+  ~Discriminator();
+  Discriminator(const Discriminator&) = delete;
+  Discriminator& operator=(const Discriminator&) = delete;
+
+  // Scores and trains on `batch` in place (see the top of this file).
+  ScoreMetrics ScoreAndTrain(std::vector<TrajectoryMessage>* batch);
+
+  // D's probabilities for the method's pairs of one trajectory's states, without training
+  // (for tests and evaluation). Pairs are drawn from `rng`.
+  std::vector<double> PairProbabilities(const Trajectory& trajectory, Rng& rng);
+
+  // D, its Adam state and the pair RNG; LoadCheckpoint throws InputError when the checkpoint
+  // is damaged or of another shape.
+  std::string SaveCheckpoint() const;
+  void LoadCheckpoint(const std::string& bytes);
+
+  int64_t updates() const { return updates_; }
+  const DiscriminatorConfig& config() const { return config_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  DiscriminatorConfig config_;
+  std::vector<Trajectory> demos_;
+  Rng rng_;
+  int64_t updates_ = 0;
+};
+
+}  // namespace rilo::discriminator
+
+#endif  // RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_H_

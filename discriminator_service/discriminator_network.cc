@@ -1,0 +1,42 @@
+#include "discriminator_service/discriminator_network.h"
+
+#include "common/check.h"
+#include "common/error.h"
+
+namespace rilo::discriminator {
+namespace nn = torch::nn;
+
+DiscriminatorNetworkImpl::DiscriminatorNetworkImpl(const DiscriminatorNetworkConfig& config)
+    : config_(config) {
+  if (config_.hidden < 1) {
+    throw InputError("discriminator hidden = " + std::to_string(config_.hidden) +
+                     " is invalid; accepted: at least 1 (the paper uses 256)");
+  }
+  encoder_ = model::StateEncoder(*this, config_.encoder);
+  embed1_ = register_module("embed1", nn::Linear(encoder_.output_size(), config_.hidden));
+  embed2_ = register_module("embed2", nn::Linear(config_.hidden, config_.hidden));
+  pair1_ = register_module("pair1", nn::Linear(config_.hidden, config_.hidden));
+  pair2_ = register_module("pair2", nn::Linear(config_.hidden, 1));
+}
+
+torch::Tensor DiscriminatorNetworkImpl::Embed(const torch::Tensor& maps,
+                                              const torch::Tensor& features) {
+  const torch::Tensor e = encoder_.Forward(maps, features);
+  return torch::relu(embed2_->forward(torch::relu(embed1_->forward(e))));
+}
+
+torch::Tensor DiscriminatorNetworkImpl::PairLogits(const torch::Tensor& embeddings,
+                                                   const torch::Tensor& first,
+                                                   const torch::Tensor& second) {
+  RILO_CHECK_EQ(embeddings.dim(), 2);
+  RILO_CHECK_EQ(first.numel(), second.numel());
+  // Row N is the zero embedding; -1 indexes it.
+  const int64_t n = embeddings.size(0);
+  const torch::Tensor padded = torch::cat({embeddings, torch::zeros({1, embeddings.size(1)})}, 0);
+  const auto row = [n](const torch::Tensor& index) { return index.masked_fill(index < 0, n); };
+  const torch::Tensor diff =
+      padded.index_select(0, row(first)) - padded.index_select(0, row(second));
+  return pair2_->forward(torch::relu(pair1_->forward(diff))).squeeze(-1);
+}
+
+}  // namespace rilo::discriminator

@@ -1,0 +1,67 @@
+#include "model/state_encoder.h"
+
+#include <string>
+
+#include "common/check.h"
+
+namespace rilo::model {
+namespace nn = torch::nn;
+
+StateEncoderConfig EncoderConfigOf(const PolicyNetworkConfig& config) {
+  StateEncoderConfig e;
+  e.height = config.height;
+  e.width = config.width;
+  e.num_features = config.num_features;
+  e.input = config.input;
+  e.conv_layers = config.conv_layers;
+  e.channels = config.channels;
+  e.norm_groups = config.norm_groups;
+  return e;
+}
+
+StateEncoder::StateEncoder(nn::Module& owner, const StateEncoderConfig& config) : config_(config) {
+  const int64_t in_channels = config_.input == InputEncoding::kPlanes ? 3 : 1;
+  const int64_t c = config_.channels;
+  for (int i = 0; i < config_.conv_layers; ++i) {
+    convs_.push_back(owner.register_module(
+        "conv" + std::to_string(i),
+        nn::Conv2d(nn::Conv2dOptions(i == 0 ? in_channels : c, c, 3).padding(1))));
+    if (i > 0 && config_.norm_groups > 0) {
+      norms_.push_back(owner.register_module(
+          "norm" + std::to_string(i), nn::GroupNorm(nn::GroupNormOptions(config_.norm_groups, c))));
+    }
+  }
+}
+
+int64_t StateEncoder::output_size() const {
+  return int64_t{config_.channels} * config_.height * config_.width + config_.num_features;
+}
+
+torch::Tensor StateEncoder::InputPlanes(const torch::Tensor& maps) const {
+  if (config_.input == InputEncoding::kPaper) return (maps / 3.0).unsqueeze(1);
+  return torch::stack({maps.eq(-1.0), maps.eq(2.0), maps.eq(3.0)}, 1).to(torch::kFloat32);
+}
+
+torch::Tensor StateEncoder::Forward(const torch::Tensor& maps, const torch::Tensor& features) {
+  RILO_CHECK(!convs_.empty()) << "StateEncoder used before construction";
+  RILO_CHECK_EQ(maps.dim(), 3);
+  RILO_CHECK_EQ(maps.size(1), config_.height);
+  RILO_CHECK_EQ(maps.size(2), config_.width);
+  RILO_CHECK_EQ(features.size(-1), config_.num_features);
+  torch::Tensor x = torch::relu(convs_[0]->forward(InputPlanes(maps)));
+  for (size_t i = 1; i < convs_.size(); ++i) {
+    torch::Tensor y = convs_[i]->forward(x);
+    if (!norms_.empty()) y = norms_[i - 1]->forward(y);
+    x = torch::relu(x + y);
+  }
+  return torch::cat({x.flatten(1), features}, 1);
+}
+
+int64_t EncoderMultiplyAdds(const StateEncoderConfig& c) {
+  const int64_t cells = int64_t{c.height} * c.width;
+  const int64_t in = c.input == InputEncoding::kPlanes ? 3 : 1;
+  return cells * c.channels * in * 9 +
+         int64_t{c.conv_layers - 1} * cells * c.channels * c.channels * 9;
+}
+
+}  // namespace rilo::model

@@ -1,0 +1,54 @@
+// The paper's state encoder (appendix B), shared by the policy network and the discriminator
+// (each with its own weights): the map as input planes, `conv_layers` 3x3 convolutions, every
+// layer after the first residual, x = relu(x + norm(conv(x))), flattened and joined with the
+// extra features. Not a module of its own: it registers its layers in the owning module as
+// conv0, conv1, ... and norm1, norm2, ..., so a network's parameter names stay flat.
+// Thread safety: as the owning module (one thread at a time).
+#ifndef RILO_MODEL_STATE_ENCODER_H_
+#define RILO_MODEL_STATE_ENCODER_H_
+
+#include <torch/torch.h>
+
+#include <vector>
+
+#include "model/network_config.h"
+
+namespace rilo::model {
+
+struct StateEncoderConfig {
+  int height = 13;
+  int width = 13;
+  int num_features = 3;
+  InputEncoding input = InputEncoding::kPlanes;
+  int conv_layers = 5;
+  int channels = 16;
+  int norm_groups = 4;  // 0: no normalization
+};
+
+// The encoder part of a policy network's config.
+StateEncoderConfig EncoderConfigOf(const PolicyNetworkConfig& config);
+
+class StateEncoder {
+ public:
+  StateEncoder() = default;
+  StateEncoder(torch::nn::Module& owner, const StateEncoderConfig& config);
+
+  // maps [N, H, W] in the paper's cell codes, features [N, F] -> [N, output_size()].
+  torch::Tensor Forward(const torch::Tensor& maps, const torch::Tensor& features);
+  int64_t output_size() const;
+  const StateEncoderConfig& config() const { return config_; }
+
+ private:
+  torch::Tensor InputPlanes(const torch::Tensor& maps) const;
+
+  StateEncoderConfig config_;
+  std::vector<torch::nn::Conv2d> convs_;
+  std::vector<torch::nn::GroupNorm> norms_;
+};
+
+// Multiply-adds of one state through the encoder.
+int64_t EncoderMultiplyAdds(const StateEncoderConfig& config);
+
+}  // namespace rilo::model
+
+#endif  // RILO_MODEL_STATE_ENCODER_H_
