@@ -11,6 +11,7 @@
 #include "env/grid_observation.h"
 #include "learner/a2c_loss.h"
 #include "learner/returns.h"
+#include "learner/reward_assembly.h"
 #include "learner/schedule.h"
 #include "model/policy_network.h"
 #include "model/weights.h"
@@ -39,6 +40,10 @@ void ValidateLearnerConfig(const LearnerConfig& c) {
   require(c.epsilon >= 0 && c.epsilon < 1, "epsilon", c.epsilon, "[0, 1)");
   require(c.success_rate_step > 0 && c.success_rate_step <= 1, "success_rate_step",
           c.success_rate_step, "(0, 1]");
+  require(c.env_reward_weight >= 0 && std::isfinite(c.env_reward_weight), "env_reward_weight",
+          c.env_reward_weight, ">= 0 (1: the env reward, 0: pure imitation)");
+  require(c.imitation_weight >= 0 && std::isfinite(c.imitation_weight), "imitation_weight",
+          c.imitation_weight, ">= 0 (the paper's lambda, 1)");
 }
 
 struct Learner::Impl {
@@ -103,6 +108,14 @@ void Learner::CheckTrajectory(const TrajectoryMessage& m) const {
       throw InputError("trajectory step " + std::to_string(s) +
                        ": reward or behaviour log-probability is not a finite number (log <= 0)");
     }
+  }
+  if (t.imitation_rewards_size() != 0 && t.imitation_rewards_size() != n) {
+    throw InputError("trajectory with " + std::to_string(n) + " actions carries " +
+                     std::to_string(t.imitation_rewards_size()) +
+                     " imitation rewards; expected none or one per action");
+  }
+  for (float r : t.imitation_rewards()) {
+    if (!std::isfinite(r)) throw InputError("trajectory imitation reward is not a finite number");
   }
 }
 
@@ -202,6 +215,9 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   UpdateMetrics metrics;
   int64_t successes = 0;
   double total_return = 0;
+  const RewardWeights weights{config_.env_reward_weight, config_.imitation_weight};
+  double total_imitation = 0;
+  int64_t taus = 0, imitated = 0;
   double total_lag = 0;
   for (int64_t b = 0; b < b_size; ++b) {
     const TrajectoryMessage& m = batch[static_cast<size_t>(b)];
@@ -210,6 +226,9 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
         env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
     impl_->encoder.SetMap(map);
     const int n = t.actions_size();
+    const bool has_imitation = t.imitation_rewards_size() == n;
+    taus += t.tau();
+    imitated += t.tau() && has_imitation;
     for (int s = 0; s < n; ++s) {
       const int64_t at = s * b_size + b;
       const int cell = t.positions(s);  // range checked by CheckTrajectory
@@ -217,7 +236,8 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
                            feature_data + at * f);
       feature_data[at * f + f - 1] = t.tau() ? 1.0f : 0.0f;
       action_data[at] = t.actions(s);
-      reward_data[at] = t.rewards(s);
+      reward_data[at] = static_cast<float>(AssembledReward(weights, t, s));
+      if (t.tau() && has_imitation) total_imitation += t.imitation_rewards(s);
       behaviour_data[at] = m.behaviour_log_probs(s);
       mask_data[at] = 1.0f;
       total_return += t.rewards(s);
@@ -292,6 +312,9 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   metrics.v = v_;
   metrics.mean_length = static_cast<double>(metrics.states) / static_cast<double>(b_size);
   metrics.mean_return = total_return / static_cast<double>(b_size);
+  metrics.tau_rate = static_cast<double>(taus) / static_cast<double>(b_size);
+  metrics.mean_imitation_return =
+      imitated > 0 ? total_imitation / static_cast<double>(imitated) : 0.0;
   metrics.policy_loss = loss.policy.item<double>();
   metrics.value_loss = loss.value.item<double>();
   metrics.entropy = loss.entropy.item<double>();

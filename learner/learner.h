@@ -44,6 +44,11 @@ struct LearnerConfig {
   double epsilon = 0.05;
   // v <- v + success_rate_step * (success - v) per episode.
   double success_rate_step = 0.01;
+  // The reward learned from: env_reward_weight * r_env + imitation_weight * tau * r_imt, the
+  // paper's r_env + lambda * tau * r_imt with lambda = imitation_weight = 1. r_imt comes with
+  // the trajectory from the discriminator (none: 0); env_reward_weight 0 is pure imitation.
+  double env_reward_weight = 1.0;
+  double imitation_weight = 1.0;
 };
 
 void ValidateLearnerConfig(const LearnerConfig& config);
@@ -56,6 +61,9 @@ struct UpdateMetrics {
   double v = 0;            // the moving average after this batch
   double mean_length = 0;  // actions per episode
   double mean_return = 0;  // undiscounted env reward per episode
+  double tau_rate = 0;     // share of episodes with tau = 1 (scored by the discriminator)
+  // Undiscounted r_imt per tau = 1 episode that carried imitation rewards (0 when none did).
+  double mean_imitation_return = 0;
   double policy_loss = 0;
   double value_loss = 0;
   double entropy = 0;

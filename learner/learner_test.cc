@@ -96,8 +96,63 @@ TEST(LearnerTest, BadTrajectoriesAreRefusedNamingTheProblem) {
   TrajectoryMessage short_log_probs = good;
   short_log_probs.clear_behaviour_log_probs();
   EXPECT_THROW(a.CheckTrajectory(short_log_probs), InputError);
+  TrajectoryMessage short_imitation = good;
+  short_imitation.mutable_trajectory()->set_tau(true);
+  short_imitation.mutable_trajectory()->add_imitation_rewards(0.5f);
+  short_imitation.mutable_trajectory()->add_imitation_rewards(0.5f);
+  if (good.trajectory().actions_size() != 2) {
+    EXPECT_THROW(a.CheckTrajectory(short_imitation), InputError);
+  }
+  TrajectoryMessage nan_imitation = good;
+  for (int s = 0; s < good.trajectory().actions_size(); ++s) {
+    nan_imitation.mutable_trajectory()->add_imitation_rewards(s == 0 ? std::nanf("") : 0.0f);
+  }
+  EXPECT_THROW(a.CheckTrajectory(nan_imitation), InputError);
   EXPECT_THROW(a.Update({good, nan}), InputError);
   EXPECT_EQ(a.version(), 0);  // no update happened
+}
+
+TEST(LearnerTest, ImitationRewardsOfTauEpisodesChangeTheUpdate) {
+  std::vector<TrajectoryMessage> plain = Episodes(8, 30);
+  std::vector<TrajectoryMessage> scored = plain;
+  for (size_t i = 0; i < scored.size(); i += 2) {  // every other episode has tau = 1
+    Trajectory* t = scored[i].mutable_trajectory();
+    t->set_tau(true);
+    for (int s = 0; s < t->actions_size(); ++s) t->add_imitation_rewards(s % 2 ? 0.75f : -0.25f);
+  }
+  double imitation = 0;
+  for (size_t i = 0; i < scored.size(); i += 2) {
+    for (float r : scored[i].trajectory().imitation_rewards()) imitation += r;
+  }
+  for (size_t i = 0; i < plain.size(); i += 2) {  // the same tau bits (policy input), no r_imt
+    plain[i].mutable_trajectory()->set_tau(true);
+  }
+  Learner a(Grid(), Network(), LearnerConfig{}, 7);
+  Learner b(Grid(), Network(), LearnerConfig{}, 7);
+  const UpdateMetrics ma = a.Update(plain);
+  const UpdateMetrics mb = b.Update(scored);
+  EXPECT_DOUBLE_EQ(ma.tau_rate, 0.5);
+  EXPECT_DOUBLE_EQ(ma.mean_imitation_return, 0.0);
+  EXPECT_NEAR(mb.mean_imitation_return, imitation / 4, 1e-5);
+  EXPECT_DOUBLE_EQ(ma.mean_return, mb.mean_return);  // env returns only
+  PolicyUpdate wa, wb;
+  a.MakePolicyUpdate(&wa);
+  b.MakePolicyUpdate(&wb);
+  bool differ = false;
+  for (int i = 0; i < wa.tensors_size(); ++i)
+    differ |= wa.tensors(i).data() != wb.tensors(i).data();
+  EXPECT_TRUE(differ) << "imitation rewards did not reach the update";
+
+  // With imitation_weight 0 the imitation rewards are ignored: the same update as without.
+  LearnerConfig no_imitation;
+  no_imitation.imitation_weight = 0.0;
+  Learner c(Grid(), Network(), no_imitation, 7);
+  c.Update(scored);
+  PolicyUpdate wc;
+  c.MakePolicyUpdate(&wc);
+  for (int i = 0; i < wa.tensors_size(); ++i) {
+    EXPECT_EQ(wa.tensors(i).data(), wc.tensors(i).data()) << wa.names(i);
+  }
 }
 
 TEST(LearnerTest, ScheduleFunction) {
