@@ -25,6 +25,8 @@ struct TrainFlags {
   bool print_config = false;
   bool force = false;
   bool quiet = false;
+  bool self_explore = false;   // sets TrainConfig.self_explore
+  bool no_env_reward = false;  // sets TrainConfig.env_reward_weight to 0
   TrainConfig values;  // flag values, applied only where a flag was given
   std::vector<std::function<void(TrainConfig*)>> overrides;
 };
@@ -69,6 +71,8 @@ void RunTrain(const TrainFlags& f) {
     options.overwrite = f.force;
   }
   for (const auto& apply : f.overrides) apply(&config);
+  if (f.self_explore) config.set_self_explore(true);
+  if (f.no_env_reward) config.set_env_reward_weight(0.0);
   runner::ValidateTrainConfig(config);
   if (f.print_config) {
     std::fputs(runner::FormatTrainConfig(config).c_str(), stdout);
@@ -87,6 +91,15 @@ void RunTrain(const TrainFlags& f) {
       static_cast<unsigned long long>(s.received), static_cast<unsigned long long>(s.malformed),
       static_cast<unsigned long long>(s.rejected), static_cast<unsigned long long>(s.stale),
       static_cast<unsigned long long>(s.lost), static_cast<unsigned long long>(s.published));
+  if (s.discriminator) {
+    std::printf(
+        "discriminator: %llu episodes scored, %llu passed (tau = 0), %llu malformed, %llu "
+        "rejected; %llu D updates\n",
+        static_cast<unsigned long long>(s.scored), static_cast<unsigned long long>(s.passed),
+        static_cast<unsigned long long>(s.discriminator_malformed),
+        static_cast<unsigned long long>(s.discriminator_rejected),
+        static_cast<unsigned long long>(s.discriminator_updates));
+  }
   std::printf("run folder %s: config.pbtxt, metrics.csv, checkpoints/, policy.pb\n",
               options.out.c_str());
 }
@@ -151,6 +164,29 @@ void AddTrainCommand(CLI::App& app) {
                    &TrainConfig::set_epsilon);
   Override<int32_t>(cmd, f.get(), "checkpoint-every", "updates between checkpoints",
                     &TrainConfig::checkpoint_every, &TrainConfig::set_checkpoint_every);
+  // Imitation (the discriminator stage): on when --demos is given.
+  OverrideString(cmd, f.get(), "demos", "expert demo log (states only): imitate it",
+                 &TrainConfig::demos, &TrainConfig::set_demos, {});
+  OverrideString(cmd, f.get(), "method", "discriminator input: csd, ssd, rtgd or atd",
+                 &TrainConfig::imitation_method, &TrainConfig::set_imitation_method,
+                 {"csd", "ssd", "rtgd", "atd"});
+  OverrideString(cmd, f.get(), "normalize", "imitation reward normalization", &TrainConfig::normalize,
+                 &TrainConfig::set_normalize, {"fixed", "dynamic"});
+  Override<double>(cmd, f.get(), "lambda", "weight of the imitation reward",
+                   &TrainConfig::imitation_weight, &TrainConfig::set_imitation_weight);
+  Override<int32_t>(cmd, f.get(), "rtgd-gap", "RTGD: minimum gap of rho(t)",
+                    &TrainConfig::rtgd_min_gap, &TrainConfig::set_rtgd_min_gap);
+  Override<int32_t>(cmd, f.get(), "atd-pairs", "ATD: random pairs per step (0: all)",
+                    &TrainConfig::atd_pairs_per_step, &TrainConfig::set_atd_pairs_per_step);
+  Override<double>(cmd, f.get(), "disc-lr", "discriminator Adam learning rate",
+                   &TrainConfig::discriminator_learning_rate,
+                   &TrainConfig::set_discriminator_learning_rate);
+  Override<int32_t>(cmd, f.get(), "disc-batch", "episodes per discriminator step",
+                    &TrainConfig::discriminator_batch, &TrainConfig::set_discriminator_batch);
+  cmd->add_flag("--self-explore", f->self_explore,
+                "self-exploration: tau ~ Bernoulli(1 - v) per episode");
+  cmd->add_flag("--no-env-reward", f->no_env_reward,
+                "pure imitation: learn from the imitation reward only");
   cmd->callback([f] { RunTrain(*f); });
 }
 

@@ -49,24 +49,6 @@ void CheckStates(const Trajectory& t, const env::GridConfig& env) {
 
 }  // namespace
 
-void ValidateDiscriminatorConfig(const DiscriminatorConfig& config) {
-  ValidatePairOptions(config.pairs);
-  if (!(config.learning_rate > 0.0) || !std::isfinite(config.learning_rate)) {
-    throw InputError("discriminator learning_rate = " + std::to_string(config.learning_rate) +
-                     " is invalid; accepted: a positive number (the paper uses 1e-4)");
-  }
-  if (config.hidden < 1 || config.channels < 1 || config.conv_layers < 1) {
-    throw InputError("discriminator sizes (hidden " + std::to_string(config.hidden) +
-                     ", channels " + std::to_string(config.channels) + ", conv_layers " +
-                     std::to_string(config.conv_layers) + ") are invalid; accepted: at least 1");
-  }
-  if (config.norm_groups < 0 || (config.norm_groups > 0 && config.channels % config.norm_groups)) {
-    throw InputError("discriminator norm_groups = " + std::to_string(config.norm_groups) +
-                     " is invalid; accepted: 0 or a divisor of channels (" +
-                     std::to_string(config.channels) + ")");
-  }
-}
-
 std::vector<Trajectory> LoadExpertDemos(const std::string& path, const env::GridConfig& env) {
   trajlog::TrajectoryLogReader reader = trajlog::TrajectoryLogReader::OpenFile(path);
   const LogHeader& header = reader.header();
@@ -161,8 +143,13 @@ Discriminator::Discriminator(const env::GridConfig& env, const DiscriminatorConf
 
 Discriminator::~Discriminator() = default;
 
+void Discriminator::CheckTrajectory(const Trajectory& t) const { CheckStates(t, impl_->env); }
+
 ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch) {
   ScoreMetrics metrics;
+  for (const TrajectoryMessage& m : *batch) {
+    if (m.trajectory().tau()) CheckTrajectory(m.trajectory());
+  }
   std::vector<Trajectory*> learner;
   for (TrajectoryMessage& m : *batch) {
     Trajectory* t = m.mutable_trajectory();
@@ -171,7 +158,6 @@ ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch)
       ++metrics.passed;
       continue;
     }
-    CheckStates(*t, impl_->env);
     learner.push_back(t);
   }
   metrics.scored = static_cast<int64_t>(learner.size());
@@ -257,7 +243,7 @@ ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch)
 }
 
 std::vector<double> Discriminator::PairProbabilities(const Trajectory& trajectory, Rng& rng) {
-  CheckStates(trajectory, impl_->env);
+  CheckTrajectory(trajectory);
   torch::NoGradGuard no_grad;
   impl_->net->eval();
   const TrajectoryPairs pairs =

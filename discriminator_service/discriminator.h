@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/rng.h"
+#include "discriminator_service/discriminator_config.h"
 #include "discriminator_service/imitation_reward.h"
 #include "env/grid_config.h"
 #include "model/state_encoder.h"
@@ -20,22 +21,6 @@
 #include "rilo/trajectory.pb.h"
 
 namespace rilo::discriminator {
-
-struct DiscriminatorConfig {
-  ImitationMethod method = ImitationMethod::kAtd;
-  Normalization normalization = Normalization::kFixed;
-  PairOptions pairs;
-  double learning_rate = 1e-4;  // Adam, the paper's
-  int hidden = 256;             // D's MLP and pair layer width, the paper's
-  // D's encoder sizes (its own weights; the policy's design).
-  int conv_layers = 5;
-  int channels = 16;
-  int norm_groups = 4;
-  uint64_t seed = 1;
-};
-
-// Throws InputError naming the field.
-void ValidateDiscriminatorConfig(const DiscriminatorConfig& config);
 
 struct ScoreMetrics {
   int64_t scored = 0;           // tau = 1 trajectories scored
@@ -61,7 +46,12 @@ class Discriminator {
   Discriminator(const Discriminator&) = delete;
   Discriminator& operator=(const Discriminator&) = delete;
 
-  // Scores and trains on `batch` in place (see the top of this file).
+  // Throws InputError naming the problem when `t` cannot be scored: a layout of another map
+  // size, no states, a state off the map.
+  void CheckTrajectory(const Trajectory& t) const;
+
+  // Scores and trains on `batch` in place (see the top of this file). Throws InputError (and
+  // changes nothing) when a tau = 1 member fails CheckTrajectory.
   ScoreMetrics ScoreAndTrain(std::vector<TrajectoryMessage>* batch);
 
   // D's probabilities for the method's pairs of one trajectory's states, without training

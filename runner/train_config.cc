@@ -4,6 +4,7 @@
 #include <google/protobuf/text_format.h>
 
 #include "common/error.h"
+#include "common/rng.h"
 #include "common/file_util.h"
 
 namespace rilo::runner {
@@ -75,6 +76,18 @@ TrainConfig DefaultTrainConfig() {
   c.set_entropy_decay_steps(1500000);
   c.set_learning_rate_end(3e-5);
   c.set_learning_rate_decay_steps(5000000);
+  const discriminator::DiscriminatorConfig disc;
+  c.set_imitation_method(discriminator::ImitationMethodName(disc.method));
+  c.set_normalize(discriminator::NormalizationName(disc.normalization));
+  c.set_self_explore(false);
+  c.set_imitation_weight(learner.imitation_weight);
+  c.set_env_reward_weight(learner.env_reward_weight);
+  c.set_rtgd_min_gap(disc.pairs.rtgd_min_gap);
+  c.set_atd_pairs_per_step(disc.pairs.atd_pairs_per_step);
+  c.set_discriminator_learning_rate(disc.learning_rate);
+  c.set_discriminator_hidden(disc.hidden);
+  c.set_discriminator_channels(disc.channels);
+  c.set_discriminator_batch(16);
   c.set_env_steps(5000000);
   c.set_seed(1);
   c.set_checkpoint_every(100);
@@ -151,6 +164,8 @@ learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
   l.learning_rate_decay_steps = c.learning_rate_decay_steps();
   l.entropy_coef_end = c.entropy_coef_end();
   l.entropy_decay_steps = c.entropy_decay_steps();
+  l.env_reward_weight = c.env_reward_weight();
+  l.imitation_weight = c.imitation_weight();
   learner::ValidateLearnerConfig(l);
   return l;
 }
@@ -162,8 +177,29 @@ actor::ActorConfig ActorConfigOf(const TrainConfig& c, int actor_id) {
   a.epsilon = c.epsilon();
   a.actor_id = actor_id;
   a.seed = c.seed();
+  a.self_explore = c.self_explore();
   actor::ValidateActorConfig(a);
   return a;
+}
+
+discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
+  discriminator::DiscriminatorConfig d;
+  try {
+    d.method = discriminator::ParseImitationMethod(c.imitation_method());
+    d.normalization = discriminator::ParseNormalization(c.normalize());
+  } catch (const InputError& e) {
+    throw InputError(std::string("train config: ") + e.what());
+  }
+  d.pairs.rtgd_min_gap = c.rtgd_min_gap();
+  d.pairs.atd_pairs_per_step = c.atd_pairs_per_step();
+  d.learning_rate = c.discriminator_learning_rate();
+  d.hidden = c.discriminator_hidden();
+  d.conv_layers = c.conv_layers();
+  d.channels = c.discriminator_channels();
+  d.norm_groups = c.norm_groups();
+  d.seed = DeriveSeed(c.seed(), 77);
+  discriminator::ValidateDiscriminatorConfig(d);
+  return d;
 }
 
 void ValidateTrainConfig(const TrainConfig& c) {
@@ -171,6 +207,13 @@ void ValidateTrainConfig(const TrainConfig& c) {
   NetworkConfigOf(c);
   LearnerConfigOf(c);
   ActorConfigOf(c, 0);
+  DiscriminatorConfigOf(c);
+  Require(c.discriminator_batch() >= 1 && c.discriminator_batch() <= 4096, "discriminator_batch",
+          std::to_string(c.discriminator_batch()), "1 to 4096");
+  Require(!c.self_explore() || !c.demos().empty(), "self_explore", "true",
+          "only with demos (self-exploration switches the imitation reward on and off)");
+  Require(c.env_reward_weight() > 0 || !c.demos().empty(), "env_reward_weight",
+          std::to_string(c.env_reward_weight()), "> 0 without demos (nothing to learn from)");
   Require(c.actors() >= 1 && c.actors() <= 64, "actors", std::to_string(c.actors()), "1 to 64");
   Require(c.batch_episodes() >= 1 && c.batch_episodes() <= 100000, "batch_episodes",
           std::to_string(c.batch_episodes()), "1 to 100000");

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "actor/actor.h"
+#include "discriminator_service/discriminator_config.h"
 #include "env/grid_config.h"
 #include "learner/learner.h"
 #include "model/network_config.h"
@@ -28,6 +29,8 @@ env::GridConfig GridConfigOf(const TrainConfig& config);  // validated
 model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& config);
 learner::LearnerConfig LearnerConfigOf(const TrainConfig& config);
 actor::ActorConfig ActorConfigOf(const TrainConfig& config, int actor_id);
+// The discriminator's settings (used only when config.demos() is set).
+discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& config);
 
 // Checks every field (through each component's validation); throws InputError.
 void ValidateTrainConfig(const TrainConfig& config);

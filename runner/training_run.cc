@@ -20,6 +20,8 @@
 #include "learner/learner_service.h"
 #include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
+#include "runner/checkpoint_files.h"
+#include "runner/discriminator_stage.h"
 #include "runner/metrics_writer.h"
 #include "runner/train_config.h"
 
@@ -27,25 +29,7 @@ namespace rilo::runner {
 namespace fs = std::filesystem;
 namespace {
 
-// Checkpoint files of a run, newest first.
-std::vector<fs::path> Checkpoints(const fs::path& dir) {
-  std::vector<fs::path> out;
-  if (!fs::exists(dir)) return out;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("ckpt-", 0) == 0 && entry.path().extension() == ".pt") {
-      out.push_back(entry.path());
-    }
-  }
-  std::sort(out.begin(), out.end(), std::greater<>());
-  return out;
-}
-
-std::string CheckpointName(int64_t version) {
-  char name[32];
-  std::snprintf(name, sizeof name, "ckpt-%010lld.pt", static_cast<long long>(version));
-  return name;
-}
+constexpr const char* kLearnerCheckpoint = "ckpt";
 
 }  // namespace
 
@@ -71,7 +55,9 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   }
   fs::create_directories(checkpoint_dir);
   if (!options.resume) {
-    for (const fs::path& old : Checkpoints(checkpoint_dir)) fs::remove(old);
+    for (const char* prefix : {kLearnerCheckpoint, "disc"}) {
+      for (const fs::path& old : CheckpointFiles(checkpoint_dir, prefix)) fs::remove(old);
+    }
   }
   WriteFileAtomically((out / "config.pbtxt").string(), FormatTrainConfig(config));
 
@@ -81,7 +67,7 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   uint64_t learned_steps = 0;
   int64_t earlier_ms = 0;  // training time of the runs this one resumes
   if (options.resume) {
-    for (const fs::path& path : Checkpoints(checkpoint_dir)) {
+    for (const fs::path& path : CheckpointFiles(checkpoint_dir, kLearnerCheckpoint)) {
       try {
         learner::Learner candidate(grid, network, LearnerConfigOf(config), config.seed());
         const auto counters = candidate.LoadCheckpoint(ReadFileToString(path.string()));
@@ -104,12 +90,38 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
                  static_cast<unsigned long long>(learned_steps), learner.success_rate());
   }
 
-  MetricsWriter metrics(
-      options.out,
-      {"env_steps", "elapsed_s", "states_per_s", "episodes", "success", "v", "mean_length",
-       "mean_return", "policy_loss", "value_loss", "entropy", "grad_norm", "learning_rate",
-       "entropy_coef", "policy_lag", "max_policy_lag"},
-      options.resume ? learner.version() : -1);
+  const bool imitation = !config.demos().empty();
+  std::vector<std::string> columns = {
+      "env_steps",   "elapsed_s",     "states_per_s",  "episodes", "success",
+      "v",           "mean_length",   "mean_return",   "policy_loss", "value_loss",
+      "entropy",     "grad_norm",     "learning_rate", "entropy_coef", "policy_lag",
+      "max_policy_lag"};
+  if (imitation) {
+    // The imitation stage: tau, r_imt per imitated episode, and the discriminator's latest
+    // scored batch (loss, accuracy on expert and learner pairs, mean and spread of mu_t).
+    for (const char* c : {"tau_rate", "imitation_return", "d_loss", "d_expert_accuracy",
+                          "d_learner_accuracy", "mu_mean", "mu_stddev", "d_updates"}) {
+      columns.push_back(c);
+    }
+  }
+  MetricsWriter metrics(options.out, columns, options.resume ? learner.version() : -1);
+
+  zmq::context_t context;
+  // A short trajectory queue keeps the policy lag small: when the learner falls behind, the
+  // actors wait instead of acting on ever older weights (inproc capacity is both marks).
+  transport::SocketOptions sockets;
+  sockets.send_high_water_mark = std::max(1, config.batch_episodes() / 2);
+  sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
+  learner::LearnerServiceConfig service_config;
+  std::unique_ptr<DiscriminatorStage> discriminator;
+  if (imitation) {
+    discriminator = std::make_unique<DiscriminatorStage>(
+        config, context, sockets, service_config.trajectory_endpoint, checkpoint_dir,
+        options.resume, options.log);
+    std::fprintf(options.log, "discriminator: %zu expert demos from %s, method %s, %s normalization%s\n",
+                 discriminator->demos(), config.demos().c_str(), config.imitation_method().c_str(),
+                 config.normalize().c_str(), config.self_explore() ? ", self-exploration" : "");
+  }
 
   const auto start = std::chrono::steady_clock::now();
   // Training time over all the runs of this folder (what elapsed_s in metrics.csv counts).
@@ -120,36 +132,25 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   PolicyUpdate weights;
   auto checkpoint = [&] {
     WriteFileAtomically(
-        (checkpoint_dir / CheckpointName(learner.version())).string(),
+        (checkpoint_dir / CheckpointFileName(kLearnerCheckpoint, learner.version())).string(),
         learner.SaveCheckpoint(
             {{"env_steps", static_cast<int64_t>(learned_steps)},
              {"elapsed_ms", static_cast<int64_t>(std::llround(1e3 * elapsed_seconds()))}}));
-    const std::vector<fs::path> all = Checkpoints(checkpoint_dir);
-    for (size_t i = static_cast<size_t>(config.keep_checkpoints()); i < all.size(); ++i) {
-      fs::remove(all[i]);
-    }
+    PruneCheckpointFiles(checkpoint_dir, kLearnerCheckpoint, config.keep_checkpoints());
     learner.MakePolicyUpdate(&weights);
     model::WriteSnapshot((out / "policy.pb").string(),
                          model::MakeSnapshot(grid, network, weights, learned_steps));
     metrics.Flush();
   };
 
-  // A short trajectory queue keeps the policy lag small: when the learner falls behind, the
-  // actors wait instead of acting on ever older weights (inproc capacity is both marks).
-  transport::SocketOptions sockets;
-  sockets.send_high_water_mark = std::max(1, config.batch_episodes() / 2);
-  sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
-
   ProgressReporter progress("train", config.env_steps(), "steps");
   progress.ResumeFrom(learned_steps);
   const uint64_t start_steps = learned_steps;
-  learner::LearnerServiceConfig service_config;
   service_config.batch_episodes = config.batch_episodes();
   service_config.max_policy_lag = config.max_policy_lag();
   service_config.max_env_steps =
       config.env_steps() > learned_steps ? config.env_steps() - learned_steps : 1;
   service_config.sockets = sockets;
-  zmq::context_t context;
   learner::LearnerService service(
       context, service_config, &learner, [&](const learner::UpdateMetrics& m) {
         learned_steps += static_cast<uint64_t>(m.states);
@@ -157,11 +158,18 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double rate =
             session > 0 ? static_cast<double>(learned_steps - start_steps) / session : 0;
-        metrics.Write(m.version, {static_cast<double>(learned_steps), elapsed_seconds(), rate,
-                                  static_cast<double>(m.episodes), m.success, m.v, m.mean_length,
-                                  m.mean_return, m.policy_loss, m.value_loss, m.entropy,
-                                  m.grad_norm, m.learning_rate, m.entropy_coef, m.policy_lag,
-                                  static_cast<double>(m.max_policy_lag)});
+        std::vector<double> row = {static_cast<double>(learned_steps), elapsed_seconds(), rate,
+                                   static_cast<double>(m.episodes), m.success, m.v, m.mean_length,
+                                   m.mean_return, m.policy_loss, m.value_loss, m.entropy,
+                                   m.grad_norm, m.learning_rate, m.entropy_coef, m.policy_lag,
+                                   static_cast<double>(m.max_policy_lag)};
+        if (discriminator) {
+          const discriminator::ScoreMetrics d = discriminator->latest();
+          row.insert(row.end(), {m.tau_rate, m.mean_imitation_return, d.loss, d.expert_accuracy,
+                                 d.learner_accuracy, d.mean_mu, d.stddev_mu,
+                                 static_cast<double>(discriminator->counters().updates.load())});
+        }
+        metrics.Write(m.version, row);
         if (m.version % config.checkpoint_every() == 0) checkpoint();
         if (options.progress && progress.Due()) {
           char detail[160];
@@ -179,10 +187,6 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
     // A resumed run's actors draw new episodes, not a replay of the first run's.
     actor_config.seed = DeriveSeed(config.seed(), static_cast<uint64_t>(learner.version()));
     actors.push_back(std::make_unique<actor::Actor>(actor_config, network));
-    actor::ActorServiceConfig actor_service_config;
-    actor_service_config.sockets = sockets;
-    actor_services.push_back(
-        std::make_unique<actor::ActorService>(context, actor_service_config, actors.back().get()));
   }
   // The learner binds before any actor connects; every thread catches at its top and stops
   // the others.
@@ -201,6 +205,24 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
     actors_stop.store(true);
   });
   bound.get_future().wait();
+  actor::ActorServiceConfig actor_service_config;
+  actor_service_config.sockets = sockets;
+  actor_service_config.trajectory_endpoint = service_config.trajectory_endpoint;
+  if (discriminator) {
+    // Actors push to the discriminator, which forwards to the learner.
+    try {
+      discriminator->Start(actors_stop, [&] { service.RequestStop(); });
+    } catch (...) {
+      service.RequestStop();
+      learner_thread.join();
+      throw;
+    }
+    actor_service_config.trajectory_endpoint = discriminator->endpoint();
+  }
+  for (auto& a : actors) {
+    actor_services.push_back(
+        std::make_unique<actor::ActorService>(context, actor_service_config, a.get()));
+  }
   std::vector<std::thread> threads;
   for (auto& svc : actor_services) {
     threads.emplace_back([&, s = svc.get()] {
@@ -215,6 +237,7 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   learner_thread.join();
   actors_stop.store(true);
   for (std::thread& t : threads) t.join();
+  if (discriminator) discriminator->Join();
   if (failure) std::rethrow_exception(failure);
   checkpoint();
   if (options.progress) progress.Finish(learned_steps);
@@ -230,6 +253,15 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   summary.stale = c.stale.load();
   summary.lost = c.lost.load();
   summary.published = c.published.load();
+  if (discriminator) {
+    const discriminator::DiscriminatorServiceCounters& d = discriminator->counters();
+    summary.discriminator = true;
+    summary.scored = d.scored.load();
+    summary.passed = d.passed.load();
+    summary.discriminator_malformed = d.malformed.load();
+    summary.discriminator_rejected = d.rejected.load();
+    summary.discriminator_updates = d.updates.load();
+  }
   return summary;
 }
 

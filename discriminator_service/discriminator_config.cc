@@ -1,0 +1,28 @@
+#include "discriminator_service/discriminator_config.h"
+
+#include <cmath>
+#include <string>
+
+#include "common/error.h"
+
+namespace rilo::discriminator {
+
+void ValidateDiscriminatorConfig(const DiscriminatorConfig& config) {
+  ValidatePairOptions(config.pairs);
+  if (!(config.learning_rate > 0.0) || !std::isfinite(config.learning_rate)) {
+    throw InputError("discriminator learning_rate = " + std::to_string(config.learning_rate) +
+                     " is invalid; accepted: a positive number (the paper uses 1e-4)");
+  }
+  if (config.hidden < 1 || config.channels < 1 || config.conv_layers < 1) {
+    throw InputError("discriminator sizes (hidden " + std::to_string(config.hidden) +
+                     ", channels " + std::to_string(config.channels) + ", conv_layers " +
+                     std::to_string(config.conv_layers) + ") are invalid; accepted: at least 1");
+  }
+  if (config.norm_groups < 0 || (config.norm_groups > 0 && config.channels % config.norm_groups)) {
+    throw InputError("discriminator norm_groups = " + std::to_string(config.norm_groups) +
+                     " is invalid; accepted: 0 or a divisor of channels (" +
+                     std::to_string(config.channels) + ")");
+  }
+}
+
+}  // namespace rilo::discriminator

@@ -1,0 +1,30 @@
+// The discriminator's settings, apart from its LibTorch code so that configs, flags and
+// validation need no torch headers. Thread safety: value types and pure functions.
+#ifndef RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_CONFIG_H_
+#define RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_CONFIG_H_
+
+#include <cstdint>
+
+#include "discriminator_service/imitation_reward.h"
+
+namespace rilo::discriminator {
+
+struct DiscriminatorConfig {
+  ImitationMethod method = ImitationMethod::kAtd;
+  Normalization normalization = Normalization::kFixed;
+  PairOptions pairs;
+  double learning_rate = 1e-4;  // Adam, the paper's
+  int hidden = 256;             // D's MLP and pair layer width, the paper's
+  // D's encoder sizes (its own weights; the policy's design).
+  int conv_layers = 5;
+  int channels = 16;
+  int norm_groups = 4;
+  uint64_t seed = 1;
+};
+
+// Throws InputError naming the field.
+void ValidateDiscriminatorConfig(const DiscriminatorConfig& config);
+
+}  // namespace rilo::discriminator
+
+#endif  // RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_CONFIG_H_

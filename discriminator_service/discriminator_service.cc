@@ -1,0 +1,87 @@
+#include "discriminator_service/discriminator_service.h"
+
+#include <vector>
+
+#include "common/error.h"
+#include "rilo/messages.pb.h"
+
+namespace rilo::discriminator {
+
+DiscriminatorService::DiscriminatorService(zmq::context_t& context,
+                                           DiscriminatorServiceConfig config,
+                                           Discriminator* discriminator, ScoreCallback on_score)
+    : context_(context),
+      config_(std::move(config)),
+      discriminator_(discriminator),
+      on_score_(std::move(on_score)) {
+  if (config_.score_batch < 1) {
+    throw InputError("discriminator service: score_batch = " +
+                     std::to_string(config_.score_batch) + " is invalid; accepted: >= 1");
+  }
+}
+
+void DiscriminatorService::ScoreAndForward(std::vector<TrajectoryMessage>* batch,
+                                           zmq::socket_t& learner, const std::atomic<bool>& stop) {
+  const ScoreMetrics metrics = discriminator_->ScoreAndTrain(batch);
+  counters_.scored += static_cast<uint64_t>(metrics.scored);
+  counters_.passed += static_cast<uint64_t>(metrics.passed);
+  counters_.updates.store(static_cast<uint64_t>(discriminator_->updates()));
+  Envelope envelope;
+  envelope.set_protocol_version(PROTOCOL_VERSION_1);
+  for (size_t i = 0; i < batch->size(); ++i) {
+    *envelope.mutable_trajectory() = std::move((*batch)[i]);
+    const std::string bytes = envelope.SerializeAsString();
+    // The learner's queue is short on purpose (it bounds the policy lag): wait for room.
+    bool sent = false;
+    while (!(sent = transport::SendFrame(learner, bytes)) && !stop.load()) {
+    }
+    if (sent) {
+      ++counters_.forwarded;
+    } else {
+      counters_.unsent += batch->size() - i;
+      break;
+    }
+  }
+  batch->clear();
+  if (on_score_ && metrics.scored > 0) on_score_(metrics);
+}
+
+void DiscriminatorService::Run(const std::atomic<bool>& stop,
+                               const std::function<void(const std::string&)>& on_bound) {
+  zmq::socket_t actors = transport::MakeSocket(context_, zmq::socket_type::pull, config_.sockets);
+  zmq::socket_t learner = transport::MakeSocket(context_, zmq::socket_type::push, config_.sockets);
+  const std::string endpoint = transport::Bind(actors, config_.trajectory_endpoint);
+  learner.connect(config_.learner_endpoint);
+  if (on_bound) on_bound(endpoint);
+
+  transport::ReceiveCounters receive;
+  std::vector<TrajectoryMessage> batch;
+  batch.reserve(static_cast<size_t>(config_.score_batch));
+  Envelope envelope;
+  while (!stop.load()) {
+    std::optional<zmq::message_t> frame = transport::ReceiveFrame(actors, &receive);
+    if (!frame) {
+      if (!batch.empty()) ScoreAndForward(&batch, learner, stop);
+      continue;
+    }
+    ++counters_.received;
+    if (!envelope.ParseFromArray(frame->data(), static_cast<int>(frame->size())) ||
+        envelope.protocol_version() != PROTOCOL_VERSION_1 || !envelope.has_trajectory()) {
+      ++counters_.malformed;
+      continue;
+    }
+    try {
+      discriminator_->CheckTrajectory(envelope.trajectory().trajectory());
+    } catch (const InputError&) {
+      ++counters_.rejected;
+      continue;
+    }
+    batch.push_back(std::move(*envelope.mutable_trajectory()));
+    if (static_cast<int>(batch.size()) >= config_.score_batch) {
+      ScoreAndForward(&batch, learner, stop);
+    }
+  }
+  counters_.unsent += batch.size();
+}
+
+}  // namespace rilo::discriminator

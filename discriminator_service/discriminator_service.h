@@ -1,0 +1,75 @@
+// The discriminator as a message-passing component between the actors and the learner: pulls
+// TrajectoryMessage envelopes from the actors, scores the tau = 1 ones in batches (the
+// Discriminator attaches r_imt and takes a D step per batch), and pushes every usable
+// trajectory on to the learner with its stamp unchanged, so the learner's sequence and lag
+// checks still see the actor. A message that cannot be used is counted and dropped, never
+// forwarded half-scored. The same code runs over inproc://, ipc:// or tcp://.
+// Thread safety: Run is called on one thread, which creates, uses and closes the sockets;
+// counters() may be read from any thread.
+#ifndef RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_SERVICE_H_
+#define RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_SERVICE_H_
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include <zmq.hpp>
+
+#include "discriminator_service/discriminator.h"
+#include "transport/socket.h"
+
+namespace rilo::discriminator {
+
+struct DiscriminatorServiceConfig {
+  // Bound here: the actors push to it.
+  std::string trajectory_endpoint = "inproc://rilo-actor-trajectories";
+  // Connected to: the learner's trajectory endpoint.
+  std::string learner_endpoint = "inproc://rilo-trajectories";
+  // Episodes scored together (one D step, and the batch of dynamic normalization). A partial
+  // batch is scored when no episode arrived within the receive timeout.
+  int score_batch = 16;
+  transport::SocketOptions sockets;
+};
+
+struct DiscriminatorServiceCounters {
+  std::atomic<uint64_t> received{0};   // envelopes
+  std::atomic<uint64_t> malformed{0};  // not an Envelope, other protocol, not a trajectory
+  std::atomic<uint64_t> rejected{0};   // a trajectory D cannot score (another map size...)
+  std::atomic<uint64_t> scored{0};     // tau = 1 episodes scored
+  std::atomic<uint64_t> passed{0};     // tau = 0 episodes passed through
+  std::atomic<uint64_t> forwarded{0};  // sent to the learner
+  std::atomic<uint64_t> unsent{0};     // still unsent when the service stopped
+  std::atomic<uint64_t> updates{0};    // D steps
+};
+
+class DiscriminatorService {
+ public:
+  using ScoreCallback = std::function<void(const ScoreMetrics&)>;
+
+  // `discriminator` must outlive the service. `on_score` runs on the service thread after
+  // every scored batch (the place to checkpoint D: it is not thread-safe).
+  DiscriminatorService(zmq::context_t& context, DiscriminatorServiceConfig config,
+                       Discriminator* discriminator, ScoreCallback on_score = {});
+
+  // Binds the actor-facing endpoint, connects to the learner, then scores and forwards until
+  // `stop` is set. `on_bound` (may be empty) gets the bound endpoint before any message.
+  void Run(const std::atomic<bool>& stop,
+           const std::function<void(const std::string&)>& on_bound = {});
+
+  const DiscriminatorServiceCounters& counters() const { return counters_; }
+
+ private:
+  void ScoreAndForward(std::vector<TrajectoryMessage>* batch, zmq::socket_t& learner,
+                       const std::atomic<bool>& stop);
+
+  zmq::context_t& context_;
+  DiscriminatorServiceConfig config_;
+  Discriminator* discriminator_;
+  ScoreCallback on_score_;
+  DiscriminatorServiceCounters counters_;
+};
+
+}  // namespace rilo::discriminator
+
+#endif  // RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_SERVICE_H_

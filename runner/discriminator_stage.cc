@@ -1,0 +1,107 @@
+#include "runner/discriminator_stage.h"
+
+#include <future>
+#include <memory>
+
+#include "common/error.h"
+#include "common/file_util.h"
+#include "runner/checkpoint_files.h"
+#include "runner/train_config.h"
+
+namespace rilo::runner {
+namespace {
+
+constexpr const char* kDiscriminatorCheckpoint = "disc";
+
+}  // namespace
+
+DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t& context,
+                                       const transport::SocketOptions& sockets,
+                                       std::string learner_endpoint,
+                                       std::filesystem::path checkpoint_dir, bool resume,
+                                       std::FILE* log)
+    : checkpoint_every_(config.checkpoint_every()),
+      keep_checkpoints_(config.keep_checkpoints()),
+      checkpoint_dir_(std::move(checkpoint_dir)) {
+  const env::GridConfig grid = GridConfigOf(config);
+  std::vector<Trajectory> demos = discriminator::LoadExpertDemos(config.demos(), grid);
+  demos_ = demos.size();
+  discriminator_ = std::make_unique<discriminator::Discriminator>(
+      grid, DiscriminatorConfigOf(config), std::move(demos));
+  if (resume) {
+    const auto files = CheckpointFiles(checkpoint_dir_, kDiscriminatorCheckpoint);
+    bool restored = files.empty();
+    for (const std::filesystem::path& path : files) {
+      try {
+        discriminator_->LoadCheckpoint(ReadFileToString(path.string()));
+        std::fprintf(log, "discriminator resumed from %s: %lld updates\n", path.c_str(),
+                     static_cast<long long>(discriminator_->updates()));
+        restored = true;
+        break;
+      } catch (const InputError& e) {
+        std::fprintf(stderr, "rilo: warning: checkpoint %s is damaged (%s); trying an older one\n",
+                     path.c_str(), e.what());
+      }
+    }
+    if (!restored) {
+      throw InputError(checkpoint_dir_.string() + " has no discriminator checkpoint that loads");
+    }
+  }
+  discriminator::DiscriminatorServiceConfig service_config;
+  service_config.learner_endpoint = std::move(learner_endpoint);
+  service_config.score_batch = config.discriminator_batch();
+  service_config.sockets = sockets;
+  service_ = std::make_unique<discriminator::DiscriminatorService>(
+      context, service_config, discriminator_.get(), [this](const discriminator::ScoreMetrics& m) {
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          latest_ = m;
+        }
+        if (discriminator_->updates() % checkpoint_every_ == 0) Checkpoint();
+      });
+}
+
+DiscriminatorStage::~DiscriminatorStage() {
+  if (thread_.joinable()) thread_.join();
+}
+
+void DiscriminatorStage::Checkpoint() {
+  WriteFileAtomically(
+      (checkpoint_dir_ / CheckpointFileName(kDiscriminatorCheckpoint, discriminator_->updates()))
+          .string(),
+      discriminator_->SaveCheckpoint());
+  PruneCheckpointFiles(checkpoint_dir_, kDiscriminatorCheckpoint, keep_checkpoints_);
+}
+
+void DiscriminatorStage::Start(const std::atomic<bool>& stop,
+                               std::function<void()> on_failure) {
+  auto bound = std::make_shared<std::promise<std::string>>();
+  std::future<std::string> endpoint = bound->get_future();
+  thread_ = std::thread([this, &stop, bound, on_failure = std::move(on_failure)] {
+    try {
+      service_->Run(stop, [&](const std::string& e) { bound->set_value(e); });
+    } catch (...) {
+      failure_ = std::current_exception();
+      try {
+        bound->set_value("");  // unblock Start if the failure came before binding
+      } catch (const std::future_error&) {
+      }
+      if (on_failure) on_failure();
+    }
+  });
+  endpoint_ = endpoint.get();
+  if (endpoint_.empty()) Join();  // rethrows the failure
+}
+
+void DiscriminatorStage::Join() {
+  if (thread_.joinable()) thread_.join();
+  if (failure_) std::rethrow_exception(failure_);
+  Checkpoint();
+}
+
+discriminator::ScoreMetrics DiscriminatorStage::latest() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return latest_;
+}
+
+}  // namespace rilo::runner

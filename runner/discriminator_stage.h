@@ -1,0 +1,72 @@
+// The discriminator role inside a training run: loads the expert demos, builds D (or restores
+// it from the newest disc-*.pt checkpoint that loads), runs the DiscriminatorService on a
+// thread of its own between the actors and the learner, checkpoints D from that thread every
+// `checkpoint_every` D steps and once more when it stops, and keeps the latest scoring metrics
+// for the learner's metrics rows. D and the learner checkpoint independently; a resumed run
+// restores the newest checkpoint of each.
+// Thread safety: construct, Start and Join on one thread; latest() from any thread.
+#ifndef RILO_RUNNER_DISCRIMINATOR_STAGE_H_
+#define RILO_RUNNER_DISCRIMINATOR_STAGE_H_
+
+#include <atomic>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <zmq.hpp>
+
+#include "discriminator_service/discriminator.h"
+#include "discriminator_service/discriminator_service.h"
+#include "rilo/train_config.pb.h"
+
+namespace rilo::runner {
+
+class DiscriminatorStage {
+ public:
+  // Throws InputError for demos of another env, a damaged demo log, or (resume) no usable
+  // D checkpoint when D checkpoints exist.
+  DiscriminatorStage(const TrainConfig& config, zmq::context_t& context,
+                     const transport::SocketOptions& sockets, std::string learner_endpoint,
+                     std::filesystem::path checkpoint_dir, bool resume, std::FILE* log);
+  ~DiscriminatorStage();
+  DiscriminatorStage(const DiscriminatorStage&) = delete;
+  DiscriminatorStage& operator=(const DiscriminatorStage&) = delete;
+
+  // Starts the service; returns once its actor-facing endpoint is bound (actors connect to
+  // endpoint()). The service stops when `stop` is set; `on_failure` runs on the service
+  // thread if it fails (to stop the rest of the run; Join rethrows the failure).
+  void Start(const std::atomic<bool>& stop, std::function<void()> on_failure);
+  // Waits for the service thread, writes the final checkpoint, rethrows a failure.
+  void Join();
+
+  const std::string& endpoint() const { return endpoint_; }
+  discriminator::ScoreMetrics latest() const;
+  const discriminator::DiscriminatorServiceCounters& counters() const {
+    return service_->counters();
+  }
+  size_t demos() const { return demos_; }
+
+ private:
+  void Checkpoint();
+
+  int checkpoint_every_;
+  int keep_checkpoints_;
+  std::filesystem::path checkpoint_dir_;
+  size_t demos_ = 0;
+  std::unique_ptr<discriminator::Discriminator> discriminator_;
+  std::unique_ptr<discriminator::DiscriminatorService> service_;
+  std::string endpoint_;
+  std::thread thread_;
+  std::exception_ptr failure_;
+  mutable std::mutex mutex_;
+  discriminator::ScoreMetrics latest_;
+};
+
+}  // namespace rilo::runner
+
+#endif  // RILO_RUNNER_DISCRIMINATOR_STAGE_H_
