@@ -27,7 +27,7 @@ struct TrainFlags {
   bool quiet = false;
   bool self_explore = false;   // sets TrainConfig.self_explore
   bool no_env_reward = false;  // sets TrainConfig.env_reward_weight to 0
-  TrainConfig values;  // flag values, applied only where a flag was given
+  TrainConfig values;          // flag values, applied only where a flag was given
   std::vector<std::function<void(TrainConfig*)>> overrides;
 };
 
@@ -170,8 +170,8 @@ void AddTrainCommand(CLI::App& app) {
   OverrideString(cmd, f.get(), "method", "discriminator input: csd, ssd, rtgd or atd",
                  &TrainConfig::imitation_method, &TrainConfig::set_imitation_method,
                  {"csd", "ssd", "rtgd", "atd"});
-  OverrideString(cmd, f.get(), "normalize", "imitation reward normalization", &TrainConfig::normalize,
-                 &TrainConfig::set_normalize, {"fixed", "dynamic"});
+  OverrideString(cmd, f.get(), "normalize", "imitation reward normalization",
+                 &TrainConfig::normalize, &TrainConfig::set_normalize, {"fixed", "dynamic"});
   Override<double>(cmd, f.get(), "lambda", "weight of the imitation reward",
                    &TrainConfig::imitation_weight, &TrainConfig::set_imitation_weight);
   Override<int32_t>(cmd, f.get(), "rtgd-gap", "RTGD: minimum gap of rho(t)",

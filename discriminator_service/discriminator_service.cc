@@ -15,8 +15,8 @@ DiscriminatorService::DiscriminatorService(zmq::context_t& context,
       discriminator_(discriminator),
       on_score_(std::move(on_score)) {
   if (config_.score_batch < 1) {
-    throw InputError("discriminator service: score_batch = " +
-                     std::to_string(config_.score_batch) + " is invalid; accepted: >= 1");
+    throw InputError("discriminator service: score_batch = " + std::to_string(config_.score_batch) +
+                     " is invalid; accepted: >= 1");
   }
 }
 

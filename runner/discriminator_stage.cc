@@ -73,8 +73,7 @@ void DiscriminatorStage::Checkpoint() {
   PruneCheckpointFiles(checkpoint_dir_, kDiscriminatorCheckpoint, keep_checkpoints_);
 }
 
-void DiscriminatorStage::Start(const std::atomic<bool>& stop,
-                               std::function<void()> on_failure) {
+void DiscriminatorStage::Start(const std::atomic<bool>& stop, std::function<void()> on_failure) {
   auto bound = std::make_shared<std::promise<std::string>>();
   std::future<std::string> endpoint = bound->get_future();
   thread_ = std::thread([this, &stop, bound, on_failure = std::move(on_failure)] {

@@ -4,8 +4,8 @@
 #include <google/protobuf/text_format.h>
 
 #include "common/error.h"
-#include "common/rng.h"
 #include "common/file_util.h"
+#include "common/rng.h"
 
 namespace rilo::runner {
 namespace {

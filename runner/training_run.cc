@@ -92,10 +92,9 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
 
   const bool imitation = !config.demos().empty();
   std::vector<std::string> columns = {
-      "env_steps",   "elapsed_s",     "states_per_s",  "episodes", "success",
-      "v",           "mean_length",   "mean_return",   "policy_loss", "value_loss",
-      "entropy",     "grad_norm",     "learning_rate", "entropy_coef", "policy_lag",
-      "max_policy_lag"};
+      "env_steps",     "elapsed_s",    "states_per_s", "episodes",      "success", "v",
+      "mean_length",   "mean_return",  "policy_loss",  "value_loss",    "entropy", "grad_norm",
+      "learning_rate", "entropy_coef", "policy_lag",   "max_policy_lag"};
   if (imitation) {
     // The imitation stage: tau, r_imt per imitated episode, and the discriminator's latest
     // scored batch (loss, accuracy on expert and learner pairs, mean and spread of mu_t).
@@ -118,7 +117,8 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
     discriminator = std::make_unique<DiscriminatorStage>(
         config, context, sockets, service_config.trajectory_endpoint, checkpoint_dir,
         options.resume, options.log);
-    std::fprintf(options.log, "discriminator: %zu expert demos from %s, method %s, %s normalization%s\n",
+    std::fprintf(options.log,
+                 "discriminator: %zu expert demos from %s, method %s, %s normalization%s\n",
                  discriminator->demos(), config.demos().c_str(), config.imitation_method().c_str(),
                  config.normalize().c_str(), config.self_explore() ? ", self-exploration" : "");
   }
@@ -158,10 +158,21 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double rate =
             session > 0 ? static_cast<double>(learned_steps - start_steps) / session : 0;
-        std::vector<double> row = {static_cast<double>(learned_steps), elapsed_seconds(), rate,
-                                   static_cast<double>(m.episodes), m.success, m.v, m.mean_length,
-                                   m.mean_return, m.policy_loss, m.value_loss, m.entropy,
-                                   m.grad_norm, m.learning_rate, m.entropy_coef, m.policy_lag,
+        std::vector<double> row = {static_cast<double>(learned_steps),
+                                   elapsed_seconds(),
+                                   rate,
+                                   static_cast<double>(m.episodes),
+                                   m.success,
+                                   m.v,
+                                   m.mean_length,
+                                   m.mean_return,
+                                   m.policy_loss,
+                                   m.value_loss,
+                                   m.entropy,
+                                   m.grad_norm,
+                                   m.learning_rate,
+                                   m.entropy_coef,
+                                   m.policy_lag,
                                    static_cast<double>(m.max_policy_lag)};
         if (discriminator) {
           const discriminator::ScoreMetrics d = discriminator->latest();

@@ -17,3 +17,7 @@ rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learn
 
 # Learner and actors over inproc and tcp in one process.
 rilo_test(pipeline_test SRCS pipeline_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
+
+# Actors, the discriminator service and the learner over inproc and tcp in one process.
+rilo_test(three_role_pipeline_test SRCS three_role_pipeline_test.cc
+          DEPS rilo_actor rilo_discriminator rilo_learner rilo_expert TIMEOUT 600)

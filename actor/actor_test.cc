@@ -1,0 +1,126 @@
+#include "actor/actor.h"
+
+#include <gtest/gtest.h>
+
+#include <torch/torch.h>
+
+#include "model/policy_network.h"
+#include "model/weights.h"
+
+namespace rilo::actor {
+namespace {
+
+env::GridConfig OpenGrid() {
+  env::GridConfig g;
+  g.size = 9;
+  g.trap_probability = 0.0;
+  return env::ValidateGridConfig(g);
+}
+
+model::PolicyNetworkConfig Network(const env::GridConfig& grid) {
+  model::PolicyNetworkConfig sizes;
+  sizes.channels = 4;
+  sizes.norm_groups = 2;
+  sizes.hidden = 8;
+  return NetworkConfigFor(grid, sizes);
+}
+
+// Weights whose policy depends on the tau input only: with tau = 1 action 0 has a logit 30
+// above the others, with tau = 0 all logits are equal.
+PolicyUpdate TauOnlyPolicy(const model::PolicyNetworkConfig& config, int64_t version, float v) {
+  model::PolicyNetwork net(config);
+  torch::NoGradGuard no_grad;
+  for (auto& p : net->named_parameters()) p.value().zero_();
+  auto params = net->named_parameters();
+  // The encoding ends with the features (x, y, tau): tau is its last column.
+  params["hidden.weight"][0][net->encoding_size() - 1] = 1.0f;
+  params["policy.weight"][0][0] = 30.0f;
+  PolicyUpdate update;
+  model::SaveWeights(*net, &update);
+  update.set_version(version);
+  update.set_success_rate(v);
+  return update;
+}
+
+// Plays until `episodes` have finished.
+std::vector<TrajectoryMessage> Play(Actor& actor, size_t episodes) {
+  std::vector<TrajectoryMessage> finished;
+  while (finished.size() < episodes) actor.Step(&finished);
+  return finished;
+}
+
+TEST(ActorTest, TauFollowsBernoulliOfOneMinusV) {
+  const env::GridConfig grid = OpenGrid();
+  for (const float v : {0.0f, 0.3f, 0.8f}) {
+    ActorConfig config;
+    config.env = grid;
+    config.num_envs = 16;
+    config.self_explore = true;
+    config.seed = 3;
+    Actor actor(config, Network(grid));
+    ASSERT_TRUE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 1, v)));
+    EXPECT_FLOAT_EQ(actor.success_rate(), v);
+    const std::vector<TrajectoryMessage> episodes = Play(actor, 4000);
+    int64_t taus = 0;
+    for (const TrajectoryMessage& m : episodes) taus += m.trajectory().tau();
+    const double rate = static_cast<double>(taus) / static_cast<double>(episodes.size());
+    // Binomial standard deviation at n = 4000 is at most 0.008.
+    EXPECT_NEAR(rate, 1.0 - v, 0.03) << "v " << v;
+  }
+}
+
+TEST(ActorTest, WithoutSelfExplorationTauIsAlwaysOne) {
+  const env::GridConfig grid = OpenGrid();
+  ActorConfig config;
+  config.env = grid;
+  config.num_envs = 8;
+  Actor actor(config, Network(grid));
+  ASSERT_TRUE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 1, 0.9f)));
+  for (const TrajectoryMessage& m : Play(actor, 200)) EXPECT_TRUE(m.trajectory().tau());
+}
+
+TEST(ActorTest, TheTauBitReachesThePolicyInput) {
+  // The policy picks action 0 only when its tau input is 1: episodes with tau = 1 take
+  // action 0 throughout, episodes with tau = 0 spread over all actions.
+  const env::GridConfig grid = OpenGrid();
+  ActorConfig config;
+  config.env = grid;
+  config.num_envs = 16;
+  config.epsilon = 0.0;
+  config.self_explore = true;
+  Actor actor(config, Network(grid));
+  ASSERT_TRUE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 1, 0.5f)));
+  int64_t tau_actions = 0, tau_zero = 0, free_actions = 0, free_zero = 0;
+  for (const TrajectoryMessage& m : Play(actor, 400)) {
+    for (int a : m.trajectory().actions()) {
+      if (m.trajectory().tau()) {
+        ++tau_actions;
+        tau_zero += a == 0;
+      } else {
+        ++free_actions;
+        free_zero += a == 0;
+      }
+    }
+  }
+  ASSERT_GT(tau_actions, 100);
+  ASSERT_GT(free_actions, 100);
+  EXPECT_EQ(tau_zero, tau_actions);
+  const double free_share = static_cast<double>(free_zero) / static_cast<double>(free_actions);
+  EXPECT_NEAR(free_share, 0.25, 0.08);  // uniform over four actions
+}
+
+TEST(ActorTest, NeverGoesBackToAnOlderVersion) {
+  const env::GridConfig grid = OpenGrid();
+  ActorConfig config;
+  config.env = grid;
+  config.num_envs = 2;
+  Actor actor(config, Network(grid));
+  EXPECT_TRUE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 5, 0.1f)));
+  EXPECT_FALSE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 4, 0.9f)));
+  EXPECT_FALSE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 5, 0.9f)));
+  EXPECT_EQ(actor.policy_version(), 5);
+  EXPECT_FLOAT_EQ(actor.success_rate(), 0.1f);
+}
+
+}  // namespace
+}  // namespace rilo::actor
