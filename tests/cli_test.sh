@@ -175,5 +175,28 @@ grep -q "1 header + 40 trajectories" <<<"$pstat" && grep -q "move style:  king" 
 expect_fail "come from the policy" demos --expert "$run" --moves knight --out "$tmp/x.tfrecord"
 expect_fail "accepted: planner" demos --expert "$tmp/no-such-run" --out "$tmp/x.tfrecord"
 
+# Imitation: planner demos of a 4-way expert, a knight learner with ATD and self-exploration;
+# resume restores the discriminator too; demos of another env are refused.
+expect_ok demos --env grid-f --moves 4-way --size 7 --episodes 60 --out "$tmp/demos-7.tfrecord" --quiet
+imit="$tmp/imit"
+learner_flags=(--env grid-f --moves knight --size 7 --channels 4 --hidden 16 --batch 16 --envs 8
+  --method atd --self-explore --disc-batch 8)
+imitation=("${learner_flags[@]}" --demos "$tmp/demos-7.tfrecord")
+expect_ok train "${imitation[@]}" --steps 3000 --checkpoint-every 10 --out "$imit" --quiet
+head -1 "$imit/metrics.csv" | grep -q "tau_rate,imitation_return,d_loss" && ok \
+  || bad "imitation metrics columns: $(head -1 "$imit/metrics.csv")"
+ls "$imit/checkpoints" | grep -q "^disc-" && ok || bad "no discriminator checkpoint"
+grep -q '^self_explore: true$' "$imit/config.pbtxt" && grep -q '^imitation_method: "atd"$' \
+  "$imit/config.pbtxt" && ok || bad "imitation settings not stored in config.pbtxt"
+resumed=$("$rilo" train --resume "$imit" --steps 5000 --quiet 2>&1) && ok || bad "imitation resume: $resumed"
+grep -q "discriminator resumed from .*disc-" <<<"$resumed" && ok \
+  || bad "discriminator not restored on resume: $resumed"
+grep -q "episodes scored" <<<"$resumed" && ok || bad "no discriminator summary: $resumed"
+expect_ok demos --env grid-p --moves 4-way --size 7 --episodes 5 --out "$tmp/demos-p.tfrecord" --quiet
+expect_fail "holds grid-p" train "${learner_flags[@]}" --demos "$tmp/demos-p.tfrecord" \
+  --steps 100 --out "$tmp/wrong-env"
+expect_fail "gail" train "${imitation[@]}" --method gail --out "$tmp/never"
+expect_fail "self_explore" train "${small[@]}" --self-explore --out "$tmp/never"
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
