@@ -126,8 +126,8 @@ void AddTrainCommand(CLI::App& app) {
                  {"grid-f", "grid-p"});
   OverrideString(cmd, f.get(), "moves", "the learner's move style", &TrainConfig::moves,
                  &TrainConfig::set_moves, {"4-way", "king", "knight", "16-way"});
-  OverrideString(cmd, f.get(), "reward", "dense (for experts) or sparse", &TrainConfig::reward,
-                 &TrainConfig::set_reward, {"dense", "sparse"});
+  OverrideString(cmd, f.get(), "reward", "auto (dense alone, sparse with --demos), dense or sparse",
+                 &TrainConfig::reward, &TrainConfig::set_reward, {"auto", "dense", "sparse"});
   OverrideString(cmd, f.get(), "head", "auto, ff or lstm", &TrainConfig::head,
                  &TrainConfig::set_head, {"auto", "ff", "lstm"});
   Override<int32_t>(cmd, f.get(), "size", "map side", &TrainConfig::size, &TrainConfig::set_size);

@@ -44,7 +44,7 @@ TrainConfig DefaultTrainConfig() {
   c.set_env("grid-f");
   c.set_moves("4-way");
   c.set_size(grid.size);
-  c.set_reward("dense");
+  c.set_reward("auto");
   c.set_trap_probability(grid.trap_probability);
   c.set_max_actions(0);
   c.set_input_encoding("planes");
@@ -119,7 +119,9 @@ env::GridConfig GridConfigOf(const TrainConfig& c) {
   g.kind = env::ParseGridKind(c.env());
   g.moves = env::ParseMoveStyle(c.moves());
   g.size = c.size();
-  g.reward = env::ParseRewardKind(c.reward());
+  // "auto": dense shaping for an expert of its own, the paper's sparse reward when imitating.
+  g.reward = env::ParseRewardKind(c.reward() == "auto" ? (c.demos().empty() ? "dense" : "sparse")
+                                                       : c.reward());
   g.trap_probability = c.trap_probability();
   g.max_actions = c.max_actions();
   return env::ValidateGridConfig(g);
