@@ -10,6 +10,7 @@
 #include "discriminator_service/discriminator_network.h"
 #include "env/grid_map.h"
 #include "env/grid_observation.h"
+#include "model/weights.h"
 #include "trajectory_log/trajectory_log.h"
 
 namespace rilo::discriminator {
@@ -279,23 +280,11 @@ void Discriminator::LoadCheckpoint(const std::string& bytes) {
     archive.load_from(in);
     torch::serialize::InputArchive net;
     archive.read("discriminator", net);
-    // Into a fresh network first, shapes compared before anything is copied.
     DiscriminatorNetwork loaded(impl_->net->config());
     loaded->load(net);
-    const auto got = loaded->named_parameters();
-    for (const auto& p : impl_->net->named_parameters()) {
-      const torch::Tensor* q = got.find(p.key());
-      if (q == nullptr || q->sizes() != p.value().sizes()) {
-        throw InputError("discriminator checkpoint parameter '" + p.key() +
-                         "' is missing or of another shape");
-      }
-    }
     torch::serialize::InputArchive optimizer;
     archive.read("optimizer", optimizer);
-    {
-      torch::NoGradGuard no_grad;
-      for (auto& p : impl_->net->named_parameters()) p.value().copy_(*got.find(p.key()));
-    }
+    model::CopyParametersChecked(*loaded, impl_->net.get(), "discriminator checkpoint");
     impl_->optimizer.load(optimizer);
     torch::Tensor updates;
     archive.read("updates", updates);

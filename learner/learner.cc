@@ -151,20 +151,9 @@ std::map<std::string, int64_t> Learner::LoadCheckpoint(const std::string& bytes)
     archive.read("policy", policy);
     model::PolicyNetwork loaded(impl_->net->config());
     loaded->load(policy);
-    const auto want = impl_->net->named_parameters();
-    const auto got = loaded->named_parameters();
-    for (const auto& p : want) {
-      const torch::Tensor* q = got.find(p.key());
-      if (q == nullptr || q->sizes() != p.value().sizes()) {
-        throw InputError("checkpoint parameter '" + p.key() + "' is missing or of another shape");
-      }
-    }
     torch::serialize::InputArchive optimizer;
     archive.read("optimizer", optimizer);
-    {
-      torch::NoGradGuard no_grad;
-      for (auto& p : impl_->net->named_parameters()) p.value().copy_(*got.find(p.key()));
-    }
+    model::CopyParametersChecked(*loaded, impl_->net.get(), "checkpoint");
     impl_->optimizer.load(optimizer);
     torch::Tensor version;
     archive.read("version", version);

@@ -80,4 +80,17 @@ void LoadWeights(const PolicyUpdate& update, torch::nn::Module* module) {
   }
 }
 
+void CopyParametersChecked(const torch::nn::Module& from, torch::nn::Module* to,
+                           const std::string& what) {
+  const auto got = from.named_parameters();
+  for (const auto& p : to->named_parameters()) {
+    const torch::Tensor* q = got.find(p.key());
+    if (q == nullptr || q->sizes() != p.value().sizes()) {
+      throw InputError(what + " parameter '" + p.key() + "' is missing or of another shape");
+    }
+  }
+  torch::NoGradGuard no_grad;
+  for (auto& p : to->named_parameters()) p.value().copy_(*got.find(p.key()));
+}
+
 }  // namespace rilo::model

@@ -8,6 +8,8 @@
 
 #include <torch/torch.h>
 
+#include <string>
+
 #include "rilo/messages.pb.h"
 
 namespace rilo::model {
@@ -18,6 +20,13 @@ void SaveWeights(const torch::nn::Module& module, PolicyUpdate* update);
 // Copies the update's tensors into the module. Throws InputError naming the first parameter
 // that is missing, extra, of another shape or not float32, or holds NaN / infinity.
 void LoadWeights(const PolicyUpdate& update, torch::nn::Module* module);
+
+// Copies every parameter of `from` into the same-named parameter of `to` (checkpoint loading:
+// `from` is a fresh module that a checkpoint was read into, since Module::load would take
+// tensors of another shape silently). Throws InputError naming `what` and the first parameter
+// that is missing or of another shape, before anything is copied.
+void CopyParametersChecked(const torch::nn::Module& from, torch::nn::Module* to,
+                           const std::string& what);
 
 }  // namespace rilo::model
 
