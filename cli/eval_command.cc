@@ -5,10 +5,10 @@
 
 #include <torch/torch.h>
 
-#include "model/compute_threads.h"
 #include "actor/actor.h"
 #include "actor/evaluation.h"
 #include "cli/commands.h"
+#include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
 
 namespace rilo::cli {

@@ -9,9 +9,9 @@
 
 #include <torch/torch.h>
 
-#include "model/compute_threads.h"
 #include "actor/actor.h"
 #include "learner/learner.h"
+#include "model/compute_threads.h"
 
 namespace rilo {
 namespace {
