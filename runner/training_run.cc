@@ -53,6 +53,26 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
     throw InputError(options.out +
                      " already holds a run; resume it (--resume) or start over (--force)");
   }
+  zmq::context_t context;
+  // A short trajectory queue keeps the policy lag small: when the learner falls behind, the
+  // actors wait instead of acting on ever older weights (inproc capacity is both marks).
+  transport::SocketOptions sockets;
+  sockets.send_high_water_mark = std::max(1, config.batch_episodes() / 2);
+  sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
+  learner::LearnerServiceConfig service_config;
+  std::unique_ptr<DiscriminatorStage> discriminator;
+  if (!config.demos().empty()) {
+    // Before anything is written to the run folder: demos that cannot be used (another env, a
+    // damaged log) leave no half-made run behind.
+    discriminator = std::make_unique<DiscriminatorStage>(
+        config, context, sockets, service_config.trajectory_endpoint, checkpoint_dir,
+        options.resume, options.log);
+    std::fprintf(options.log,
+                 "discriminator: %zu expert demos from %s, method %s, %s normalization%s\n",
+                 discriminator->demos(), config.demos().c_str(), config.imitation_method().c_str(),
+                 config.normalize().c_str(), config.self_explore() ? ", self-exploration" : "");
+  }
+
   fs::create_directories(checkpoint_dir);
   if (!options.resume) {
     for (const char* prefix : {kLearnerCheckpoint, "disc"}) {
@@ -104,24 +124,6 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
     }
   }
   MetricsWriter metrics(options.out, columns, options.resume ? learner.version() : -1);
-
-  zmq::context_t context;
-  // A short trajectory queue keeps the policy lag small: when the learner falls behind, the
-  // actors wait instead of acting on ever older weights (inproc capacity is both marks).
-  transport::SocketOptions sockets;
-  sockets.send_high_water_mark = std::max(1, config.batch_episodes() / 2);
-  sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
-  learner::LearnerServiceConfig service_config;
-  std::unique_ptr<DiscriminatorStage> discriminator;
-  if (imitation) {
-    discriminator = std::make_unique<DiscriminatorStage>(
-        config, context, sockets, service_config.trajectory_endpoint, checkpoint_dir,
-        options.resume, options.log);
-    std::fprintf(options.log,
-                 "discriminator: %zu expert demos from %s, method %s, %s normalization%s\n",
-                 discriminator->demos(), config.demos().c_str(), config.imitation_method().c_str(),
-                 config.normalize().c_str(), config.self_explore() ? ", self-exploration" : "");
-  }
 
   const auto start = std::chrono::steady_clock::now();
   // Training time over all the runs of this folder (what elapsed_s in metrics.csv counts).

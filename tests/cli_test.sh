@@ -195,6 +195,7 @@ grep -q "episodes scored" <<<"$resumed" && ok || bad "no discriminator summary: 
 expect_ok demos --env grid-p --moves 4-way --size 7 --episodes 5 --out "$tmp/demos-p.tfrecord" --quiet
 expect_fail "holds grid-p" train "${learner_flags[@]}" --demos "$tmp/demos-p.tfrecord" \
   --steps 100 --out "$tmp/wrong-env"
+[ -e "$tmp/wrong-env/config.pbtxt" ] && bad "refused demos left a run folder behind" || ok
 expect_fail "gail" train "${imitation[@]}" --method gail --out "$tmp/never"
 expect_fail "self_explore" train "${small[@]}" --self-explore --out "$tmp/never"
 
