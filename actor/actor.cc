@@ -84,7 +84,7 @@ void Actor::StartEpisode(int i) {
   TrajectoryMessage& m = running_[i];
   trajlog::BeginGridTrajectory(world.map(), m.mutable_trajectory());
   m.clear_behaviour_log_probs();
-  const bool tau = !config_.self_explore || rng_.UniformDouble() >= success_rate_;
+  const bool tau = config_.self_explore ? rng_.UniformDouble() >= success_rate_ : config_.tau;
   m.mutable_trajectory()->set_tau(tau);
   m.mutable_trajectory()->set_policy_version(version_);
   if (impl_->state.h.defined()) {

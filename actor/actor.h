@@ -24,8 +24,10 @@ struct ActorConfig {
   double epsilon = 0.05;
   // Take the most probable action instead of a sample (evaluation).
   bool greedy = false;
-  // Self-exploration: each episode's tau ~ Bernoulli(1 - v); otherwise tau = 1.
+  // Self-exploration: each episode's tau ~ Bernoulli(1 - v); otherwise every episode has
+  // tau = `tau` (1 in training; evaluation sets 0 to see a self-exploring policy's own mode).
   bool self_explore = false;
+  bool tau = true;
   int actor_id = 0;
   uint64_t seed = 1;
 };

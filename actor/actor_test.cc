@@ -79,6 +79,29 @@ TEST(ActorTest, WithoutSelfExplorationTauIsAlwaysOne) {
   for (const TrajectoryMessage& m : Play(actor, 200)) EXPECT_TRUE(m.trajectory().tau());
 }
 
+TEST(ActorTest, AFixedTauOfZeroReachesEveryEpisodeAndThePolicyInput) {
+  // Evaluation of a self-exploring policy in its free mode: tau = 0 for every episode, so the
+  // tau-only policy spreads over all actions instead of always taking action 0.
+  const env::GridConfig grid = OpenGrid();
+  ActorConfig config;
+  config.env = grid;
+  config.num_envs = 8;
+  config.epsilon = 0.0;
+  config.tau = false;
+  Actor actor(config, Network(grid));
+  ASSERT_TRUE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 1, 0.0f)));
+  int64_t actions = 0, zero = 0;
+  for (const TrajectoryMessage& m : Play(actor, 200)) {
+    EXPECT_FALSE(m.trajectory().tau());
+    for (int a : m.trajectory().actions()) {
+      ++actions;
+      zero += a == 0;
+    }
+  }
+  ASSERT_GT(actions, 100);
+  EXPECT_NEAR(static_cast<double>(zero) / static_cast<double>(actions), 0.25, 0.08);
+}
+
 TEST(ActorTest, TheTauBitReachesThePolicyInput) {
   // The policy picks action 0 only when its tau input is 1: episodes with tau = 1 take
   // action 0 throughout, episodes with tau = 0 spread over all actions.

@@ -18,6 +18,7 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
   actor_config.epsilon = config.epsilon;
   actor_config.greedy = config.greedy;
   actor_config.seed = config.seed;
+  actor_config.tau = config.tau;
   Actor actor(actor_config, network);
   PolicyUpdate update = weights;
   update.set_version(std::max<int64_t>(weights.version(), 1));

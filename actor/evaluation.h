@@ -21,6 +21,9 @@ struct EvaluationConfig {
   bool greedy = false;    // argmax actions instead of samples
   double epsilon = 0.0;   // exploration during evaluation
   int num_envs = 64;
+  // The tau input of every episode: 1 = imitating (how a run without self-exploration
+  // trained), 0 = free of imitation (a self-exploring policy's env-reward mode).
+  bool tau = true;
   std::optional<env::MoveStyle> expert_moves;  // for the share of moves outside its set
 };
 

@@ -1,8 +1,10 @@
 # rilo_bench: Google Benchmark binary; items_per_second counts steps, maps or records;
-# BM_EndToEnd reports the embedded pipeline against the tight loops as counters.
-add_executable(rilo_bench env_bench.cc log_bench.cc model_bench.cc pipeline_bench.cc)
+# BM_EndToEnd and BM_EndToEndImitation report the embedded pipelines against the tight loops,
+# BM_Discriminator the discriminator role against the learner it feeds, as counters.
+add_executable(rilo_bench discriminator_bench.cc env_bench.cc log_bench.cc model_bench.cc pipeline_bench.cc
+               tight_loops.cc)
 target_include_directories(rilo_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rilo_bench PRIVATE rilo_runner rilo_model rilo_expert rilo_env rilo_common benchmark::benchmark
+target_link_libraries(rilo_bench PRIVATE rilo_runner rilo_discriminator rilo_model rilo_expert rilo_env rilo_common benchmark::benchmark
                       benchmark::benchmark_main)
 rilo_target_settings(rilo_bench)
 

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <string>
 
+#include "bench/tight_loops.h"
 #include "model/compute_threads.h"
 #include "model/policy_network.h"
 #include "runner/train_config.h"
@@ -28,57 +29,6 @@
 
 namespace rilo::bench {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
-
-// Runs `body` repeatedly for at least `min_seconds`; returns calls per second.
-template <typename Body>
-double CallsPerSecond(double min_seconds, Body body) {
-  body();  // warm-up: first-call allocations and lazy initialisation
-  int64_t calls = 0;
-  const Clock::time_point start = Clock::now();
-  while (Seconds(start) < min_seconds) {
-    body();
-    ++calls;
-  }
-  return static_cast<double>(calls) / Seconds(start);
-}
-
-// Random maps in the paper's cell codes (the network makes its input planes from them).
-torch::Tensor Maps(const model::PolicyNetworkConfig& config, int64_t n) {
-  return torch::randint(-1, 4, {n, config.height, config.width}).to(torch::kFloat32);
-}
-
-double InferenceStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t batch) {
-  model::PolicyNetwork net(config);
-  net->eval();
-  const torch::Tensor maps = Maps(config, batch);
-  const torch::Tensor features = torch::rand({batch, config.num_features});
-  torch::NoGradGuard no_grad;
-  model::RecurrentState none;
-  return static_cast<double>(batch) * CallsPerSecond(2.0, [&] {
-           benchmark::DoNotOptimize(net->Step(maps, features, &none).logits);
-         });
-}
-
-double TrainStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t states) {
-  model::PolicyNetwork net(config);
-  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
-  const torch::Tensor maps = Maps(config, states);
-  const torch::Tensor features = torch::rand({states, config.num_features});
-  model::RecurrentState none;
-  return static_cast<double>(states) * CallsPerSecond(2.0, [&] {
-           const model::PolicyOutput out = net->Step(maps, features, &none);
-           const torch::Tensor loss = out.logits.logsumexp(-1).mean() + out.values.pow(2).mean();
-           adam.zero_grad();
-           loss.backward();
-           adam.step();
-         });
-}
 
 void EndToEnd(benchmark::State& state) {
   const int channels = static_cast<int>(state.range(0));

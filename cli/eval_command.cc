@@ -1,6 +1,7 @@
 // rilo eval: play a trained policy and report success, steps and moves against the planner
 // and an expert's move set.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include <torch/torch.h>
@@ -10,6 +11,7 @@
 #include "cli/commands.h"
 #include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
+#include "runner/training_run.h"
 
 namespace rilo::cli {
 namespace {
@@ -21,7 +23,17 @@ struct EvalFlags {
   bool greedy = false;
   double epsilon = 0.0;
   std::string expert_moves;
+  std::string tau = "auto";
 };
+
+// auto: 0 for a run folder whose config self-explores (its env-reward mode, the behaviour the
+// paper's self-exploration trains for), else 1 (how the policy trained).
+bool TauOf(const EvalFlags& f) {
+  if (f.tau != "auto") return f.tau == "1";
+  const std::filesystem::path config = std::filesystem::path(f.policy) / "config.pbtxt";
+  if (!std::filesystem::is_directory(f.policy) || !std::filesystem::exists(config)) return true;
+  return !runner::StoredTrainConfig(f.policy).self_explore();
+}
 
 void RunEval(const EvalFlags& f) {
   model::UseOneComputeThread();
@@ -31,6 +43,7 @@ void RunEval(const EvalFlags& f) {
   config.seed = f.seed;
   config.greedy = f.greedy;
   config.epsilon = f.epsilon;
+  config.tau = TauOf(f);
   if (!f.expert_moves.empty()) config.expert_moves = env::ParseMoveStyle(f.expert_moves);
   const model::PolicyNetworkConfig network = actor::NetworkConfigFor(policy.env, policy.network);
   const actor::EvaluationResult r = actor::Evaluate(policy.env, network, policy.weights, config);
@@ -39,9 +52,9 @@ void RunEval(const EvalFlags& f) {
               std::string(env::MoveStyleName(policy.env.moves)).c_str(), policy.env.size,
               policy.env.size, static_cast<long long>(policy.weights.version()),
               static_cast<unsigned long long>(policy.env_steps));
-  std::printf("episodes %llu (%s, epsilon %.3f, seed %llu)\n",
+  std::printf("episodes %llu (%s, epsilon %.3f, tau %d, seed %llu)\n",
               static_cast<unsigned long long>(r.episodes), f.greedy ? "greedy" : "sampled",
-              f.epsilon, static_cast<unsigned long long>(f.seed));
+              f.epsilon, config.tau ? 1 : 0, static_cast<unsigned long long>(f.seed));
   std::printf("success rate %.4f (goal %llu, trap %llu, timeout %llu)\n", r.success_rate(),
               static_cast<unsigned long long>(r.successes),
               static_cast<unsigned long long>(r.traps),
@@ -76,6 +89,10 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--expert-moves", f->expert_moves,
                   "also report the share of moves outside this move style's set")
       ->check(CLI::IsMember(env::MoveStyleNames()));
+  cmd->add_option("--tau", f->tau,
+                  "the policy's tau input: 1 imitating, 0 free; auto: 0 for a self-exploring run")
+      ->check(CLI::IsMember({"auto", "0", "1"}))
+      ->capture_default_str();
   cmd->callback([f] { RunEval(*f); });
 }
 

@@ -108,6 +108,18 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
     std::fprintf(options.log, "resuming from %s: version %lld, %llu env steps, v %.3f\n",
                  summary.resumed_from.c_str(), static_cast<long long>(learner.version()),
                  static_cast<unsigned long long>(learned_steps), learner.success_rate());
+    if (learned_steps >= config.env_steps()) {
+      // A finished run stays as it is: no update past its budget.
+      std::fprintf(options.log,
+                   "the budget of %llu env steps is learned already; nothing to train (raise "
+                   "--steps to continue)\n",
+                   static_cast<unsigned long long>(config.env_steps()));
+      summary.env_steps = learned_steps;
+      summary.version = learner.version();
+      summary.success_rate = learner.success_rate();
+      summary.discriminator = discriminator != nullptr;
+      return summary;
+    }
   }
 
   const bool imitation = !config.demos().empty();

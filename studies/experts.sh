@@ -6,6 +6,7 @@
 # Prints a markdown table and writes it to RUNS/experts.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source studies/lib.sh
 
 usage() {
   cat <<'EOF'
@@ -39,12 +40,6 @@ done
 [ -x "$rilo" ] || { echo "experts.sh: no rilo binary at $rilo (run ./deploy/build.sh)" >&2; exit 2; }
 mkdir -p "$runs"
 
-# The last value of a metrics.csv column, by name.
-last_metric() {
-  awk -F, -v name="$2" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == name) c = i; next}
-                        END {print $c}' "$1/metrics.csv"
-}
-
 rows=()
 for cell in $cells; do
   env=${cell%%:*}
@@ -58,9 +53,8 @@ for cell in $cells; do
   fi
   result=$("$rilo" eval --policy "$out" --episodes "$episodes" --greedy)
   echo "$result"
-  success=$(awk '/^success rate/ {print $3}' <<<"$result")
-  outcomes=$(sed -n 's/^success rate [0-9.]* (\(.*\))$/\1/p' <<<"$result")
-  read -r mean optimum ratio < <(sed -n 's/^mean steps on success \([0-9.]*\), planner optimum \([0-9.]*\) .*ratio \([0-9.]*\)$/\1 \2 \3/p' <<<"$result"; echo "- - -")
+  read -r success outcomes mean optimum ratio _ < <(eval_fields <<<"$result")
+  outcomes=${outcomes//_/ }
   learned=$(last_metric "$out" env_steps)
   seconds=$(last_metric "$out" elapsed_s)
   rows+=("| $env | $moves | $success | $outcomes | $mean | $optimum | $ratio | $learned | $(printf '%.0f' "$seconds") |")

@@ -152,6 +152,11 @@ dups=$(cut -d, -f1 "$run/metrics.csv" | sort | uniq -d | wc -l)
 # elapsed_s counts the training time of both runs.
 awk -F, -v last="$last" -v e="$last_elapsed" 'NR > 1 && $1 == last + 1 {exit !($3 >= e)}' \
   "$run/metrics.csv" && ok || bad "elapsed_s restarted after resuming"
+# A finished run resumed with its own budget trains nothing (a study's rerun only re-evaluates).
+rows_before=$(wc -l <"$run/metrics.csv")
+again=$("$rilo" train --resume "$run" --steps 6000 --quiet 2>&1) && ok || bad "resume of a finished run: $again"
+grep -q "learned already; nothing to train" <<<"$again" && ok || bad "finished run not reported: $again"
+[ "$(wc -l <"$run/metrics.csv")" -eq "$rows_before" ] && ok || bad "a finished run trained again"
 # SIGINT stops cleanly with a final checkpoint.
 "$rilo" train "${small[@]}" --steps 100000000 --out "$tmp/sigint" --quiet >"$tmp/sigint.log" 2>&1 &
 pid=$!
@@ -192,6 +197,10 @@ resumed=$("$rilo" train --resume "$imit" --steps 5000 --quiet 2>&1) && ok || bad
 grep -q "discriminator resumed from .*disc-" <<<"$resumed" && ok \
   || bad "discriminator not restored on resume: $resumed"
 grep -q "episodes scored" <<<"$resumed" && ok || bad "no discriminator summary: $resumed"
+# A self-exploring policy is evaluated in its free mode (tau 0) unless told otherwise.
+grep -q "tau 0," <<<"$("$rilo" eval --policy "$imit" --episodes 20)" && ok || bad "eval tau auto"
+grep -q "tau 1," <<<"$("$rilo" eval --policy "$imit" --episodes 20 --tau 1)" && ok || bad "eval --tau 1"
+expect_fail "tau" eval --policy "$imit" --tau 2
 expect_ok demos --env grid-p --moves 4-way --size 7 --episodes 5 --out "$tmp/demos-p.tfrecord" --quiet
 expect_fail "holds grid-p" train "${learner_flags[@]}" --demos "$tmp/demos-p.tfrecord" \
   --steps 100 --out "$tmp/wrong-env"

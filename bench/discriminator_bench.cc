@@ -1,0 +1,227 @@
+// The discriminator role against the learner it feeds, in one run (ratios, not absolute
+// figures, are what matter on this noisy machine).
+//
+// BM_Discriminator/method/channels: Discriminator::ScoreAndTrain on batches of 16 tau = 1
+// learner trajectories (grid-f 13x13, knight planner episodes: the paper's disjoint-action
+// learner) against 4-way planner demos, D's encoder at the given width. `trajectories` =
+// scored trajectories/s; `states` = learner states/s; `learner` = the policy learner's
+// tight-loop train step on the same states per update (64 such episodes); `ratio` = states /
+// learner: above 1, D keeps up with the learner when each has a core.
+//
+// BM_EndToEndImitation: the embedded three-role pipeline (actor, discriminator, learner over
+// inproc://, grid-f 4-way learner imitating 4-way planner demos with ATD) against the bound the
+// three tight loops set on two cores: each role is one thread, so the pipeline can go no faster
+// than its slowest role, nor than two cores doing all three roles' work:
+// ceiling = min(act, disc, learn, 2 / (1/act + 1/disc + 1/learn)); ratio = end_to_end / ceiling.
+#include <benchmark/benchmark.h>
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bench/tight_loops.h"
+#include "discriminator_service/discriminator.h"
+#include "expert/demo_recorder.h"
+#include "model/compute_threads.h"
+#include "runner/train_config.h"
+#include "runner/training_run.h"
+#include "tests/testing/temp_path.h"
+
+namespace rilo::bench {
+namespace {
+
+constexpr int kDiscBatch = 16;
+
+env::GridConfig GridF(env::MoveStyle moves) {
+  env::GridConfig c;
+  c.kind = env::GridKind::kFull;
+  c.moves = moves;
+  return env::ValidateGridConfig(c);
+}
+
+// Planner episodes of `env`, as a demo log would hold them.
+std::vector<Trajectory> PlannerEpisodes(const env::GridConfig& env, int episodes, uint64_t seed) {
+  expert::DemoRecording recording;
+  recording.env = env;
+  recording.episodes = static_cast<uint64_t>(episodes);
+  recording.seed = seed;
+  recording.out = testing::TempPath("discriminator_bench_demos");
+  recording.overwrite = true;
+  expert::RecordPlannerDemos(recording);
+  std::vector<Trajectory> out = discriminator::LoadExpertDemos(recording.out, env);
+  std::filesystem::remove(recording.out);
+  return out;
+}
+
+// Learner messages (tau = 1) from `episodes`, cut to at most `max_states` states each.
+std::vector<TrajectoryMessage> LearnerBatch(const std::vector<Trajectory>& episodes, size_t from,
+                                            int max_states) {
+  std::vector<TrajectoryMessage> batch;
+  for (int i = 0; i < kDiscBatch; ++i) {
+    TrajectoryMessage m;
+    Trajectory* t = m.mutable_trajectory();
+    *t = episodes[(from + static_cast<size_t>(i)) % episodes.size()];
+    if (max_states > 0 && t->positions_size() > max_states) {
+      t->mutable_positions()->Truncate(max_states);
+    }
+    t->set_tau(true);
+    batch.push_back(m);
+  }
+  return batch;
+}
+
+int64_t StatesIn(const std::vector<TrajectoryMessage>& batch) {
+  int64_t n = 0;
+  for (const TrajectoryMessage& m : batch) n += m.trajectory().positions_size();
+  return n;
+}
+
+// Learner states/s of D's ScoreAndTrain on batches drawn from `learner_episodes`.
+double DiscriminatorStatesPerSecond(const env::GridConfig& env,
+                                    const discriminator::DiscriminatorConfig& config,
+                                    std::vector<Trajectory> demos,
+                                    const std::vector<Trajectory>& learner_episodes,
+                                    int max_states, double* trajectories_per_second) {
+  discriminator::Discriminator d(env, config, std::move(demos));
+  size_t from = 0;
+  int64_t states = 0, trajectories = 0;
+  const double calls = CallsPerSecond(2.0, [&] {
+    std::vector<TrajectoryMessage> batch = LearnerBatch(learner_episodes, from, max_states);
+    from += kDiscBatch;
+    states += StatesIn(batch);
+    trajectories += kDiscBatch;
+    benchmark::DoNotOptimize(d.ScoreAndTrain(&batch));
+  });
+  // CallsPerSecond ran the body once more (warm-up) than it timed; the per-call means cover it.
+  const double calls_made = static_cast<double>(trajectories) / kDiscBatch;
+  *trajectories_per_second = calls * kDiscBatch;
+  return calls * static_cast<double>(states) / calls_made;
+}
+
+discriminator::ImitationMethod MethodOf(int64_t index) {
+  switch (index) {
+    case 0:
+      return discriminator::ImitationMethod::kCsd;
+    case 1:
+      return discriminator::ImitationMethod::kSsd;
+    case 2:
+      return discriminator::ImitationMethod::kRtgd;
+    default:
+      return discriminator::ImitationMethod::kAtd;
+  }
+}
+
+void DiscriminatorThroughput(benchmark::State& state) {
+  model::UseOneComputeThread();
+  const env::GridConfig learner_env = GridF(env::MoveStyle::kKnight);
+  const std::vector<Trajectory> demos = PlannerEpisodes(GridF(env::MoveStyle::kFourWay), 2000, 1);
+  const std::vector<Trajectory> learner = PlannerEpisodes(learner_env, 2000, 2);
+  TrainConfig train = runner::DefaultTrainConfig();
+  train.set_env("grid-f");
+  train.set_moves("knight");
+  discriminator::DiscriminatorConfig config = runner::DiscriminatorConfigOf(train);
+  config.method = MethodOf(state.range(0));
+  config.channels = static_cast<int>(state.range(1));
+  for (auto _ : state) {
+    double trajectories = 0;
+    const double states =
+        DiscriminatorStatesPerSecond(learner_env, config, demos, learner, 0, &trajectories);
+    int64_t learner_states = 0;
+    for (const Trajectory& t : learner) learner_states += t.positions_size();
+    const auto per_update =
+        static_cast<int64_t>(64.0 * static_cast<double>(learner_states) / static_cast<double>(learner.size()));
+    const double learn = TrainStatesPerSecond(runner::NetworkConfigOf(train), per_update);
+    state.counters["trajectories"] = trajectories;
+    state.counters["states"] = states;
+    state.counters["learner"] = learn;
+    state.counters["ratio"] = states / learn;
+  }
+}
+
+BENCHMARK(DiscriminatorThroughput)
+    ->Name("BM_Discriminator")
+    ->ArgNames({"csd_ssd_rtgd_atd", "channels"})
+    ->ArgsProduct({{0, 1, 2, 3}, {8, 16}})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+void EndToEndImitation(benchmark::State& state) {
+  const auto budget = static_cast<uint64_t>(state.range(0));
+  const env::GridConfig env = GridF(env::MoveStyle::kFourWay);
+  const std::string demo_log = testing::TempPath("discriminator_bench_e2e_demos");
+  {
+    expert::DemoRecording recording;
+    recording.env = env;
+    recording.episodes = 2000;
+    recording.seed = 1;
+    recording.out = demo_log;
+    recording.overwrite = true;
+    expert::RecordPlannerDemos(recording);
+  }
+  TrainConfig config = runner::DefaultTrainConfig();
+  config.set_env("grid-f");
+  config.set_moves("4-way");
+  config.set_demos(demo_log);
+  config.set_imitation_method("atd");
+  config.set_env_steps(budget);
+  config.set_checkpoint_every(1 << 30);
+  const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
+
+  for (auto _ : state) {
+    const std::string dir = testing::TempPath("discriminator_bench_run");
+    runner::TrainingRunOptions options;
+    options.out = dir;
+    options.progress = false;
+    std::FILE* sink = std::fopen("/dev/null", "w");
+    options.log = sink;
+    const std::atomic<bool> stop{false};
+    const Clock::time_point start = Clock::now();
+    const runner::TrainingSummary summary = runner::RunTraining(config, options, stop);
+    const double seconds = Seconds(start);
+    std::fclose(sink);
+    std::filesystem::remove_all(dir);
+
+    model::UseOneComputeThread();
+    const uint64_t episodes = std::max<uint64_t>(1, summary.scored + summary.passed);
+    const int mean_states = std::max(
+        2, static_cast<int>(static_cast<double>(summary.env_steps) / static_cast<double>(episodes) + 0.5));
+    const int64_t states_per_update =
+        std::max<int64_t>(1, static_cast<int64_t>(summary.env_steps) / summary.version);
+    const double act = InferenceStatesPerSecond(network, config.envs_per_actor());
+    const double learn = TrainStatesPerSecond(network, states_per_update);
+    // D on learner-like episodes: 4-way planner episodes cut to the run's mean length.
+    double trajectories = 0;
+    const std::vector<Trajectory> demos = discriminator::LoadExpertDemos(demo_log, env);
+    const double disc = DiscriminatorStatesPerSecond(
+        env, runner::DiscriminatorConfigOf(config), demos, demos, mean_states, &trajectories);
+    const double end_to_end = static_cast<double>(summary.env_steps) / seconds;
+    const double ceiling =
+        std::min({act, learn, disc, 2.0 / (1.0 / act + 1.0 / learn + 1.0 / disc)});
+    state.counters["end_to_end"] = end_to_end;
+    state.counters["act"] = act;
+    state.counters["learn"] = learn;
+    state.counters["disc"] = disc;
+    state.counters["mean_episode"] = static_cast<double>(summary.env_steps) / static_cast<double>(episodes);
+    state.counters["ceiling"] = ceiling;
+    state.counters["ratio"] = end_to_end / ceiling;
+  }
+  std::filesystem::remove(demo_log);
+}
+
+BENCHMARK(EndToEndImitation)
+    ->Name("BM_EndToEndImitation")
+    ->ArgName("steps")
+    ->Arg(100000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace rilo::bench

@@ -1,0 +1,45 @@
+// The tight loops of tight_loops.h.
+#include "bench/tight_loops.h"
+
+#include <benchmark/benchmark.h>
+
+#include <torch/torch.h>
+
+namespace rilo::bench {
+namespace {
+
+// Random maps in the paper's cell codes (the network makes its input planes from them).
+torch::Tensor Maps(const model::PolicyNetworkConfig& config, int64_t n) {
+  return torch::randint(-1, 4, {n, config.height, config.width}).to(torch::kFloat32);
+}
+
+}  // namespace
+
+double InferenceStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t batch) {
+  model::PolicyNetwork net(config);
+  net->eval();
+  const torch::Tensor maps = Maps(config, batch);
+  const torch::Tensor features = torch::rand({batch, config.num_features});
+  torch::NoGradGuard no_grad;
+  model::RecurrentState none;
+  return static_cast<double>(batch) * CallsPerSecond(2.0, [&] {
+           benchmark::DoNotOptimize(net->Step(maps, features, &none).logits);
+         });
+}
+
+double TrainStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t states) {
+  model::PolicyNetwork net(config);
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
+  const torch::Tensor maps = Maps(config, states);
+  const torch::Tensor features = torch::rand({states, config.num_features});
+  model::RecurrentState none;
+  return static_cast<double>(states) * CallsPerSecond(2.0, [&] {
+           const model::PolicyOutput out = net->Step(maps, features, &none);
+           const torch::Tensor loss = out.logits.logsumexp(-1).mean() + out.values.pow(2).mean();
+           adam.zero_grad();
+           loss.backward();
+           adam.step();
+         });
+}
+
+}  // namespace rilo::bench

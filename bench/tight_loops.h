@@ -1,0 +1,42 @@
+// Tight loops shared by the pipeline benchmarks: the ceilings the embedded roles are measured
+// against (batched inference, one training step), and a timer that runs a body repeatedly.
+// Thread safety: each call builds its own network; run them from one thread.
+#ifndef RILO_BENCH_TIGHT_LOOPS_H_
+#define RILO_BENCH_TIGHT_LOOPS_H_
+
+#include <chrono>
+#include <cstdint>
+
+#include "model/policy_network.h"
+
+namespace rilo::bench {
+
+using Clock = std::chrono::steady_clock;
+
+inline double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// Runs `body` once to warm up, then repeatedly for at least `min_seconds`; returns timed calls
+// per second.
+template <typename Body>
+double CallsPerSecond(double min_seconds, Body body) {
+  body();  // warm-up: first-call allocations and lazy initialisation
+  int64_t calls = 0;
+  const Clock::time_point start = Clock::now();
+  while (Seconds(start) < min_seconds) {
+    body();
+    ++calls;
+  }
+  return static_cast<double>(calls) / Seconds(start);
+}
+
+// States/s of batched inference at `batch` states per forward (no gradient).
+double InferenceStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t batch);
+
+// States/s of one forward + backward + Adam step on `states` states.
+double TrainStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t states);
+
+}  // namespace rilo::bench
+
+#endif  // RILO_BENCH_TIGHT_LOOPS_H_

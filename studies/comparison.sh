@@ -1,0 +1,152 @@
+#!/usr/bin/env bash
+# The paper's grid-world comparison (its Table 2 / Figure 3 setting) at a budget of our
+# choosing: a 4-way expert's state-only demos, each learner move style, each imitation method,
+# without and with self-exploration, on grid-f and grid-p, over seeds. Each cell trains
+# `rilo train --demos ... --method M [--self-explore]` on the sparse env reward for a fixed
+# env-step budget and is evaluated on 1,000 fresh maps (seed 12345) for success rate, mean
+# steps on success against the planner's optimum, and the share of moves outside the 4-way set.
+# Resumable: a cell whose run folder exists continues from its newest checkpoint (a finished
+# cell only re-evaluates), so the study can be stopped with Ctrl-C and started again; cell
+# results are kept in RUNS/cells.tsv and the table is rebuilt from it every time.
+# Writes RUNS/results.md (mean and spread over seeds).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source studies/lib.sh
+
+usage() {
+  cat <<'EOF'
+usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
+                             [--learners "4-way king knight 16-way"]
+                             [--methods "csd ssd rtgd atd"] [--se "off on"] [--seeds "1 2 3"]
+                             [--demos-f N] [--demos-p N] [--episodes N] [--runs DIR]
+                             [--rilo PATH]
+  --steps N       env steps per learner (default 300000)
+  --size N        map side (default 9; the paper's is 13)
+  --maps LIST     maps (default "grid-f grid-p")
+  --learners LIST learner move styles (default all four)
+  --methods LIST  imitation methods (default all four)
+  --se LIST       self-exploration settings, off and/or on (default both)
+  --seeds LIST    training seeds (default "1 2")
+  --demos-f N     planner demos of the 4-way expert on grid-f (default 10000, the paper's)
+  --demos-p N     ... on grid-p (default 1000, the paper's)
+  --episodes N    evaluation episodes per cell (default 1000)
+  --runs DIR      run folders, demos and tables (default runs/comparison)
+  --rilo PATH     the rilo binary (default build/bin/rilo)
+The expert is the 4-way shortest-path planner (an optimal 4-way expert; trained grid-p
+experts do not reach it yet, see docs/learning.md).
+EOF
+}
+
+steps=300000
+size=9
+maps="grid-f grid-p"
+learners="4-way king knight 16-way"
+methods="csd ssd rtgd atd"
+se_list="off on"
+seeds="1 2"
+demos_f=10000
+demos_p=1000
+episodes=1000
+runs=runs/comparison
+rilo=build/bin/rilo
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --steps) steps=$2; shift 2 ;;
+    --size) size=$2; shift 2 ;;
+    --maps) maps=$2; shift 2 ;;
+    --learners) learners=$2; shift 2 ;;
+    --methods) methods=$2; shift 2 ;;
+    --se) se_list=$2; shift 2 ;;
+    --seeds) seeds=$2; shift 2 ;;
+    --demos-f) demos_f=$2; shift 2 ;;
+    --demos-p) demos_p=$2; shift 2 ;;
+    --episodes) episodes=$2; shift 2 ;;
+    --runs) runs=$2; shift 2 ;;
+    --rilo) rilo=$2; shift 2 ;;
+    -h | --help) usage; exit 0 ;;
+    *) echo "comparison.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
+  esac
+done
+for n in "$steps" "$size" "$demos_f" "$demos_p" "$episodes"; do
+  [[ "$n" =~ ^[0-9]+$ ]] || { echo "comparison.sh: '$n' is not a count" >&2; exit 2; }
+done
+for se in $se_list; do
+  [[ "$se" == off || "$se" == on ]] || { echo "comparison.sh: --se takes off and/or on, not '$se'" >&2; exit 2; }
+done
+[ -x "$rilo" ] || { echo "comparison.sh: no rilo binary at $rilo (run ./deploy/build.sh)" >&2; exit 2; }
+mkdir -p "$runs"
+cells_tsv="$runs/cells.tsv"
+touch "$cells_tsv"
+
+total=0
+for map in $maps; do for learner in $learners; do for method in $methods; do
+  for se in $se_list; do for seed in $seeds; do total=$((total + 1)); done; done
+done; done; done
+
+done_cells=0
+for map in $maps; do
+  count=$demos_f
+  [ "$map" = grid-p ] && count=$demos_p
+  demos="$runs/demos-$map$size-4way-$count.tfrecord"
+  if [ ! -f "$demos" ]; then
+    "$rilo" demos --env "$map" --size "$size" --moves 4-way --expert planner --episodes "$count" \
+      --seed 1 --out "$demos.tmp" --force --quiet
+    mv "$demos.tmp" "$demos"
+  fi
+  for learner in $learners; do for method in $methods; do for se in $se_list; do
+    for seed in $seeds; do
+      done_cells=$((done_cells + 1))
+      name="$map-$learner-$method"
+      flags=(--method "$method")
+      if [ "$se" = on ]; then name="$name-se"; flags+=(--self-explore); fi
+      name="$name-s$seed"
+      out="$runs/$name"
+      echo "== cell $done_cells/$total: $name ($steps env steps)"
+      if [ -f "$out/config.pbtxt" ]; then
+        "$rilo" train --resume "$out" --steps "$steps" --quiet
+      else
+        "$rilo" train --env "$map" --size "$size" --moves "$learner" --demos "$demos" \
+          "${flags[@]}" --steps "$steps" --seed "$seed" --out "$out" --quiet
+      fi
+      learned=$(last_metric "$out" env_steps)
+      if [ "$learned" -lt "$steps" ]; then
+        echo "comparison.sh: $out stopped at $learned of $steps env steps; run again to continue" >&2
+        exit 1
+      fi
+      result=$("$rilo" eval --policy "$out" --episodes "$episodes" --expert-moves 4-way)
+      read -r success _ mean optimum _ outside < <(eval_fields <<<"$result")
+      seconds=$(printf '%.0f' "$(last_metric "$out" elapsed_s)")
+      grep -v "^$name	" "$cells_tsv" >"$cells_tsv.tmp" || true
+      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$map" "$learner" "$method" \
+        "$se" "$seed" "$success" "$mean" "$optimum" "$outside" "$seconds" >>"$cells_tsv.tmp"
+      mv "$cells_tsv.tmp" "$cells_tsv"
+      echo "   success $success, steps on success $mean (planner $optimum), outside 4-way $outside, $seconds s"
+    done
+  done; done; done
+done
+
+# The table, one row per (map, learner, method, se), mean and spread (min-max) over seeds.
+{
+  echo "| map | learner | method | SE | seeds | success mean (min-max) | steps on success | planner | outside 4-way | train s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  sort -t$'\t' -k2,2 -k3,3 -k4,4 -k5,5 "$cells_tsv" | awk -F'\t' '
+    function flush() {
+      if (n == 0) return
+      printf "| %s | %s | %s | %s | %d | %.1f%% (%.1f-%.1f) | %s | %s | %s | %.0f |\n", k2, k3, k4, k5, n,
+             100 * s / n, 100 * lo, 100 * hi, (ms > 0 ? sprintf("%.2f", m / ms) : "-"),
+             (ms > 0 ? sprintf("%.2f", p / ms) : "-"), (xs > 0 ? sprintf("%.3f", x / xs) : "-"), t / n
+    }
+    {
+      key = $2 FS $3 FS $4 FS $5
+      if (key != last) { flush(); n = s = m = ms = p = x = xs = t = 0; lo = 1; hi = 0; last = key;
+                         k2 = $2; k3 = $3; k4 = $4; k5 = $5 }
+      n++; s += $7; if ($7 < lo) lo = $7; if ($7 > hi) hi = $7; t += $11
+      if ($8 != "-") { m += $8; p += $9; ms++ }
+      if ($10 != "-") { x += $10; xs++ }
+    }
+    END { flush() }'
+  echo
+  echo "(studies/comparison.sh: 4-way planner expert, ${size}x${size} maps, $steps env steps per"
+  echo "cell, sparse env reward + lambda 1 imitation reward, fixed normalization; eval on $episodes"
+  echo "sampled episodes, seed 12345, a self-exploring policy with tau = 0)"
+} | tee "$runs/results.md"
