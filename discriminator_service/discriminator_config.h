@@ -15,9 +15,13 @@ struct DiscriminatorConfig {
   PairOptions pairs;
   double learning_rate = 1e-4;  // Adam, the paper's
   int hidden = 256;             // D's MLP and pair layer width, the paper's
-  // D's encoder sizes (its own weights; the policy's design).
+  // D's encoder sizes (its own weights; the policy's design). 8 channels, not the policy's 16,
+  // by measurement (docs/imitation.md): D trains on the learner's and the expert's states, so
+  // at 16 it was the slowest role (BM_Discriminator ratio 0.25-0.39); at 8 it runs 1.5-2.0x
+  // faster and a knight ATD-SE learner reached about the same success (48.5% vs 55.9%, 9x9,
+  // 300k env steps, one seed each).
   int conv_layers = 5;
-  int channels = 16;
+  int channels = 8;
   int norm_groups = 4;
   uint64_t seed = 1;
 };

@@ -20,7 +20,7 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                              [--methods "csd ssd rtgd atd"] [--se "off on"] [--seeds "1 2 3"]
                              [--demos-f N] [--demos-p N] [--episodes N] [--runs DIR]
                              [--rilo PATH]
-  --steps N       env steps per learner (default 300000)
+  --steps N       env steps per learner (default 250000, the quickstart's)
   --size N        map side (default 9; the paper's is 13)
   --maps LIST     maps (default "grid-f grid-p")
   --learners LIST learner move styles (default all four)
@@ -37,7 +37,7 @@ experts do not reach it yet, see docs/learning.md).
 EOF
 }
 
-steps=300000
+steps=250000
 size=9
 maps="grid-f grid-p"
 learners="4-way king knight 16-way"

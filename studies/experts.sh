@@ -49,7 +49,12 @@ for cell in $cells; do
   if [ -f "$out/config.pbtxt" ]; then
     "$rilo" train --resume "$out" --steps "$steps"
   else
-    "$rilo" train --env "$env" --moves "$moves" --reward dense --steps "$steps" --out "$out"
+    # grid-p episodes are ~46 steps long: 16-episode batches give it grid-f's update count per
+    # env step, which it needs to learn at all (docs/learning.md).
+    batch=64
+    [ "$env" = grid-p ] && batch=16
+    "$rilo" train --env "$env" --moves "$moves" --reward dense --batch "$batch" --steps "$steps" \
+      --out "$out"
   fi
   result=$("$rilo" eval --policy "$out" --episodes "$episodes" --greedy)
   echo "$result"
