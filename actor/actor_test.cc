@@ -79,6 +79,24 @@ TEST(ActorTest, WithoutSelfExplorationTauIsAlwaysOne) {
   for (const TrajectoryMessage& m : Play(actor, 200)) EXPECT_TRUE(m.trajectory().tau());
 }
 
+// Actions taken in episodes with the given tau, and how many of them were action 0.
+struct ActionCount {
+  int64_t actions = 0;
+  int64_t zero = 0;
+  double zero_share() const { return static_cast<double>(zero) / static_cast<double>(actions); }
+};
+ActionCount CountActions(const std::vector<TrajectoryMessage>& episodes, bool tau) {
+  ActionCount c;
+  for (const TrajectoryMessage& m : episodes) {
+    if (m.trajectory().tau() != tau) continue;
+    for (int a : m.trajectory().actions()) {
+      ++c.actions;
+      c.zero += a == 0;
+    }
+  }
+  return c;
+}
+
 TEST(ActorTest, AFixedTauOfZeroReachesEveryEpisodeAndThePolicyInput) {
   // Evaluation of a self-exploring policy in its free mode: tau = 0 for every episode, so the
   // tau-only policy spreads over all actions instead of always taking action 0.
@@ -90,16 +108,11 @@ TEST(ActorTest, AFixedTauOfZeroReachesEveryEpisodeAndThePolicyInput) {
   config.tau = false;
   Actor actor(config, Network(grid));
   ASSERT_TRUE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 1, 0.0f)));
-  int64_t actions = 0, zero = 0;
-  for (const TrajectoryMessage& m : Play(actor, 200)) {
-    EXPECT_FALSE(m.trajectory().tau());
-    for (int a : m.trajectory().actions()) {
-      ++actions;
-      zero += a == 0;
-    }
-  }
-  ASSERT_GT(actions, 100);
-  EXPECT_NEAR(static_cast<double>(zero) / static_cast<double>(actions), 0.25, 0.08);
+  const std::vector<TrajectoryMessage> episodes = Play(actor, 200);
+  for (const TrajectoryMessage& m : episodes) EXPECT_FALSE(m.trajectory().tau());
+  const ActionCount free = CountActions(episodes, false);
+  ASSERT_GT(free.actions, 100);
+  EXPECT_NEAR(free.zero_share(), 0.25, 0.08);
 }
 
 TEST(ActorTest, TheTauBitReachesThePolicyInput) {
@@ -113,23 +126,13 @@ TEST(ActorTest, TheTauBitReachesThePolicyInput) {
   config.self_explore = true;
   Actor actor(config, Network(grid));
   ASSERT_TRUE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 1, 0.5f)));
-  int64_t tau_actions = 0, tau_zero = 0, free_actions = 0, free_zero = 0;
-  for (const TrajectoryMessage& m : Play(actor, 400)) {
-    for (int a : m.trajectory().actions()) {
-      if (m.trajectory().tau()) {
-        ++tau_actions;
-        tau_zero += a == 0;
-      } else {
-        ++free_actions;
-        free_zero += a == 0;
-      }
-    }
-  }
-  ASSERT_GT(tau_actions, 100);
-  ASSERT_GT(free_actions, 100);
-  EXPECT_EQ(tau_zero, tau_actions);
-  const double free_share = static_cast<double>(free_zero) / static_cast<double>(free_actions);
-  EXPECT_NEAR(free_share, 0.25, 0.08);  // uniform over four actions
+  const std::vector<TrajectoryMessage> episodes = Play(actor, 400);
+  const ActionCount imitating = CountActions(episodes, true);
+  const ActionCount free = CountActions(episodes, false);
+  ASSERT_GT(imitating.actions, 100);
+  ASSERT_GT(free.actions, 100);
+  EXPECT_EQ(imitating.zero, imitating.actions);
+  EXPECT_NEAR(free.zero_share(), 0.25, 0.08);  // uniform over four actions
 }
 
 TEST(ActorTest, NeverGoesBackToAnOlderVersion) {

@@ -2,7 +2,7 @@
 # BM_EndToEnd and BM_EndToEndImitation report the embedded pipelines against the tight loops,
 # BM_Discriminator the discriminator role against the learner it feeds, as counters.
 add_executable(rilo_bench discriminator_bench.cc env_bench.cc log_bench.cc model_bench.cc pipeline_bench.cc
-               tight_loops.cc)
+               harness.cc)
 target_include_directories(rilo_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rilo_bench PRIVATE rilo_runner rilo_discriminator rilo_model rilo_expert rilo_env rilo_common benchmark::benchmark
                       benchmark::benchmark_main)

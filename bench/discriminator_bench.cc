@@ -18,14 +18,11 @@
 #include <torch/torch.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include "bench/tight_loops.h"
+#include "bench/harness.h"
 #include "discriminator_service/discriminator.h"
 #include "expert/demo_recorder.h"
 #include "model/compute_threads.h"
@@ -86,8 +83,8 @@ int64_t StatesIn(const std::vector<TrajectoryMessage>& batch) {
 double DiscriminatorStatesPerSecond(const env::GridConfig& env,
                                     const discriminator::DiscriminatorConfig& config,
                                     std::vector<Trajectory> demos,
-                                    const std::vector<Trajectory>& learner_episodes,
-                                    int max_states, double* trajectories_per_second) {
+                                    const std::vector<Trajectory>& learner_episodes, int max_states,
+                                    double* trajectories_per_second) {
   discriminator::Discriminator d(env, config, std::move(demos));
   size_t from = 0;
   int64_t states = 0, trajectories = 0;
@@ -134,8 +131,8 @@ void DiscriminatorThroughput(benchmark::State& state) {
         DiscriminatorStatesPerSecond(learner_env, config, demos, learner, 0, &trajectories);
     int64_t learner_states = 0;
     for (const Trajectory& t : learner) learner_states += t.positions_size();
-    const auto per_update =
-        static_cast<int64_t>(64.0 * static_cast<double>(learner_states) / static_cast<double>(learner.size()));
+    const auto per_update = static_cast<int64_t>(64.0 * static_cast<double>(learner_states) /
+                                                 static_cast<double>(learner.size()));
     const double learn = TrainStatesPerSecond(runner::NetworkConfigOf(train), per_update);
     state.counters["trajectories"] = trajectories;
     state.counters["states"] = states;
@@ -175,23 +172,13 @@ void EndToEndImitation(benchmark::State& state) {
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
   for (auto _ : state) {
-    const std::string dir = testing::TempPath("discriminator_bench_run");
-    runner::TrainingRunOptions options;
-    options.out = dir;
-    options.progress = false;
-    std::FILE* sink = std::fopen("/dev/null", "w");
-    options.log = sink;
-    const std::atomic<bool> stop{false};
-    const Clock::time_point start = Clock::now();
-    const runner::TrainingSummary summary = runner::RunTraining(config, options, stop);
-    const double seconds = Seconds(start);
-    std::fclose(sink);
-    std::filesystem::remove_all(dir);
-
-    model::UseOneComputeThread();
+    const TimedRun run = TrainQuietly(config, "discriminator_bench_run");
+    const runner::TrainingSummary& summary = run.summary;
+    const double seconds = run.seconds;
     const uint64_t episodes = std::max<uint64_t>(1, summary.scored + summary.passed);
     const int mean_states = std::max(
-        2, static_cast<int>(static_cast<double>(summary.env_steps) / static_cast<double>(episodes) + 0.5));
+        2, static_cast<int>(static_cast<double>(summary.env_steps) / static_cast<double>(episodes) +
+                            0.5));
     const int64_t states_per_update =
         std::max<int64_t>(1, static_cast<int64_t>(summary.env_steps) / summary.version);
     const double act = InferenceStatesPerSecond(network, config.envs_per_actor());
@@ -199,8 +186,8 @@ void EndToEndImitation(benchmark::State& state) {
     // D on learner-like episodes: 4-way planner episodes cut to the run's mean length.
     double trajectories = 0;
     const std::vector<Trajectory> demos = discriminator::LoadExpertDemos(demo_log, env);
-    const double disc = DiscriminatorStatesPerSecond(
-        env, runner::DiscriminatorConfigOf(config), demos, demos, mean_states, &trajectories);
+    const double disc = DiscriminatorStatesPerSecond(env, runner::DiscriminatorConfigOf(config),
+                                                     demos, demos, mean_states, &trajectories);
     const double end_to_end = static_cast<double>(summary.env_steps) / seconds;
     const double ceiling =
         std::min({act, learn, disc, 2.0 / (1.0 / act + 1.0 / learn + 1.0 / disc)});
@@ -208,7 +195,8 @@ void EndToEndImitation(benchmark::State& state) {
     state.counters["act"] = act;
     state.counters["learn"] = learn;
     state.counters["disc"] = disc;
-    state.counters["mean_episode"] = static_cast<double>(summary.env_steps) / static_cast<double>(episodes);
+    state.counters["mean_episode"] =
+        static_cast<double>(summary.env_steps) / static_cast<double>(episodes);
     state.counters["ceiling"] = ceiling;
     state.counters["ratio"] = end_to_end / ceiling;
   }

@@ -14,18 +14,13 @@
 #include <torch/torch.h>
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <cstdio>
-#include <filesystem>
 #include <string>
 
-#include "bench/tight_loops.h"
+#include "bench/harness.h"
 #include "model/compute_threads.h"
 #include "model/policy_network.h"
 #include "runner/train_config.h"
 #include "runner/training_run.h"
-#include "tests/testing/temp_path.h"
 
 namespace rilo::bench {
 namespace {
@@ -45,20 +40,9 @@ void EndToEnd(benchmark::State& state) {
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
   for (auto _ : state) {
-    const std::string dir = testing::TempPath("pipeline_bench_run");
-    runner::TrainingRunOptions options;
-    options.out = dir;
-    options.progress = false;
-    std::FILE* sink = std::fopen("/dev/null", "w");
-    options.log = sink;
-    const std::atomic<bool> stop{false};
-    const Clock::time_point start = Clock::now();
-    const runner::TrainingSummary summary = runner::RunTraining(config, options, stop);
-    const double seconds = Seconds(start);
-    std::fclose(sink);
-    std::filesystem::remove_all(dir);
-
-    model::UseOneComputeThread();
+    const TimedRun run = TrainQuietly(config, "pipeline_bench_run");
+    const runner::TrainingSummary& summary = run.summary;
+    const double seconds = run.seconds;
     const int64_t states_per_update =
         std::max<int64_t>(1, static_cast<int64_t>(summary.env_steps) / summary.version);
     const double act = InferenceStatesPerSecond(network, config.envs_per_actor());

@@ -184,8 +184,7 @@ void AddTrainCommand(CLI::App& app) {
   Override<int32_t>(cmd, f.get(), "disc-batch", "episodes per discriminator step",
                     &TrainConfig::discriminator_batch, &TrainConfig::set_discriminator_batch);
   Override<int32_t>(cmd, f.get(), "disc-channels", "discriminator encoder channels",
-                    &TrainConfig::discriminator_channels,
-                    &TrainConfig::set_discriminator_channels);
+                    &TrainConfig::discriminator_channels, &TrainConfig::set_discriminator_channels);
   cmd->add_flag("--self-explore", f->self_explore,
                 "self-exploration: tau ~ Bernoulli(1 - v) per episode");
   cmd->add_flag("--no-env-reward", f->no_env_reward,

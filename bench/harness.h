@@ -1,13 +1,17 @@
-// Tight loops shared by the pipeline benchmarks: the ceilings the embedded roles are measured
-// against (batched inference, one training step), and a timer that runs a body repeatedly.
-// Thread safety: each call builds its own network; run them from one thread.
-#ifndef RILO_BENCH_TIGHT_LOOPS_H_
-#define RILO_BENCH_TIGHT_LOOPS_H_
+// What the pipeline benchmarks share: the tight loops the embedded roles are measured against
+// (batched inference, one training step), a timer that runs a body repeatedly, and a quiet
+// timed training run. Thread safety: each call builds its own network; run them from one
+// thread.
+#ifndef RILO_BENCH_HARNESS_H_
+#define RILO_BENCH_HARNESS_H_
 
 #include <chrono>
 #include <cstdint>
+#include <string>
 
 #include "model/policy_network.h"
+#include "rilo/train_config.pb.h"
+#include "runner/training_run.h"
 
 namespace rilo::bench {
 
@@ -37,6 +41,15 @@ double InferenceStatesPerSecond(const model::PolicyNetworkConfig& config, int64_
 // States/s of one forward + backward + Adam step on `states` states.
 double TrainStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t states);
 
+struct TimedRun {
+  runner::TrainingSummary summary;
+  double seconds = 0;
+};
+
+// Trains `config` to its budget in a temporary run folder (removed afterwards), logging
+// nothing; then sets one compute thread again for the tight loops that follow.
+TimedRun TrainQuietly(const TrainConfig& config, const std::string& folder_name);
+
 }  // namespace rilo::bench
 
-#endif  // RILO_BENCH_TIGHT_LOOPS_H_
+#endif  // RILO_BENCH_HARNESS_H_

@@ -1,9 +1,16 @@
-// The tight loops of tight_loops.h.
-#include "bench/tight_loops.h"
+// The shared benchmark pieces of harness.h.
+#include "bench/harness.h"
 
 #include <benchmark/benchmark.h>
 
 #include <torch/torch.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+
+#include "model/compute_threads.h"
+#include "tests/testing/temp_path.h"
 
 namespace rilo::bench {
 namespace {
@@ -40,6 +47,24 @@ double TrainStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t st
            loss.backward();
            adam.step();
          });
+}
+
+TimedRun TrainQuietly(const TrainConfig& config, const std::string& folder_name) {
+  const std::string dir = testing::TempPath(folder_name);
+  runner::TrainingRunOptions options;
+  options.out = dir;
+  options.progress = false;
+  std::FILE* sink = std::fopen("/dev/null", "w");
+  options.log = sink;
+  const std::atomic<bool> stop{false};
+  TimedRun run;
+  const Clock::time_point start = Clock::now();
+  run.summary = runner::RunTraining(config, options, stop);
+  run.seconds = Seconds(start);
+  std::fclose(sink);
+  std::filesystem::remove_all(dir);
+  model::UseOneComputeThread();
+  return run;
 }
 
 }  // namespace rilo::bench
