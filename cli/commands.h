@@ -13,11 +13,12 @@
 
 namespace rilo::cli {
 
-void AddEnvCommand(CLI::App& app);    // rilo env show
-void AddDemosCommand(CLI::App& app);  // rilo demos
-void AddLogCommand(CLI::App& app);    // rilo log stat | cat
-void AddTrainCommand(CLI::App& app);  // rilo train
-void AddEvalCommand(CLI::App& app);   // rilo eval
+void AddEnvCommand(CLI::App& app);     // rilo env show
+void AddDemosCommand(CLI::App& app);   // rilo demos
+void AddLogCommand(CLI::App& app);     // rilo log stat | cat
+void AddTrainCommand(CLI::App& app);   // rilo train
+void AddEvalCommand(CLI::App& app);    // rilo eval
+void AddRewardCommand(CLI::App& app);  // rilo reward
 
 // The default TrainConfig, built once (flag defaults of rilo train).
 const TrainConfig& DefaultTrainConfigCached();

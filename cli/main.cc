@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   rilo::cli::AddLogCommand(app);
   rilo::cli::AddTrainCommand(app);
   rilo::cli::AddEvalCommand(app);
+  rilo::cli::AddRewardCommand(app);
   // CLI11 would only say "a subcommand is required"; name the bad word and the choices.
   if (argc > 1 && argv[1][0] != '-') {
     std::string known;

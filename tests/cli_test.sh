@@ -205,6 +205,16 @@ expect_ok demos --env grid-p --moves 4-way --size 7 --episodes 5 --out "$tmp/dem
 expect_fail "holds grid-p" train "${learner_flags[@]}" --demos "$tmp/demos-p.tfrecord" \
   --steps 100 --out "$tmp/wrong-env"
 [ -e "$tmp/wrong-env/config.pbtxt" ] && bad "refused demos left a run folder behind" || ok
+# rilo reward: ATD on hand-made D outputs. The mean of (0.9, 0.1, 0.2, 0.8) is 0.5, so the clamp
+# raises 0.1 and 0.2 to 0.5: mu_1 = (0.1 + 0.5) / 2 = 0.3, mu_2 = (0.5 + 0.2) / 2 = 0.35, and
+# fixed normalization gives r = -log mu - log 2.
+atd=$("$rilo" reward --method atd --states 3 --d "0.9 0.1 0.2 0.8" 2>&1)
+grep -Eq "^1 .* 0\.300000 +1\.203973 +0\.510826$" <<<"$atd" && \
+  grep -Eq "^2 .* 0\.350000 +1\.049822 +0\.356675$" <<<"$atd" && ok || bad "rilo reward atd: $atd"
+grep -q "step 3: #0 (s0, s3)" <<<"$("$rilo" reward --method rtgd --states 4)" && ok \
+  || bad "rilo reward rtgd pairs"
+expect_fail "need 2" reward --method csd --states 3 --d "0.5"
+expect_fail "'2' is not a D output" reward --method csd --states 3 --d "0.5 2"
 expect_fail "gail" train "${imitation[@]}" --method gail --out "$tmp/never"
 expect_fail "self_explore" train "${small[@]}" --self-explore --out "$tmp/never"
 
