@@ -17,14 +17,17 @@ usage() {
   cat <<'EOF'
 usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                              [--learners "4-way king knight 16-way"]
-                             [--methods "csd ssd rtgd atd"] [--se "off on"] [--seeds "1 2 3"]
+                             [--methods "csd ssd rtgd atd dense sparse"] [--se "off on"]
+                             [--seeds "1 2 3"]
                              [--demos-f N] [--demos-p N] [--episodes N] [--runs DIR]
                              [--rilo PATH]
   --steps N       env steps per learner (default 250000, the quickstart's)
   --size N        map side (default 9; the paper's is 13)
   --maps LIST     maps (default "grid-f grid-p")
   --learners LIST learner move styles (default all four)
-  --methods LIST  imitation methods (default all four)
+  --methods LIST  imitation methods csd ssd rtgd atd, and the references without demos:
+                  dense (the dense reward: the paper's upper bound) and sparse (the sparse
+                  reward alone, which the paper says fails); default all six
   --se LIST       self-exploration settings, off and/or on (default both)
   --seeds LIST    training seeds (default "1 2")
   --demos-f N     planner demos of the 4-way expert on grid-f (default 10000, the paper's)
@@ -41,7 +44,7 @@ steps=250000
 size=9
 maps="grid-f grid-p"
 learners="4-way king knight 16-way"
-methods="csd ssd rtgd atd"
+methods="csd ssd rtgd atd dense sparse"
 se_list="off on"
 seeds="1 2"
 demos_f=10000
@@ -79,8 +82,16 @@ cells_tsv="$runs/cells.tsv"
 touch "$cells_tsv"
 
 total=0
+for method in $methods; do
+  case "$method" in
+    csd | ssd | rtgd | atd | dense | sparse) ;;
+    *) echo "comparison.sh: unknown method '$method' (csd ssd rtgd atd dense sparse)" >&2; exit 2 ;;
+  esac
+done
+# The references without demos have no self-exploration (nothing to explore from).
+se_of() { if [ "$1" = dense ] || [ "$1" = sparse ]; then echo off; else echo "$se_list"; fi; }
 for map in $maps; do for learner in $learners; do for method in $methods; do
-  for se in $se_list; do for seed in $seeds; do total=$((total + 1)); done; done
+  for se in $(se_of "$method"); do for seed in $seeds; do total=$((total + 1)); done; done
 done; done; done
 
 done_cells=0
@@ -93,11 +104,12 @@ for map in $maps; do
       --seed 1 --out "$demos.tmp" --force --quiet
     mv "$demos.tmp" "$demos"
   fi
-  for learner in $learners; do for method in $methods; do for se in $se_list; do
+  for learner in $learners; do for method in $methods; do for se in $(se_of "$method"); do
     for seed in $seeds; do
       done_cells=$((done_cells + 1))
       name="$map-$learner-$method"
-      flags=(--method "$method")
+      flags=(--demos "$demos" --method "$method")
+      [ "$method" = dense ] || [ "$method" = sparse ] && flags=(--reward "$method")
       if [ "$se" = on ]; then name="$name-se"; flags+=(--self-explore); fi
       name="$name-s$seed"
       out="$runs/$name"
@@ -105,8 +117,8 @@ for map in $maps; do
       if [ -f "$out/config.pbtxt" ]; then
         "$rilo" train --resume "$out" --steps "$steps" --quiet
       else
-        "$rilo" train --env "$map" --size "$size" --moves "$learner" --demos "$demos" \
-          "${flags[@]}" --steps "$steps" --seed "$seed" --out "$out" --quiet
+        "$rilo" train --env "$map" --size "$size" --moves "$learner" "${flags[@]}" \
+          --steps "$steps" --seed "$seed" --out "$out" --quiet
       fi
       learned=$(last_metric "$out" env_steps)
       if [ "$learned" -lt "$steps" ]; then
@@ -147,6 +159,7 @@ done
     END { flush() }'
   echo
   echo "(studies/comparison.sh: 4-way planner expert, ${size}x${size} maps, $steps env steps per"
-  echo "cell, sparse env reward + lambda 1 imitation reward, fixed normalization; eval on $episodes"
-  echo "sampled episodes, seed 12345, a self-exploring policy with tau = 0)"
+  echo "cell, sparse env reward + lambda 1 imitation reward, fixed normalization; dense and"
+  echo "sparse: no demos, that reward alone; eval on $episodes sampled episodes, seed 12345, a"
+  echo "self-exploring policy with tau = 0)"
 } | tee "$runs/results.md"
