@@ -17,6 +17,7 @@
 #include "actor/actor_service.h"
 #include "learner/learner.h"
 #include "learner/learner_service.h"
+#include "tests/testing/actor_fleet.h"
 #include "transport/socket.h"
 
 namespace rilo {
@@ -61,22 +62,7 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
   ASSERT_EQ(future.wait_for(std::chrono::seconds(30)), std::future_status::ready);
   const auto [trajectory_endpoint, weights_endpoint] = future.get();
 
-  std::vector<std::unique_ptr<actor::Actor>> actors;
-  std::vector<std::unique_ptr<actor::ActorService>> services;
-  std::atomic<bool> stop_actors{false};
-  std::vector<std::thread> threads;
-  for (int i = 0; i < 2; ++i) {
-    actor::ActorConfig config;
-    config.env = grid;
-    config.num_envs = 8;
-    config.actor_id = i;
-    actors.push_back(std::make_unique<actor::Actor>(config, network));
-    actor::ActorServiceConfig sc;
-    sc.trajectory_endpoint = trajectory_endpoint;
-    sc.weights_endpoint = weights_endpoint;
-    services.push_back(std::make_unique<actor::ActorService>(context, sc, actors.back().get()));
-    threads.emplace_back([&stop_actors, s = services.back().get()] { s->Run(stop_actors); });
-  }
+  testing::ActorFleet fleet(context, grid, network, 2, trajectory_endpoint, weights_endpoint);
 
   // A stranger sends garbage: counted, and learning goes on. (It stays open until the end:
   // with LINGER 0 a socket closed at once may drop what it has not yet sent over tcp.)
@@ -91,7 +77,7 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
   }
   // Every actor has taken some version newer than the initial one.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  for (const auto& a : actors) {
+  for (const auto& a : fleet.actors()) {
     while (a->policy_version() < 2 && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::yield();
     }
@@ -100,8 +86,7 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
   while (service.counters().malformed.load() == 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::yield();
   }
-  stop_actors = true;
-  for (std::thread& t : threads) t.join();
+  fleet.Stop();
   stop_learner = true;
   learner_thread.join();
 
@@ -111,7 +96,7 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
   EXPECT_EQ(c.rejected.load(), 0u);
   EXPECT_EQ(c.lost.load(), 0u);
   EXPECT_GT(c.env_steps.load(), 0u);
-  for (const auto& s : services) {
+  for (const auto& s : fleet.services()) {
     EXPECT_GE(s->counters().updates_applied.load(), 1u);
     EXPECT_EQ(s->counters().updates_malformed.load(), 0u);
   }

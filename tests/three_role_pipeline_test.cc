@@ -22,6 +22,7 @@
 #include "expert/demo_recorder.h"
 #include "learner/learner.h"
 #include "learner/learner_service.h"
+#include "tests/testing/actor_fleet.h"
 #include "tests/testing/temp_path.h"
 #include "transport/socket.h"
 
@@ -114,23 +115,8 @@ TEST_P(ThreeRolePipelineTest, ScoredTrajectoriesReachTheLearnerAndVReachesTheAct
   ASSERT_EQ(disc_future.wait_for(std::chrono::seconds(30)), std::future_status::ready);
   const std::string actor_endpoint = disc_future.get();
 
-  std::vector<std::unique_ptr<actor::Actor>> actors;
-  std::vector<std::unique_ptr<actor::ActorService>> services;
-  std::atomic<bool> stop_actors{false};
-  std::vector<std::thread> threads;
-  for (int i = 0; i < 2; ++i) {
-    actor::ActorConfig config;
-    config.env = grid;
-    config.num_envs = 8;
-    config.actor_id = i;
-    config.self_explore = true;
-    actors.push_back(std::make_unique<actor::Actor>(config, network));
-    actor::ActorServiceConfig sc;
-    sc.trajectory_endpoint = actor_endpoint;
-    sc.weights_endpoint = weights_endpoint;
-    services.push_back(std::make_unique<actor::ActorService>(context, sc, actors.back().get()));
-    threads.emplace_back([&stop_actors, s = services.back().get()] { s->Run(stop_actors); });
-  }
+  testing::ActorFleet fleet(context, grid, network, 2, actor_endpoint, weights_endpoint,
+                            /*self_explore=*/true);
   zmq::socket_t stranger = transport::MakeSocket(context, zmq::socket_type::push);
   stranger.connect(actor_endpoint);
   ASSERT_TRUE(transport::SendFrame(stranger, "not an envelope"));
@@ -141,15 +127,14 @@ TEST_P(ThreeRolePipelineTest, ScoredTrajectoriesReachTheLearnerAndVReachesTheAct
         << "learner reached version " << version;
   }
   const auto deadline = Clock::now() + std::chrono::seconds(60);
-  for (const auto& a : actors) {
+  for (const auto& a : fleet.actors()) {
     EXPECT_TRUE(WaitUntil(deadline, [&] { return a->policy_version() >= 2; }));
     // v, published with the weights, reaches every actor.
     EXPECT_TRUE(WaitUntil(deadline, [&] { return a->success_rate() > 0.0f; }))
         << "actor v " << a->success_rate() << ", learner v " << learner.success_rate();
   }
   EXPECT_TRUE(WaitUntil(deadline, [&] { return disc_service.counters().malformed.load() > 0; }));
-  stop_actors = true;
-  for (std::thread& t : threads) t.join();
+  fleet.Stop();
   stop_disc = true;
   disc_thread.join();
   stop_learner = true;
