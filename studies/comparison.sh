@@ -33,7 +33,8 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --demos-f N     planner demos of the 4-way expert on grid-f (default 10000, the paper's)
   --demos-p N     ... on grid-p (default 1000, the paper's)
   --episodes N    evaluation episodes per cell (default 1000)
-  --runs DIR      run folders, demos and tables (default runs/comparison)
+  --runs DIR      run folders, demos and tables (default runs/comparison); a cell folder
+                  made with another --size or demo count is refused: give each its own
   --rilo PATH     the rilo binary (default build/bin/rilo)
 The expert is the 4-way shortest-path planner (an optimal 4-way expert; trained grid-p
 experts do not reach it yet, see docs/learning.md).
@@ -115,6 +116,17 @@ for map in $maps; do
       out="$runs/$name"
       echo "== cell $done_cells/$total: $name ($steps env steps)"
       if [ -f "$out/config.pbtxt" ]; then
+        # A cell's folder name does not hold the map size or the demo count: a folder made
+        # with other ones is refused, not resumed as if it were this cell.
+        want=("size: $size")
+        [ "$method" = dense ] || [ "$method" = sparse ] || want+=("demos: \"$demos\"")
+        for line in "${want[@]}"; do
+          if ! grep -qxF "$line" "$out/config.pbtxt"; then
+            echo "comparison.sh: $out was made with other settings (wants '$line', has" \
+              "'$(grep -E "^${line%%:*}:" "$out/config.pbtxt")'); give another --runs folder" >&2
+            exit 2
+          fi
+        done
         "$rilo" train --resume "$out" --steps "$steps" --quiet
       else
         "$rilo" train --env "$map" --size "$size" --moves "$learner" "${flags[@]}" \
