@@ -170,6 +170,26 @@ done
     }
     END { flush() }'
   echo
+  echo "Success at a glance (mean over seeds, %; - where a cell has not run):"
+  echo
+  echo "| map | learner | csd | csd-se | ssd | ssd-se | rtgd | rtgd-se | atd | atd-se | dense | sparse |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+  sort -t$'\t' -k2,2 -k3,3 "$cells_tsv" | awk -F'\t' '
+    BEGIN { ncols = split("csd csd-se ssd ssd-se rtgd rtgd-se atd atd-se dense sparse", cols, " ") }
+    function flush(  i, line) {
+      if (row == "") return
+      line = "| " row_map " | " row_learner " |"
+      for (i = 1; i <= ncols; i++)
+        line = line " " (n[cols[i]] > 0 ? sprintf("%.1f", 100 * s[cols[i]] / n[cols[i]]) : "-") " |"
+      print line
+      delete n; delete s
+    }
+    {
+      if ($2 FS $3 != row) { flush(); row = $2 FS $3; row_map = $2; row_learner = $3 }
+      col = $4 ($5 == "on" ? "-se" : ""); n[col]++; s[col] += $7
+    }
+    END { flush() }'
+  echo
   echo "(studies/comparison.sh: 4-way planner expert, ${size}x${size} maps, $steps env steps per"
   echo "cell, sparse env reward + lambda 1 imitation reward, fixed normalization; dense and"
   echo "sparse: no demos, that reward alone; eval on $episodes sampled episodes, seed 12345, a"
