@@ -19,8 +19,8 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                              [--learners "4-way king knight 16-way"]
                              [--methods "csd ssd rtgd atd dense sparse"] [--se "off on"]
                              [--seeds "1 2 3"]
-                             [--demos-f N] [--demos-p N] [--episodes N] [--runs DIR]
-                             [--rilo PATH]
+                             [--demos-f N] [--demos-p N] [--batch-p N] [--episodes N]
+                             [--runs DIR] [--rilo PATH]
   --steps N       env steps per learner (default 250000, the quickstart's)
   --size N        map side (default 9; the paper's is 13)
   --maps LIST     maps (default "grid-f grid-p")
@@ -32,9 +32,11 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --seeds LIST    training seeds (default "1 2")
   --demos-f N     planner demos of the 4-way expert on grid-f (default 10000, the paper's)
   --demos-p N     ... on grid-p (default 1000, the paper's)
+  --batch-p N     episodes per learner update on grid-p (default 64, grid-f's; its episodes
+                  are longer, so 16 gives it grid-f's updates per env step: docs/learning.md)
   --episodes N    evaluation episodes per cell (default 1000)
   --runs DIR      run folders, demos and tables (default runs/comparison); a cell folder
-                  made with another --size or demo count is refused: give each its own
+                  made with another --size, demo count or batch is refused: give each its own
   --rilo PATH     the rilo binary (default build/bin/rilo)
 The expert is the 4-way shortest-path planner (an optimal 4-way expert; trained grid-p
 experts do not reach it yet, see docs/learning.md).
@@ -50,6 +52,7 @@ se_list="off on"
 seeds="1 2"
 demos_f=10000
 demos_p=1000
+batch_p=64
 episodes=1000
 runs=runs/comparison
 rilo=build/bin/rilo
@@ -64,6 +67,7 @@ while [ $# -gt 0 ]; do
     --seeds) seeds=$2; shift 2 ;;
     --demos-f) demos_f=$2; shift 2 ;;
     --demos-p) demos_p=$2; shift 2 ;;
+    --batch-p) batch_p=$2; shift 2 ;;
     --episodes) episodes=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --rilo) rilo=$2; shift 2 ;;
@@ -71,7 +75,7 @@ while [ $# -gt 0 ]; do
     *) echo "comparison.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
-for n in "$steps" "$size" "$demos_f" "$demos_p" "$episodes"; do
+for n in "$steps" "$size" "$demos_f" "$demos_p" "$batch_p" "$episodes"; do
   [[ "$n" =~ ^[0-9]+$ ]] || { echo "comparison.sh: '$n' is not a count" >&2; exit 2; }
 done
 for se in $se_list; do
@@ -98,7 +102,8 @@ done; done; done
 done_cells=0
 for map in $maps; do
   count=$demos_f
-  [ "$map" = grid-p ] && count=$demos_p
+  batch=64
+  [ "$map" = grid-p ] && count=$demos_p && batch=$batch_p
   demos="$runs/demos-$map$size-4way-$count.tfrecord"
   if [ ! -f "$demos" ]; then
     "$rilo" demos --env "$map" --size "$size" --moves 4-way --expert planner --episodes "$count" \
@@ -118,7 +123,7 @@ for map in $maps; do
       if [ -f "$out/config.pbtxt" ]; then
         # A cell's folder name does not hold the map size or the demo count: a folder made
         # with other ones is refused, not resumed as if it were this cell.
-        want=("size: $size")
+        want=("size: $size" "batch_episodes: $batch")
         [ "$method" = dense ] || [ "$method" = sparse ] || want+=("demos: \"$demos\"")
         for line in "${want[@]}"; do
           if ! grep -qxF "$line" "$out/config.pbtxt"; then
@@ -129,7 +134,7 @@ for map in $maps; do
         done
         "$rilo" train --resume "$out" --steps "$steps" --quiet
       else
-        "$rilo" train --env "$map" --size "$size" --moves "$learner" "${flags[@]}" \
+        "$rilo" train --env "$map" --size "$size" --moves "$learner" --batch "$batch" "${flags[@]}" \
           --steps "$steps" --seed "$seed" --out "$out" --quiet
       fi
       learned=$(last_metric "$out" env_steps)
