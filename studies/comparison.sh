@@ -121,7 +121,7 @@ for map in $maps; do
       out="$runs/$name"
       echo "== cell $done_cells/$total: $name ($steps env steps)"
       if [ -f "$out/config.pbtxt" ]; then
-        # A cell's folder name does not hold the map size or the demo count: a folder made
+        # A cell's folder name does not hold the map size, demo count or batch: a folder made
         # with other ones is refused, not resumed as if it were this cell.
         want=("size: $size" "batch_episodes: $batch")
         [ "$method" = dense ] || [ "$method" = sparse ] || want+=("demos: \"$demos\"")
