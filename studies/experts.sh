@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Trains the dense-reward experts (both maps x four move styles) with the default recipe and
-# evaluates each greedily on 1,000 fresh maps, against the planner's optimum on the same maps.
+# evaluates each on 1,000 fresh maps, greedily and sampled, against the planner's optimum on the
+# same maps.
 # Resumable: a cell whose run folder exists continues from its newest checkpoint (a finished
 # cell only re-evaluates), so the study can be stopped with Ctrl-C and started again.
 # Prints a markdown table and writes it to RUNS/experts.md.
@@ -60,15 +61,19 @@ for cell in $cells; do
   echo "$result"
   read -r success outcomes mean optimum ratio _ < <(eval_fields <<<"$result")
   outcomes=${outcomes//_/ }
+  # Sampled (epsilon 0): a greedy policy stuck between two cells times out; sampling breaks it.
+  sampled_result=$("$rilo" eval --policy "$out" --episodes "$episodes")
+  echo "$sampled_result"
+  read -r sampled _ < <(eval_fields <<<"$sampled_result")
   learned=$(last_metric "$out" env_steps)
   seconds=$(last_metric "$out" elapsed_s)
-  rows+=("| $env | $moves | $success | $outcomes | $mean | $optimum | $ratio | $learned | $(printf '%.0f' "$seconds") |")
+  rows+=("| $env | $moves | $success | $outcomes | $sampled | $mean | $optimum | $ratio | $learned | $(printf '%.0f' "$seconds") |")
 done
 
 {
-  echo "| env | moves | greedy success | outcomes | steps on success | planner | ratio | env steps | train s |"
-  echo "|---|---|---|---|---|---|---|---|---|"
+  echo "| env | moves | greedy success | outcomes | sampled success | steps on success | planner | ratio | env steps | train s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
   printf '%s\n' "${rows[@]}"
   echo
-  echo "(studies/experts.sh --steps $steps; eval: $episodes greedy episodes, seed 12345)"
+  echo "(studies/experts.sh --steps $steps; eval: $episodes episodes greedy, then sampled, seed 12345)"
 } | tee "$runs/experts.md"
