@@ -75,7 +75,18 @@ bool Actor::ApplyUpdate(const PolicyUpdate& update) {
   model::LoadWeights(update, impl_->net.ptr().get());
   version_ = update.version();
   success_rate_ = update.success_rate();
+  for (int i = 0; i < config_.num_envs; ++i) {
+    Trajectory* t = running_[i].mutable_trajectory();
+    if (t->actions_size() > 0) continue;
+    t->set_policy_version(version_);
+    DrawTau(i);
+  }
   return true;
+}
+
+void Actor::DrawTau(int i) {
+  const bool tau = config_.self_explore ? rng_.UniformDouble() >= success_rate_ : config_.tau;
+  running_[i].mutable_trajectory()->set_tau(tau);
 }
 
 void Actor::StartEpisode(int i) {
@@ -84,8 +95,7 @@ void Actor::StartEpisode(int i) {
   TrajectoryMessage& m = running_[i];
   trajlog::BeginGridTrajectory(world.map(), m.mutable_trajectory());
   m.clear_behaviour_log_probs();
-  const bool tau = config_.self_explore ? rng_.UniformDouble() >= success_rate_ : config_.tau;
-  m.mutable_trajectory()->set_tau(tau);
+  DrawTau(i);
   m.mutable_trajectory()->set_policy_version(version_);
   if (impl_->state.h.defined()) {
     impl_->state.h[i].zero_();

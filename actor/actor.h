@@ -3,6 +3,7 @@
 // carried per environment and reset at episode starts, and every finished episode emitted as
 // one TrajectoryMessage stamped (actor id, incarnation, sequence number, policy version).
 // Weights arrive as PolicyUpdate messages between steps; an older version is never applied.
+// Until the first one arrives the actor holds its own initial weights as version -1.
 // Thread safety: an Actor is used by one thread.
 #ifndef RILO_ACTOR_ACTOR_H_
 #define RILO_ACTOR_ACTOR_H_
@@ -47,13 +48,17 @@ class Actor {
   Actor& operator=(const Actor&) = delete;
 
   // Applies weights newer than the current ones; returns false (and changes nothing) for an
-  // older or equal version. Throws InputError for weights that do not fit the network.
+  // older or equal version. Episodes that have taken no action yet are restamped with the new
+  // version (and, when self-exploring, draw tau again from the new v). Throws InputError for
+  // weights that do not fit the network.
   bool ApplyUpdate(const PolicyUpdate& update);
 
   // Steps every environment once; episodes that finish are appended to `finished`.
   void Step(std::vector<TrajectoryMessage>* finished);
 
+  // -1 until the first update is applied.
   int64_t policy_version() const { return version_; }
+  int actor_id() const { return config_.actor_id; }
   // The success-rate moving average v the learner sent last.
   float success_rate() const { return success_rate_; }
   uint64_t env_steps() const { return env_steps_; }
@@ -61,6 +66,7 @@ class Actor {
  private:
   struct Impl;  // keeps LibTorch out of this header
   void StartEpisode(int i);
+  void DrawTau(int i);
 
   ActorConfig config_;
   std::unique_ptr<Impl> impl_;
@@ -69,7 +75,7 @@ class Actor {
   Rng rng_;
   uint64_t incarnation_;
   uint64_t sequence_ = 0;
-  int64_t version_ = 0;
+  int64_t version_ = -1;
   float success_rate_ = 0.0f;
   uint64_t env_steps_ = 0;
 };

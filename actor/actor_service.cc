@@ -1,8 +1,10 @@
 #include "actor/actor_service.h"
 
+#include <optional>
 #include <vector>
 
 #include "common/error.h"
+#include "common/logging.h"
 #include "rilo/messages.pb.h"
 
 namespace rilo::actor {
@@ -10,26 +12,49 @@ namespace rilo::actor {
 ActorService::ActorService(zmq::context_t& context, ActorServiceConfig config, Actor* actor)
     : context_(context), config_(std::move(config)), actor_(actor) {}
 
+void ActorService::Apply(const zmq::message_t& frame) {
+  Envelope envelope;
+  if (frame.more() || !envelope.ParseFromArray(frame.data(), static_cast<int>(frame.size())) ||
+      envelope.protocol_version() != PROTOCOL_VERSION_1 || !envelope.has_policy_update()) {
+    ++counters_.updates_malformed;
+    return;
+  }
+  try {
+    if (actor_->ApplyUpdate(envelope.policy_update())) {
+      ++counters_.updates_applied;
+    } else {
+      ++counters_.updates_ignored;
+    }
+  } catch (const InputError&) {
+    ++counters_.updates_malformed;
+  }
+}
+
 void ActorService::TakeNewestWeights(zmq::socket_t& weights) {
   zmq::message_t frame;
   // CONFLATE keeps only the newest message, so at most one is waiting.
-  while (weights.recv(frame, zmq::recv_flags::dontwait)) {
-    Envelope envelope;
-    if (frame.more() || !envelope.ParseFromArray(frame.data(), static_cast<int>(frame.size())) ||
-        envelope.protocol_version() != PROTOCOL_VERSION_1 || !envelope.has_policy_update()) {
-      ++counters_.updates_malformed;
-      continue;
+  while (weights.recv(frame, zmq::recv_flags::dontwait)) Apply(frame);
+}
+
+bool ActorService::WaitForFirstWeights(zmq::socket_t& weights, const std::atomic<bool>& stop) {
+  const auto start = std::chrono::steady_clock::now();
+  auto next_notice = start + config_.waiting_notice;
+  transport::ReceiveCounters receive;
+  while (actor_->policy_version() < 0) {
+    if (stop.load()) return false;
+    if (std::optional<zmq::message_t> frame = transport::ReceiveFrame(weights, &receive)) {
+      Apply(*frame);
     }
-    try {
-      if (actor_->ApplyUpdate(envelope.policy_update())) {
-        ++counters_.updates_applied;
-      } else {
-        ++counters_.updates_ignored;
-      }
-    } catch (const InputError&) {
-      ++counters_.updates_malformed;
+    if (std::chrono::steady_clock::now() >= next_notice) {
+      next_notice += config_.waiting_notice;
+      RoleLogger("actor")->info(
+          "actor {}: still waiting for the learner's weights at {} after {} s", actor_->actor_id(),
+          config_.weights_endpoint,
+          std::chrono::duration_cast<std::chrono::seconds>(std::chrono::steady_clock::now() - start)
+              .count());
     }
   }
+  return true;
 }
 
 void ActorService::Run(const std::atomic<bool>& stop) {
@@ -40,6 +65,8 @@ void ActorService::Run(const std::atomic<bool>& stop) {
   weights.set(zmq::sockopt::subscribe, "");
   trajectories.connect(config_.trajectory_endpoint);
   weights.connect(config_.weights_endpoint);
+
+  if (!WaitForFirstWeights(weights, stop)) return;
 
   std::vector<TrajectoryMessage> finished;
   Envelope envelope;

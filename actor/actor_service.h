@@ -1,13 +1,16 @@
 // The actor as a message-passing component: steps its Actor, pushes every finished episode
 // as a single-frame TrajectoryMessage envelope, and between steps takes the newest weights
-// from a conflating SUB socket (never blocking a step for them). A full trajectory queue
-// makes it wait and retry, counted, so nothing is dropped on its side.
+// from a conflating SUB socket (never blocking a step for them). It takes no step before the
+// learner's weights have arrived: acting on its own initial weights would, in a resumed run,
+// produce episodes far older than the learner's lag bound. A full trajectory queue makes it
+// wait and retry, counted, so nothing is dropped on its side.
 // Thread safety: Run is called on one thread, which creates, uses and closes the sockets;
 // counters() may be read from any thread.
 #ifndef RILO_ACTOR_ACTOR_SERVICE_H_
 #define RILO_ACTOR_ACTOR_SERVICE_H_
 
 #include <atomic>
+#include <chrono>
 #include <string>
 
 #include <zmq.hpp>
@@ -21,6 +24,8 @@ struct ActorServiceConfig {
   std::string trajectory_endpoint = "inproc://rilo-trajectories";
   std::string weights_endpoint = "inproc://rilo-weights";
   transport::SocketOptions sockets;
+  // While waiting for the first weights, a log line this often says so.
+  std::chrono::milliseconds waiting_notice{5000};
 };
 
 struct ActorServiceCounters {
@@ -37,13 +42,16 @@ class ActorService {
   // `actor` must outlive the service.
   ActorService(zmq::context_t& context, ActorServiceConfig config, Actor* actor);
 
-  // Acts until `stop` is set.
+  // Waits for the learner's weights, then acts until `stop` is set.
   void Run(const std::atomic<bool>& stop);
 
   const ActorServiceCounters& counters() const { return counters_; }
 
  private:
   void TakeNewestWeights(zmq::socket_t& weights);
+  void Apply(const zmq::message_t& frame);
+  // Returns false when `stop` was set before any weights arrived.
+  bool WaitForFirstWeights(zmq::socket_t& weights, const std::atomic<bool>& stop);
 
   zmq::context_t& context_;
   ActorServiceConfig config_;

@@ -148,5 +148,45 @@ TEST(ActorTest, NeverGoesBackToAnOlderVersion) {
   EXPECT_FLOAT_EQ(actor.success_rate(), 0.1f);
 }
 
+// A fresh actor holds no learner weights: the learner's (or a snapshot's) version 0 must be
+// applied, not taken for the actor's own random initialization.
+TEST(ActorTest, AppliesVersionZeroToAFreshActor) {
+  const env::GridConfig grid = OpenGrid();
+  ActorConfig config;
+  config.env = grid;
+  config.num_envs = 2;
+  Actor actor(config, Network(grid));
+  EXPECT_EQ(actor.policy_version(), -1);
+  EXPECT_TRUE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 0, 0.0f)));
+  EXPECT_EQ(actor.policy_version(), 0);
+  // The tau-only policy picks action 0 (up) every time with tau = 1: version 0's weights act.
+  config.epsilon = 0.0;
+  Actor greedy(config, Network(grid));
+  ASSERT_TRUE(greedy.ApplyUpdate(TauOnlyPolicy(Network(grid), 0, 0.0f)));
+  for (const TrajectoryMessage& m : Play(greedy, 4)) {
+    for (const int a : m.trajectory().actions()) EXPECT_EQ(a, 0);
+  }
+}
+
+// Episodes that had not acted when new weights arrived are acted by them, and say so: a
+// resumed learner at version 40 must not see them as acted by version -1 (and drop them).
+TEST(ActorTest, EpisodesNotStartedTakeTheNewVersion) {
+  const env::GridConfig grid = OpenGrid();
+  ActorConfig config;
+  config.env = grid;
+  config.num_envs = 8;
+  config.self_explore = true;
+  config.seed = 5;
+  Actor actor(config, Network(grid));
+  // v = 1 means tau = 0 for every episode drawn after it; the episodes started before the
+  // update drew tau with v = 0 (tau = 1) and must draw again.
+  ASSERT_TRUE(actor.ApplyUpdate(TauOnlyPolicy(Network(grid), 40, 1.0f)));
+  const std::vector<TrajectoryMessage> first = Play(actor, 8);
+  for (const TrajectoryMessage& m : first) {
+    EXPECT_EQ(m.trajectory().policy_version(), 40);
+    EXPECT_FALSE(m.trajectory().tau());
+  }
+}
+
 }  // namespace
 }  // namespace rilo::actor

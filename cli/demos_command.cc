@@ -2,8 +2,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "cli/commands.h"
+#include "cli/number_flags.h"
+#include "cli/output_file.h"
 #include "common/error.h"
 #include "common/progress.h"
 #include "expert/demo_recorder.h"
@@ -42,6 +45,7 @@ void RunDemos(const DemosFlags& flags) {
   recording.overwrite = flags.force;
   recording.producer = "rilo demos --expert " + flags.expert;
 
+  const RemoveOnFailure cleanup(flags.out);
   std::unique_ptr<ProgressReporter> progress;
   if (!flags.quiet)
     progress = std::make_unique<ProgressReporter>("demos", flags.episodes, "episodes");
@@ -80,9 +84,10 @@ void AddDemosCommand(CLI::App& app) {
                   "the expert: planner (optimal shortest paths), or a trained run folder")
       ->capture_default_str();
   cmd->add_option("--episodes", flags->episodes, "episodes to record")
-      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))
+      ->check(UnsignedIn(1, 100000000))
       ->capture_default_str();
   cmd->add_option("--seed", flags->seed, "random seed (maps and tie-breaking)")
+      ->check(UnsignedIn(0, UINT64_MAX))
       ->capture_default_str();
   cmd->add_option("--out", flags->out, "trajectory log to create")->required();
   cmd->add_flag("--force", flags->force, "replace --out if it exists");

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/number_flags.h"
 #include "common/file_util.h"
 #include "env/grid_world.h"
 #include "env/planner.h"
@@ -53,7 +54,9 @@ void AddEnvCommand(CLI::App& app) {
   CLI::App* show = env_cmd->add_subcommand("show", "draw the first map a seed gives");
   auto flags = std::make_shared<EnvShowFlags>();
   AddGridFlags(show, &flags->grid);
-  show->add_option("--seed", flags->seed, "random seed of the map")->capture_default_str();
+  show->add_option("--seed", flags->seed, "random seed of the map")
+      ->check(UnsignedIn(0, UINT64_MAX))
+      ->capture_default_str();
   show->add_option("--png", flags->png, "also write the map as a PNG picture to this file");
   show->callback([flags] { RunEnvShow(*flags); });
 }

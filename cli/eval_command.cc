@@ -9,6 +9,7 @@
 #include "actor/actor.h"
 #include "actor/evaluation.h"
 #include "cli/commands.h"
+#include "cli/number_flags.h"
 #include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
 #include "runner/training_run.h"
@@ -79,9 +80,11 @@ void AddEvalCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingPath);
   cmd->add_option("--episodes", f->episodes, "episodes to play")
-      ->check(CLI::Range(uint64_t{1}, uint64_t{100000000}))
+      ->check(UnsignedIn(1, 100000000))
       ->capture_default_str();
-  cmd->add_option("--seed", f->seed, "seed of the evaluation maps")->capture_default_str();
+  cmd->add_option("--seed", f->seed, "seed of the evaluation maps")
+      ->check(UnsignedIn(0, UINT64_MAX))
+      ->capture_default_str();
   cmd->add_flag("--greedy", f->greedy, "take the most probable action");
   cmd->add_option("--epsilon", f->epsilon, "random-action rate while evaluating")
       ->check(CLI::Range(0.0, 1.0))

@@ -1,4 +1,5 @@
 #include "cli/commands.h"
+#include "cli/number_flags.h"
 #include "env/grid_config.h"
 #include "env/move_style.h"
 
@@ -13,6 +14,7 @@ void AddGridFlags(CLI::App* command, GridFlags* flags) {
                                ->capture_default_str());
   flags->options.push_back(
       command->add_option("--size", flags->size, "side of the square map, border included")
+          ->check(IntegerIn(1, 1000))
           ->capture_default_str());
 }
 

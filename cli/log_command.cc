@@ -1,6 +1,6 @@
-// rilo log stat | cat: inspect trajectory logs. Both read in tolerant mode by default, so a
-// damaged log still shows what survives, and report what was dropped; --strict makes any
-// damage an error.
+// rilo log stat | cat | repair: inspect and salvage trajectory logs. Both read in tolerant mode by
+// default, so a damaged log still shows what survives, and report what was dropped; --strict makes
+// any damage an error.
 #include <google/protobuf/util/json_util.h>
 
 #include <cstdio>
@@ -8,6 +8,8 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/number_flags.h"
+#include "cli/output_file.h"
 #include "common/error.h"
 #include "env/grid_config.h"
 #include "env/grid_map.h"
@@ -126,6 +128,34 @@ void RunCat(const LogFlags& flags) {
   ReportDamage(reader);
 }
 
+struct RepairFlags {
+  std::string in;
+  std::string out;
+  bool force = false;
+};
+
+// Salvage: every whole, valid record of a damaged log into a new log with the same header.
+void RunRepair(const RepairFlags& flags) {
+  RecordReaderOptions options;
+  options.mode = ReadMode::kTolerant;
+  auto reader = trajlog::TrajectoryLogReader::OpenFile(flags.in, options);
+  const RemoveOnFailure cleanup(flags.out);
+  RecordWriterOptions writer_options;
+  writer_options.overwrite = flags.force;
+  trajlog::TrajectoryLogWriter writer(flags.out, reader.header(), writer_options);
+  Trajectory t;
+  uint64_t kept = 0;
+  while (reader.Next(&t)) {
+    writer.Append(t);
+    ++kept;
+  }
+  writer.Close();
+  std::printf("wrote %s: header + %llu trajectories from %s\n", flags.out.c_str(),
+              static_cast<unsigned long long>(kept), flags.in.c_str());
+  std::printf("dropped:     %s\n", reader.clean() ? "nothing" : reader.Summary().c_str());
+  ReportDamage(reader);
+}
+
 void AddFileFlags(CLI::App* cmd, LogFlags* flags) {
   cmd->add_option("file", flags->file, "trajectory log")->required()->check(CLI::ExistingFile);
   cmd->add_flag("--strict", flags->strict, "fail on any damage instead of skipping it");
@@ -147,8 +177,19 @@ void AddLogCommand(CLI::App& app) {
   AddFileFlags(cat, cat_flags.get());
   cat->add_flag("--json", cat_flags->json, "one JSON object per record (proto3 JSON mapping)");
   cat->add_option("--limit", cat_flags->limit, "stop after this many trajectories (0: all)")
+      ->check(UnsignedIn(0, UINT64_MAX))
       ->capture_default_str();
   cat->callback([cat_flags] { RunCat(*cat_flags); });
+
+  auto repair_flags = std::make_shared<RepairFlags>();
+  CLI::App* repair =
+      log->add_subcommand("repair", "write the whole, valid records of a damaged log to a new log");
+  repair->add_option("in", repair_flags->in, "damaged trajectory log")
+      ->required()
+      ->check(CLI::ExistingFile);
+  repair->add_option("out", repair_flags->out, "log to create")->required();
+  repair->add_flag("--force", repair_flags->force, "replace OUT if it exists");
+  repair->callback([repair_flags] { RunRepair(*repair_flags); });
 }
 
 }  // namespace rilo::cli

@@ -1,27 +1,58 @@
 // `rilo`: the command line of the system. main only builds the command tree and reports
-// errors; each subcommand lives in its own file.
+// errors; each subcommand lives in its own file. Every error ends here, reported on stderr
+// with one exit-code scheme (kExitCodes below, shown in --help).
 #include <cstdio>
+#include <exception>
+#include <filesystem>
 #include <string>
 
+#include <torch/version.h>
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
 #include "common/error.h"
 
+namespace {
+
+constexpr const char* kExitCodes =
+    "Exit codes: 0 done; 1 a file or the system failed (cannot read, write or create); 2 the\n"
+    "command line, the config or an input file is wrong (the message names it); 130 stopped\n"
+    "by Ctrl-C / SIGTERM after saving its work (rilo train: a final checkpoint).";
+
+int Report(const char* what) {
+  std::fprintf(stderr, "rilo: error: %s\n", what);
+  return 1;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "rilo: reinforced imitation learning from state-only observations across action "
-      "spaces"};
-  app.require_subcommand(1);
+      "spaces",
+      "rilo"};
+  app.require_subcommand(0, 1);
   app.fallthrough(false);
+  app.footer(kExitCodes);
+  app.set_version_flag("--version", std::string("rilo ") + RILO_VERSION + " (" + RILO_BUILD_TYPE +
+                                        " build, " + __VERSION__ + ", LibTorch " + TORCH_VERSION +
+                                        ")");
   rilo::cli::AddEnvCommand(app);
   rilo::cli::AddDemosCommand(app);
   rilo::cli::AddLogCommand(app);
   rilo::cli::AddTrainCommand(app);
   rilo::cli::AddEvalCommand(app);
   rilo::cli::AddRewardCommand(app);
+  app.add_subcommand("help", "list the commands (rilo COMMAND --help for one)");
+  // The top-level help, made before parsing (afterwards CLI11 shows the chosen command's).
+  const std::string help = app.help();
+  if (argc == 1) {
+    // No command: say which there are; it is still a usage error for scripts.
+    std::fputs(help.c_str(), stderr);
+    return 2;
+  }
   // CLI11 would only say "a subcommand is required"; name the bad word and the choices.
-  if (argc > 1 && argv[1][0] != '-') {
+  if (argv[1][0] != '-') {
     std::string known;
     bool found = false;
     for (const CLI::App* sub : app.get_subcommands({})) {
@@ -36,14 +67,33 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+    if (app.got_subcommand("help")) {
+      std::fputs(help.c_str(), stdout);
+    } else if (app.get_subcommands().empty()) {
+      std::fputs(help.c_str(), stderr);
+      return 2;
+    }
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    app.exit(e);
+    return 2;
   } catch (const rilo::InputError& e) {
     std::fprintf(stderr, "rilo: error: %s\n", e.what());
     return 2;
+  } catch (const rilo::Interrupted& e) {
+    std::fprintf(stderr, "rilo: %s\n", e.what());
+    return 130;
   } catch (const rilo::IoError& e) {
-    std::fprintf(stderr, "rilo: error: %s\n", e.what());
-    return 1;
+    return Report(e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    return Report(e.what());
+  } catch (const std::bad_alloc&) {
+    return Report("out of memory (a size flag too large for this machine?)");
+  } catch (const std::exception& e) {
+    return Report(e.what());
+  } catch (...) {
+    return Report("an unknown failure");
   }
   return 0;
 }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/number_flags.h"
 #include "common/error.h"
 #include "common/rng.h"
 #include "discriminator_service/imitation_reward.h"
@@ -114,12 +115,17 @@ void AddRewardCommand(CLI::App& app) {
       ->check(CLI::IsMember({"fixed", "dynamic"}))
       ->capture_default_str();
   cmd->add_option("--states", f->states, "states in the trajectory, s0 .. s(N-1)")
+      ->check(IntegerIn(1, 1000))
       ->capture_default_str();
   cmd->add_option("--d", f->d, "D's score of each pair, space-separated, in the listed order");
-  cmd->add_option("--rtgd-gap", f->rtgd_gap, "RTGD: minimum gap of rho(t)")->capture_default_str();
+  cmd->add_option("--rtgd-gap", f->rtgd_gap, "RTGD: minimum gap of rho(t)")
+      ->check(IntegerIn(1, 1000))
+      ->capture_default_str();
   cmd->add_option("--atd-pairs", f->atd_pairs, "ATD: random pairs per step (0: all)")
+      ->check(IntegerIn(0, 1000))
       ->capture_default_str();
   cmd->add_option("--seed", f->seed, "seed of RTGD's and sampled ATD's draws")
+      ->check(UnsignedIn(0, UINT64_MAX))
       ->capture_default_str();
   cmd->callback([f] { RunReward(*f); });
 }

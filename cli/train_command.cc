@@ -4,11 +4,17 @@
 #include <csignal>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
+#include <google/protobuf/descriptor.h>
+
 #include "cli/commands.h"
+#include "cli/number_flags.h"
 #include "common/error.h"
+#include "runner/run_folder.h"
 #include "runner/train_config.h"
 #include "runner/training_run.h"
 
@@ -31,12 +37,31 @@ struct TrainFlags {
   std::vector<std::function<void(TrainConfig*)>> overrides;
 };
 
+// The name of the one TrainConfig field that `set` sets, found by setting it on an empty
+// config: --help names the field each flag sets without a second table of names.
+template <typename T, typename Setter>
+std::string FieldOf(Setter set, T probe) {
+  TrainConfig c;
+  (c.*set)(probe);
+  std::vector<const google::protobuf::FieldDescriptor*> fields;
+  c.GetReflection()->ListFields(c, &fields);
+  return fields.size() == 1 ? fields[0]->name() : std::string("?");
+}
+
 // Registers --NAME bound to a TrainConfig field: when given, it overrides file and defaults.
 template <typename T>
 void Override(CLI::App* cmd, TrainFlags* flags, const std::string& name, const std::string& help,
               T (TrainConfig::*get)() const, void (TrainConfig::*set)(T)) {
   auto value = std::make_shared<T>((DefaultTrainConfigCached().*get)());
-  CLI::Option* option = cmd->add_option("--" + name, *value, help)->capture_default_str();
+  CLI::Option* option =
+      cmd->add_option("--" + name, *value, help + " [" + FieldOf<T>(set, T(1)) + "]")
+          ->capture_default_str();
+  // The text is checked before CLI11 converts it: "-1" must not wrap into an unsigned field.
+  if constexpr (std::is_same_v<T, uint64_t>) {
+    option->check(UnsignedIn(0, UINT64_MAX));
+  } else if constexpr (std::is_integral_v<T>) {
+    option->check(IntegerIn(std::numeric_limits<T>::min(), std::numeric_limits<T>::max()));
+  }
   flags->overrides.push_back([option, value, set](TrainConfig* c) {
     if (option->count() > 0) (c->*set)(*value);
   });
@@ -47,7 +72,10 @@ void OverrideString(CLI::App* cmd, TrainFlags* flags, const std::string& name,
                     void (TrainConfig::*set)(const std::string&),
                     const std::vector<std::string>& accepted) {
   auto value = std::make_shared<std::string>((DefaultTrainConfigCached().*get)());
-  CLI::Option* option = cmd->add_option("--" + name, *value, help)->capture_default_str();
+  CLI::Option* option =
+      cmd->add_option("--" + name, *value,
+                      help + " [" + FieldOf<const std::string&>(set, std::string("x")) + "]")
+          ->capture_default_str();
   if (!accepted.empty()) option->check(CLI::IsMember(accepted));
   flags->overrides.push_back([option, value, set](TrainConfig* c) {
     if (option->count() > 0) (c->*set)(*value);
@@ -73,6 +101,9 @@ void RunTrain(const TrainFlags& f) {
   for (const auto& apply : f.overrides) apply(&config);
   if (f.self_explore) config.set_self_explore(true);
   if (f.no_env_reward) config.set_env_reward_weight(0.0);
+  // What the run is may not change on resume; said before any other check of the values, so
+  // that the message names the change rather than a consequence of it.
+  if (options.resume) runner::CheckResumeChanges(runner::StoredTrainConfig(f.resume), config);
   runner::ValidateTrainConfig(config);
   if (f.print_config) {
     std::fputs(runner::FormatTrainConfig(config).c_str(), stdout);
@@ -100,8 +131,16 @@ void RunTrain(const TrainFlags& f) {
         static_cast<unsigned long long>(s.discriminator_rejected),
         static_cast<unsigned long long>(s.discriminator_updates));
   }
-  std::printf("run folder %s: config.pbtxt, metrics.csv, checkpoints/, policy.pb\n",
-              options.out.c_str());
+  std::printf(
+      "run folder %s: config.pbtxt, metrics.csv, events.out.tfevents.* (TensorBoard), "
+      "checkpoints/, policy.pb\n",
+      options.out.c_str());
+  if (g_stop.load()) {
+    throw Interrupted(
+        "train stopped by a signal after its final checkpoint; continue with "
+        "rilo train --resume " +
+        options.out);
+  }
 }
 
 }  // namespace
@@ -113,11 +152,21 @@ const TrainConfig& DefaultTrainConfigCached() {
 
 void AddTrainCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("train", "train a policy with A2C (learner + actors)");
+  cmd->footer(
+      "Each flag sets the config field named in [brackets] (proto/rilo/train_config.proto).");
   auto f = std::make_shared<TrainFlags>();
   cmd->add_option("--config", f->config_file, "TrainConfig in protobuf text format")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", f->out, "run folder (config.pbtxt, metrics.csv, checkpoints, policy)");
-  cmd->add_option("--resume", f->resume, "continue the run in this folder")
+  cmd->add_option("--out", f->out,
+                  "run folder to create (config.pbtxt, metrics.csv, checkpoints, policy); "
+                  "required unless --resume");
+  std::string resumable;
+  for (const std::string& field : runner::ResumableFields()) {
+    resumable += (resumable.empty() ? "" : ", ") + field;
+  }
+  cmd->add_option("--resume", f->resume,
+                  "continue the run in this folder; flags may change only the config fields " +
+                      resumable + " (--steps sets env_steps)")
       ->check(CLI::ExistingDirectory);
   cmd->add_flag("--print-config", f->print_config, "print the effective config and exit");
   cmd->add_flag("--force", f->force, "start over in a folder that holds a run");

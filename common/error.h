@@ -22,6 +22,13 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A long command stopped by SIGINT / SIGTERM after saving what it had done (a final
+// checkpoint, a log marked partial). Commands exit 130 for it, as shells do for Ctrl-C.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // "what: path: strerror(errno)", for IoError messages.
 std::string ErrnoMessage(const std::string& what, const std::string& path, int error_number);
 

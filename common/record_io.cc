@@ -80,6 +80,8 @@ const char* KindName(ReadProblem::Kind kind) {
       return "record length above the size cap";
     case ReadProblem::Kind::kBadPayloadChecksum:
       return "payload checksum mismatch";
+    case ReadProblem::Kind::kLengthPastEnd:
+      return "record length past the end of the input, whole records after it";
   }
   return "unknown damage";
 }
@@ -272,11 +274,17 @@ bool RecordReader::Next(std::string_view* payload) {
         ++pos_;
         continue;
       }
-      const uint64_t rest = available();
-      const uint64_t at = offset();
-      pos_ = end_;
-      AddProblem(ReadProblem::Kind::kTornTail, at, rest);
-      return false;
+      // A length that points past the end: a record cut by a crash (a torn tail), or a
+      // damaged length that happens to pass its checksum with whole records after it. Scan
+      // on for those; if none comes, it was the tail after all.
+      if (options_.mode == ReadMode::kStrict) {
+        AddProblem(ReadProblem::Kind::kTornTail, offset(), available());  // throws
+      }
+      resyncing_ = true;
+      resync_start_ = offset();
+      resync_kind_ = ReadProblem::Kind::kTornTail;
+      ++pos_;
+      continue;
     }
     const char* record = buffer_.data() + pos_;
     const char* data = record + kRecordHeaderBytes;
@@ -291,7 +299,12 @@ bool RecordReader::Next(std::string_view* payload) {
       AddProblem(ReadProblem::Kind::kBadPayloadChecksum, at, total);
       continue;
     }
-    if (resyncing_) EndResync();
+    if (resyncing_) {
+      if (resync_kind_ == ReadProblem::Kind::kTornTail) {
+        resync_kind_ = ReadProblem::Kind::kLengthPastEnd;
+      }
+      EndResync();
+    }
     record_offset_ = offset();
     *payload = std::string_view(data, static_cast<size_t>(length));
     pos_ += total;

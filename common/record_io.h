@@ -111,6 +111,8 @@ struct ReadProblem {
                           // next valid record
     kOversizedLength,     // a length above max_record_bytes, and what follows likewise
     kBadPayloadChecksum,  // a well-framed record whose payload fails its CRC
+    kLengthPastEnd,       // a length that passes its CRC but points past the end of the
+                          // input, with whole records after it (resynchronized on)
   };
   Kind kind;
   uint64_t offset;     // byte offset where the stretch starts
@@ -158,6 +160,8 @@ class RecordReader {
   uint64_t record_offset() const { return record_offset_; }
   const ReadReport& report() const { return report_; }
   const std::string& source_name() const { return source_->name(); }
+  // Changes the mode for the records read from now on (a log reads its header strictly).
+  void SetMode(ReadMode mode) { options_.mode = mode; }
 
  private:
   // Makes at least `size` bytes available from pos_, reading more as needed; false when the

@@ -265,3 +265,45 @@ TEST(RecordReaderTest, MissingFileNamesThePath) {
 
 }  // namespace
 }  // namespace rilo
+
+namespace rilo {
+namespace {
+
+// A length field that passes its checksum but points far past the end is damage when whole
+// records follow it: the reader resynchronizes and returns them (it used to drop the rest of
+// the file as a torn tail).
+TEST(RecordReaderResyncTest, ALengthPastTheEndDoesNotHideTheRecordsAfterIt) {
+  const std::vector<std::string> payloads = {"first", "second", "third"};
+  std::string bytes;
+  AppendFramedRecord(payloads[0], &bytes);
+  const uint64_t bogus = 1 << 20;
+  char length[8];
+  std::memcpy(length, &bogus, 8);
+  bytes.append(length, 8);
+  const uint32_t crc = crc32c::Mask(crc32c::Value(length, 8));
+  bytes.append(reinterpret_cast<const char*>(&crc), 4);
+  const size_t damage_at = bytes.size() - kRecordHeaderBytes;
+  AppendFramedRecord(payloads[1], &bytes);
+  AppendFramedRecord(payloads[2], &bytes);
+  RecordReaderOptions options;
+  options.mode = ReadMode::kTolerant;
+  RecordReader reader(MakeMemorySource(bytes), options);
+  std::vector<std::string> got;
+  std::string_view p;
+  while (reader.Next(&p)) got.emplace_back(p);
+  EXPECT_EQ(got, payloads);
+  ASSERT_EQ(reader.report().problems.size(), 1u);
+  EXPECT_EQ(reader.report().problems[0].kind, ReadProblem::Kind::kLengthPastEnd);
+  EXPECT_EQ(reader.report().problems[0].offset, damage_at);
+  EXPECT_EQ(reader.report().problems[0].bytes, kRecordHeaderBytes);
+  EXPECT_EQ(reader.report().torn_tail_bytes, 0u);
+  // With nothing whole after it, the same length is a torn tail, as before.
+  RecordReader torn(MakeMemorySource(std::string_view(bytes).substr(0, damage_at + 20)), options);
+  got.clear();
+  while (torn.Next(&p)) got.emplace_back(p);
+  EXPECT_EQ(got, std::vector<std::string>{"first"});
+  EXPECT_EQ(torn.report().torn_tail_bytes, 20u);
+}
+
+}  // namespace
+}  // namespace rilo

@@ -12,6 +12,8 @@ namespace {
 // No layout with the goal out of reach has ever needed more than a handful of redraws; a
 // run of this many means a bug, not bad luck.
 constexpr int kMaxRedraws = 100000;
+// Trap layouts tried for one goal and start before those are drawn again.
+constexpr int kTrapRedrawsPerPlacement = 1000;
 
 void SetBorder(int size, GridMap* map) {
   const BitRow all = RowMask(size);
@@ -47,7 +49,7 @@ int GridPRoomOf(int size, int row, int col) {
 }
 
 MapGenerator::MapGenerator(const GridConfig& config)
-    : config_(config),
+    : config_(ValidateGridConfig(config)),
       trap_threshold_(static_cast<uint32_t>(std::lround(config.trap_probability * 65536.0))) {
   if (config_.kind == GridKind::kFull) start_cells_ = GridFStartCells(config_.size);
 }
@@ -99,21 +101,23 @@ void MapGenerator::GenerateFull(Rng& rng, GridMap* map) {
   const int inner = size - 2;
   map->width = size;
   map->height = size;
-  const int goal_row = 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(inner)));
-  const int goal_col = 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(inner)));
-  map->goal = goal_row * size + goal_col;
-  do {
-    map->start = start_cells_[rng.Uniform(static_cast<uint32_t>(start_cells_.size()))];
-  } while (map->start == map->goal);
-  const int start_row = map->Row(map->start);
-  const int start_col = map->start - start_row * size;
   for (int attempt = 0;; ++attempt) {
     RILO_CHECK_LT(attempt, kMaxRedraws) << "no solvable grid-f layout";
+    // The goal and the start are drawn again only when many trap layouts failed them: some
+    // pairs cannot be solved by a move style at all (a knight on the centre of a 5x5 map).
+    if (attempt % kTrapRedrawsPerPlacement == 0) {
+      const int goal_row = 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(inner)));
+      const int goal_col = 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(inner)));
+      map->goal = goal_row * size + goal_col;
+      do {
+        map->start = start_cells_[rng.Uniform(static_cast<uint32_t>(start_cells_.size()))];
+      } while (map->start == map->goal);
+    }
     SetBorder(size, map);
     DrawInnerTraps(rng, map);
-    map->traps.Clear(goal_row, goal_col);
-    map->traps.Clear(start_row, start_col);
-    if (CanReachGoal(*map, config_.moves, map->start)) return;
+    map->traps.Clear(map->Row(map->goal), map->Col(map->goal));
+    map->traps.Clear(map->Row(map->start), map->Col(map->start));
+    if (CanReachGoal(*map, config_.moves, map->start, config_.max_actions)) return;
     ++redraws_;
   }
 }
@@ -146,7 +150,7 @@ void MapGenerator::GeneratePartial(Rng& rng, GridMap* map) {
     const Room s = GridPRoom(size, start_room);
     map->start = (s.row + static_cast<int>(rng.Uniform(static_cast<uint32_t>(side)))) * size +
                  s.col + static_cast<int>(rng.Uniform(static_cast<uint32_t>(side)));
-    if (CanReachGoal(*map, config_.moves, map->start)) return;
+    if (CanReachGoal(*map, config_.moves, map->start, config_.max_actions)) return;
     ++redraws_;
   }
 }

@@ -1,7 +1,10 @@
 // Draws a new map for every episode, as the paper's grid worlds do, and guarantees that the
-// goal can be reached from the start under the move style the map is drawn for: a drawn
-// layout is kept only if the planner's search finds a path (CanReachGoal); otherwise its
-// random part (grid-f: the inner traps; grid-p: the passages and the start) is drawn again.
+// goal can be reached from the start under the move style the map is drawn for, within the
+// episode's action limit: a drawn layout is kept only if the planner's search finds a path of
+// at most max_actions actions (CanReachGoal); otherwise its random part (grid-f: the inner
+// traps; grid-p: the passages and the start) is drawn again. On grid-f the goal and the start
+// are drawn again after 1,000 failed trap layouts, since some pairs no layout can solve (a
+// knight on the centre cell of a 5x5 map).
 // Redraws are counted so their effect on the trap rate can be measured.
 // Thread safety: one MapGenerator per thread.
 #ifndef RILO_ENV_MAP_GENERATOR_H_

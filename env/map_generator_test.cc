@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <queue>
 #include <set>
+#include <string>
 
 #include "env/planner.h"
 
@@ -43,6 +45,52 @@ TEST(MapGeneratorTest, GridFTrapRateIsFifteenPercentOverTenThousandMaps) {
     EXPECT_NEAR(rate, 0.15, 0.01) << MoveStyleName(style);
     // Redraws of unsolvable layouts bias the rate down a little; keep them rare.
     EXPECT_LT(generator.redraws(), 2000u) << MoveStyleName(style);
+  }
+}
+
+// A map counts as solvable only if the agent's own shortest path fits its action limit: the
+// expert and the learner can both finish it. Before this rule, 2 in 43,000 grid-f 4-way maps
+// needed 26 or 28 actions for a limit of 25.
+TEST(MapGeneratorTest, ShortestPathFitsTheActionLimitOnAHundredThousandMaps) {
+  for (const GridKind kind : {GridKind::kFull, GridKind::kPartial}) {
+    for (const MoveStyle style : kAllStyles) {
+      const GridConfig config = Config(kind, style);
+      MapGenerator generator(config);
+      Rng rng(11);
+      GridMap map;
+      DistanceField distances;
+      int longest = 0;
+      for (int i = 0; i < 100000; ++i) {
+        generator.Generate(rng, &map);
+        ComputeDistances(map, style, &distances);
+        ASSERT_TRUE(distances.Reachable(map.start));
+        longest = std::max<int>(longest, distances.At(map.start));
+        ASSERT_LE(distances.At(map.start), config.max_actions)
+            << GridKindName(kind) << " " << MoveStyleName(style) << " map " << i;
+      }
+      std::printf("%s %s: longest shortest path %d of %d actions, %llu redraws\n",
+                  std::string(GridKindName(kind)).c_str(),
+                  std::string(MoveStyleName(style)).c_str(), longest, config.max_actions,
+                  static_cast<unsigned long long>(generator.redraws()));
+    }
+  }
+}
+
+// Sizes every style can play: on 5x5 grid-f a knight or a 16-way mover cannot reach some goals
+// from some starts at all, and generation must draw another pair instead of giving up.
+TEST(MapGeneratorTest, SmallestGridFMapsGenerateForEveryStyle) {
+  for (const MoveStyle style : kAllStyles) {
+    GridConfig c;
+    c.kind = GridKind::kFull;
+    c.moves = style;
+    c.size = 5;
+    MapGenerator generator(ValidateGridConfig(c));
+    Rng rng(1);
+    GridMap map;
+    for (int i = 0; i < 2000; ++i) {
+      generator.Generate(rng, &map);
+      ASSERT_TRUE(CanReachGoal(map, style, map.start, 25)) << MoveStyleName(style);
+    }
   }
 }
 

@@ -119,7 +119,7 @@ void DistancesFromGoal(const GridMap& map, DistanceField* out) {
 }
 
 template <const auto& kMoves>
-bool ReachesGoal(const GridMap& map, int from_cell) {
+bool ReachesGoal(const GridMap& map, int from_cell, int max_actions) {
   const Board free = Load(map.FreeCells());
   Bitboard goal_board;
   goal_board.Set(map.Row(map.goal), map.Col(map.goal));
@@ -128,13 +128,14 @@ bool ReachesGoal(const GridMap& map, int from_cell) {
   start.Set(map.Row(from_cell), map.Col(from_cell));
   Board visited = Load(start);
   Board frontier = visited;
-  while (true) {
+  for (int actions = 1; actions <= max_actions; ++actions) {
     const Board next = ExpandBoard<kMoves>(frontier) & free & ~visited;
     if (Any(next & goal)) return true;
     if (!Any(next)) return false;
     visited |= next;
     frontier = next;
   }
+  return false;
 }
 
 }  // namespace
@@ -181,18 +182,18 @@ void ComputeDistances(const GridMap& map, MoveStyle style, DistanceField* out) {
   }
 }
 
-bool CanReachGoal(const GridMap& map, MoveStyle style, int from_cell) {
+bool CanReachGoal(const GridMap& map, MoveStyle style, int from_cell, int max_actions) {
   if (from_cell == map.goal) return true;
   if (map.IsTrap(from_cell)) return false;
   switch (style) {
     case MoveStyle::kFourWay:
-      return ReachesGoal<internal::kFourWayMoves>(map, from_cell);
+      return ReachesGoal<internal::kFourWayMoves>(map, from_cell, max_actions);
     case MoveStyle::kKing:
-      return ReachesGoal<internal::kKingMoves>(map, from_cell);
+      return ReachesGoal<internal::kKingMoves>(map, from_cell, max_actions);
     case MoveStyle::kKnight:
-      return ReachesGoal<internal::kKnightMoves>(map, from_cell);
+      return ReachesGoal<internal::kKnightMoves>(map, from_cell, max_actions);
     case MoveStyle::kSixteenWay:
-      return ReachesGoal<internal::kSixteenWayMoves>(map, from_cell);
+      return ReachesGoal<internal::kSixteenWayMoves>(map, from_cell, max_actions);
   }
   return false;
 }

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "common/rng.h"
 #include "env/bitboard.h"
@@ -32,9 +33,11 @@ Bitboard Expand(const Bitboard& from, MoveStyle style, int width, int height);
 
 void ComputeDistances(const GridMap& map, MoveStyle style, DistanceField* out);
 
-// True when the agent can reach the goal from `from_cell` landing only on free cells.
-// Stops as soon as the goal is found; cheaper than ComputeDistances.
-bool CanReachGoal(const GridMap& map, MoveStyle style, int from_cell);
+// True when the agent can reach the goal from `from_cell` within `max_actions` actions,
+// landing only on free cells. Stops as soon as the goal is found; cheaper than
+// ComputeDistances.
+bool CanReachGoal(const GridMap& map, MoveStyle style, int from_cell,
+                  int max_actions = std::numeric_limits<int>::max());
 
 // The cell an action lands on, or -1 when it leaves the grid.
 int LandingCell(const GridMap& map, MoveStyle style, int cell, int action);

@@ -1,8 +1,11 @@
 #include "learner/learner_service.h"
 
+#include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "common/error.h"
+#include "common/logging.h"
 #include "rilo/messages.pb.h"
 
 namespace rilo::learner {
@@ -27,7 +30,21 @@ void LearnerService::Publish(zmq::socket_t& weights) {
   if (transport::SendFrame(weights, envelope.SerializeAsString())) ++counters_.published;
 }
 
-bool LearnerService::Admit(const TrajectoryMessage& m) {
+bool LearnerService::TakeSubscriptions(zmq::socket_t& weights) {
+  bool joined = false;
+  zmq::message_t message;
+  // XPUB_VERBOSE passes every subscription, also a second one to the same topic: byte 1 then
+  // the topic is a subscribe, byte 0 an unsubscribe.
+  while (weights.recv(message, zmq::recv_flags::dontwait)) {
+    if (message.size() >= 1 && static_cast<const uint8_t*>(message.data())[0] == 1) {
+      ++counters_.subscribers;
+      joined = true;
+    }
+  }
+  return joined;
+}
+
+LearnerService::Verdict LearnerService::Admit(const TrajectoryMessage& m) {
   const auto key = std::make_pair(m.stamp().actor_id(), m.stamp().incarnation());
   auto [it, fresh] = next_sequence_.try_emplace(key, 0);
   // A new incarnation starts at 0; whatever it skipped before its first message is lost.
@@ -37,13 +54,13 @@ bool LearnerService::Admit(const TrajectoryMessage& m) {
     learner_->CheckTrajectory(m);
   } catch (const InputError&) {
     ++counters_.rejected;
-    return false;
+    return Verdict::kReject;
   }
   if (learner_->version() - m.trajectory().policy_version() > config_.max_policy_lag) {
     ++counters_.stale;
-    return false;
+    return Verdict::kStale;
   }
-  return true;
+  return Verdict::kAdmit;
 }
 
 void LearnerService::Run(
@@ -51,43 +68,68 @@ void LearnerService::Run(
     const std::function<void(const std::string&, const std::string&)>& on_bound) {
   zmq::socket_t trajectories =
       transport::MakeSocket(context_, zmq::socket_type::pull, config_.sockets);
-  zmq::socket_t weights = transport::MakeSocket(context_, zmq::socket_type::pub, config_.sockets);
+  zmq::socket_t weights = transport::MakeSocket(context_, zmq::socket_type::xpub, config_.sockets);
+  weights.set(zmq::sockopt::xpub_verbose, 1);
   const std::string trajectory_endpoint =
       transport::Bind(trajectories, config_.trajectory_endpoint);
   const std::string weights_endpoint = transport::Bind(weights, config_.weights_endpoint);
   if (on_bound) on_bound(trajectory_endpoint, weights_endpoint);
   Publish(weights);
 
+  using Clock = std::chrono::steady_clock;
   transport::ReceiveCounters receive;
   std::vector<TrajectoryMessage> batch;
   batch.reserve(static_cast<size_t>(config_.batch_episodes));
   Envelope envelope;
-  auto last_publish = std::chrono::steady_clock::now();
+  auto last_publish = Clock::now();
+  // Since when every trajectory that arrived was stale (while `stale_streak`).
+  bool stale_streak = false;
+  Clock::time_point stale_since = Clock::now();
+  bool stale_warned = false;
+  auto publish = [&] {
+    Publish(weights);
+    last_publish = Clock::now();
+  };
   while (!stop.load() && !stop_requested_.load()) {
     if (config_.max_env_steps > 0 && counters_.env_steps.load() >= config_.max_env_steps) break;
+    if (TakeSubscriptions(weights)) publish();
     std::optional<zmq::message_t> frame = transport::ReceiveFrame(trajectories, &receive);
-    if (!frame) {
-      // Nothing arrived: resend the weights now and then, for subscribers that joined late.
-      if (std::chrono::steady_clock::now() - last_publish > std::chrono::seconds(1)) {
-        Publish(weights);
-        last_publish = std::chrono::steady_clock::now();
-      }
-      continue;
-    }
+    // Subscribers that joined late or lost a message get the weights again now and then.
+    if (Clock::now() - last_publish > std::chrono::seconds(1)) publish();
+    if (!frame) continue;
     ++counters_.received;
     if (!envelope.ParseFromArray(frame->data(), static_cast<int>(frame->size())) ||
         envelope.protocol_version() != PROTOCOL_VERSION_1 || !envelope.has_trajectory()) {
       ++counters_.malformed;
       continue;
     }
-    if (!Admit(envelope.trajectory())) continue;
+    const Verdict verdict = Admit(envelope.trajectory());
+    if (verdict == Verdict::kStale) {
+      // An actor is acting on old weights: bring it up to date rather than keep dropping.
+      if (Clock::now() - last_publish > config_.stale_republish_interval) publish();
+      if (!stale_streak) {
+        stale_streak = true;
+        stale_since = Clock::now();
+      }
+      if (!stale_warned && Clock::now() - stale_since > config_.stale_warning) {
+        stale_warned = true;
+        RoleLogger("learner")->warn(
+            "every trajectory for the last {} ms was stale (acted by weights more than {} "
+            "versions older than version {}); {} stale so far, weights re-published {} times",
+            config_.stale_warning.count(), config_.max_policy_lag, learner_->version(),
+            counters_.stale.load(), counters_.published.load());
+      }
+      continue;
+    }
+    if (verdict != Verdict::kAdmit) continue;
+    stale_streak = false;
+    stale_warned = false;
     batch.push_back(std::move(*envelope.mutable_trajectory()));
     if (static_cast<int>(batch.size()) < config_.batch_episodes) continue;
     const UpdateMetrics metrics = learner_->Update(batch);
     counters_.env_steps += static_cast<uint64_t>(metrics.states);
     batch.clear();
-    Publish(weights);
-    last_publish = std::chrono::steady_clock::now();
+    publish();
     if (on_update_) on_update_(metrics);
   }
 }

@@ -2,12 +2,19 @@
 // one (protocol version, sequence gaps per actor incarnation, content, policy lag), batches
 // them into A2C updates, and publishes every new version of the weights with v as a single-
 // frame PolicyUpdate envelope. The same code runs over inproc://, ipc:// or tcp://.
+// Weights reach every actor without relying on timing: the weights socket is an XPUB that
+// sees each subscription, and the learner answers a new subscriber with the current weights
+// at once (a PUB drops what it sends before a subscriber joins). It also re-publishes while
+// it rejects stale trajectories, so an actor acting on old weights is brought up to date
+// instead of feeding the learner traffic it must drop, and it re-publishes every second in
+// any case. A learner that has dropped nothing but stale trajectories for a while says so.
 // Thread safety: Run is called on one thread, which creates, uses and closes the sockets;
 // counters() may be read from any thread.
 #ifndef RILO_LEARNER_LEARNER_SERVICE_H_
 #define RILO_LEARNER_LEARNER_SERVICE_H_
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <map>
 #include <string>
@@ -27,19 +34,24 @@ struct LearnerServiceConfig {
   // Episodes acted by weights more than this many versions old are dropped (and counted):
   // V-trace corrects small lags, very stale data is not worth learning from.
   int64_t max_policy_lag = 20;
+  // While only stale trajectories arrive, the weights are re-published at most this often;
+  // after `stale_warning` of nothing but stale traffic the learner logs a warning.
+  std::chrono::milliseconds stale_republish_interval{100};
+  std::chrono::milliseconds stale_warning{5000};
   // Stop once this many env steps were learned from (0: run until stopped).
   uint64_t max_env_steps = 0;
   transport::SocketOptions sockets;
 };
 
 struct LearnerServiceCounters {
-  std::atomic<uint64_t> received{0};   // envelopes
-  std::atomic<uint64_t> malformed{0};  // not an Envelope, other protocol, not a trajectory
-  std::atomic<uint64_t> rejected{0};   // a trajectory the learner cannot use
-  std::atomic<uint64_t> stale{0};      // beyond max_policy_lag
-  std::atomic<uint64_t> lost{0};       // sequence numbers that never arrived
-  std::atomic<uint64_t> published{0};  // weight updates sent
-  std::atomic<uint64_t> env_steps{0};  // steps learned from
+  std::atomic<uint64_t> received{0};     // envelopes
+  std::atomic<uint64_t> malformed{0};    // not an Envelope, other protocol, not a trajectory
+  std::atomic<uint64_t> rejected{0};     // a trajectory the learner cannot use
+  std::atomic<uint64_t> stale{0};        // beyond max_policy_lag
+  std::atomic<uint64_t> lost{0};         // sequence numbers that never arrived
+  std::atomic<uint64_t> published{0};    // weight updates sent
+  std::atomic<uint64_t> subscribers{0};  // subscriptions seen (each answered with weights)
+  std::atomic<uint64_t> env_steps{0};    // steps learned from
 };
 
 class LearnerService {
@@ -62,9 +74,12 @@ class LearnerService {
   const LearnerServiceCounters& counters() const { return counters_; }
 
  private:
-  // Returns whether the trajectory should go into the batch; counts why not otherwise.
-  bool Admit(const TrajectoryMessage& message);
+  enum class Verdict { kAdmit, kReject, kStale };
+  // Whether the trajectory goes into the batch; counts why not otherwise.
+  Verdict Admit(const TrajectoryMessage& message);
   void Publish(zmq::socket_t& weights);
+  // Reads the subscriptions waiting on the XPUB socket; true when a subscriber joined.
+  bool TakeSubscriptions(zmq::socket_t& weights);
 
   zmq::context_t& context_;
   LearnerServiceConfig config_;

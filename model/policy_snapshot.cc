@@ -2,8 +2,8 @@
 
 #include <filesystem>
 
+#include "common/checked_file.h"
 #include "common/error.h"
-#include "common/file_util.h"
 
 namespace rilo::model {
 
@@ -27,15 +27,24 @@ PolicySnapshot MakeSnapshot(const env::GridConfig& env, const PolicyNetworkConfi
 }
 
 void WriteSnapshot(const std::string& path, const PolicySnapshot& snapshot) {
-  WriteFileAtomically(path, snapshot.SerializeAsString());
+  WriteCheckedFileAtomically(path, snapshot.SerializeAsString());
 }
 
 LoadedPolicy ReadSnapshot(const std::string& path) {
   std::string file = path;
   if (std::filesystem::is_directory(path))
     file = (std::filesystem::path(path) / "policy.pb").string();
+  // Snapshots from before the checksum framing are bare PolicySnapshot messages, which open
+  // with field 1 (env, a string): tag byte 0x0a.
+  auto bare_snapshot = [](std::string_view b) { return !b.empty() && b[0] == '\x0a'; };
+  std::string bytes;
+  try {
+    bytes = ReadCheckedFile(file, bare_snapshot);
+  } catch (const InputError& e) {
+    throw InputError(file + ": not a rilo policy snapshot, or a damaged one: " + e.what());
+  }
   PolicySnapshot s;
-  if (!s.ParseFromString(ReadFileToString(file))) {
+  if (!s.ParseFromString(bytes)) {
     throw InputError(file + ": not a rilo policy snapshot");
   }
   LoadedPolicy p;

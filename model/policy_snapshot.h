@@ -21,11 +21,13 @@ struct LoadedPolicy {
 PolicySnapshot MakeSnapshot(const env::GridConfig& env, const PolicyNetworkConfig& network,
                             const PolicyUpdate& weights, uint64_t env_steps);
 
-// Writes atomically (temp file, fsync, rename, fsync the directory). Throws IoError.
+// Writes atomically (temp file, fsync, rename, fsync the directory), framed with checksums
+// (common/checked_file.h). Throws IoError.
 void WriteSnapshot(const std::string& path, const PolicySnapshot& snapshot);
 
-// Reads and checks a snapshot; `path` may be the file or a run folder holding policy.pb.
-// Throws IoError / InputError naming the file and the bad field.
+// Reads and checks a snapshot; `path` may be the file or a run folder holding policy.pb. A
+// flipped byte or a cut file is refused (InputError); a bare snapshot from before the framing
+// still loads, unverified. Throws IoError / InputError naming the file and the bad field.
 LoadedPolicy ReadSnapshot(const std::string& path);
 
 }  // namespace rilo::model

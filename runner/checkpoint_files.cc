@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <string_view>
+
+#include "common/checked_file.h"
+#include "common/error.h"
 
 namespace rilo::runner {
 namespace fs = std::filesystem;
@@ -29,6 +33,34 @@ std::string CheckpointFileName(const std::string& prefix, int64_t counter) {
 void PruneCheckpointFiles(const fs::path& dir, const std::string& prefix, int keep) {
   const std::vector<fs::path> all = CheckpointFiles(dir, prefix);
   for (size_t i = static_cast<size_t>(std::max(keep, 0)); i < all.size(); ++i) fs::remove(all[i]);
+}
+
+void WriteCheckpointFile(const fs::path& path, const std::string& archive) {
+  WriteCheckedFileAtomically(path.string(), archive);
+}
+
+fs::path LoadNewestCheckpoint(const fs::path& dir, const std::string& prefix,
+                              const std::function<void(const std::string&)>& load,
+                              std::FILE* warnings) {
+  // LibTorch archives are zip files: what rilo wrote before checkpoints were framed.
+  auto bare_archive = [](std::string_view b) {
+    return b.substr(0, 4) == std::string_view("PK\x03\x04", 4);
+  };
+  for (const fs::path& path : CheckpointFiles(dir, prefix)) {
+    try {
+      load(ReadCheckedFile(path.string(), bare_archive));
+      return path;
+    } catch (const InputError& e) {
+      std::fprintf(warnings, "rilo: warning: checkpoint %s is damaged (%s); trying an older one\n",
+                   path.c_str(), e.what());
+    } catch (const IoError& e) {
+      std::fprintf(warnings,
+                   "rilo: warning: checkpoint %s cannot be read (%s); trying an older "
+                   "one\n",
+                   path.c_str(), e.what());
+    }
+  }
+  return {};
 }
 
 }  // namespace rilo::runner

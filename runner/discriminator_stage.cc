@@ -4,7 +4,6 @@
 #include <memory>
 
 #include "common/error.h"
-#include "common/file_util.h"
 #include "runner/checkpoint_files.h"
 #include "runner/train_config.h"
 
@@ -29,21 +28,14 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
   discriminator_ = std::make_unique<discriminator::Discriminator>(
       grid, DiscriminatorConfigOf(config), std::move(demos));
   if (resume) {
-    const auto files = CheckpointFiles(checkpoint_dir_, kDiscriminatorCheckpoint);
-    bool restored = files.empty();
-    for (const std::filesystem::path& path : files) {
-      try {
-        discriminator_->LoadCheckpoint(ReadFileToString(path.string()));
-        std::fprintf(log, "discriminator resumed from %s: %lld updates\n", path.c_str(),
-                     static_cast<long long>(discriminator_->updates()));
-        restored = true;
-        break;
-      } catch (const InputError& e) {
-        std::fprintf(stderr, "rilo: warning: checkpoint %s is damaged (%s); trying an older one\n",
-                     path.c_str(), e.what());
-      }
-    }
-    if (!restored) {
+    const bool none = CheckpointFiles(checkpoint_dir_, kDiscriminatorCheckpoint).empty();
+    const std::filesystem::path loaded = LoadNewestCheckpoint(
+        checkpoint_dir_, kDiscriminatorCheckpoint,
+        [&](const std::string& archive) { discriminator_->LoadCheckpoint(archive); }, stderr);
+    if (!loaded.empty()) {
+      std::fprintf(log, "discriminator resumed from %s: %lld updates\n", loaded.c_str(),
+                   static_cast<long long>(discriminator_->updates()));
+    } else if (!none) {
       throw InputError(checkpoint_dir_.string() + " has no discriminator checkpoint that loads");
     }
   }
@@ -66,9 +58,8 @@ DiscriminatorStage::~DiscriminatorStage() {
 }
 
 void DiscriminatorStage::Checkpoint() {
-  WriteFileAtomically(
-      (checkpoint_dir_ / CheckpointFileName(kDiscriminatorCheckpoint, discriminator_->updates()))
-          .string(),
+  WriteCheckpointFile(
+      checkpoint_dir_ / CheckpointFileName(kDiscriminatorCheckpoint, discriminator_->updates()),
       discriminator_->SaveCheckpoint());
   PruneCheckpointFiles(checkpoint_dir_, kDiscriminatorCheckpoint, keep_checkpoints_);
 }

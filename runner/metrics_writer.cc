@@ -39,6 +39,28 @@ bool TrimRows(const std::string& path, int64_t last_step) {
   return true;
 }
 
+// Drops the events of an earlier run's TensorBoard file whose step is past `last_step`, as
+// TrimRows does for the CSV, so that no step shows twice. Damaged records are dropped too
+// (the file is rewritten only from verified ones).
+void TrimEvents(const std::string& path, int64_t last_step) {
+  RecordReaderOptions options;
+  options.mode = ReadMode::kTolerant;
+  RecordReader reader = RecordReader::OpenFile(path, options);
+  std::string kept;
+  uint64_t dropped = 0;
+  std::string_view payload;
+  while (reader.Next(&payload)) {
+    tensorboard::Event event;
+    if (event.ParseFromArray(payload.data(), static_cast<int>(payload.size())) &&
+        event.has_summary() && event.step() > last_step) {
+      ++dropped;
+      continue;
+    }
+    AppendFramedRecord(payload, &kept);
+  }
+  if (dropped > 0 || !reader.report().clean()) WriteFileAtomically(path, kept);
+}
+
 }  // namespace
 
 MetricsWriter::MetricsWriter(const std::string& dir, std::vector<std::string> columns,
@@ -53,6 +75,13 @@ MetricsWriter::MetricsWriter(const std::string& dir, std::vector<std::string> co
     std::fprintf(csv_, "step");
     for (const std::string& c : columns_) std::fprintf(csv_, ",%s", c.c_str());
     std::fprintf(csv_, "\n");
+  }
+  if (resumed_step >= 0) {
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().filename().string().rfind("events.out.tfevents.", 0) == 0) {
+        TrimEvents(entry.path().string(), resumed_step);
+      }
+    }
   }
   const auto now = static_cast<long long>(WallTime());
   const std::string events =

@@ -19,7 +19,8 @@ class MetricsWriter {
   // `columns` name the values of every row; the CSV gets "step" first. A fresh run
   // (resumed_step < 0) starts a new metrics.csv. A resumed run continues the existing one
   // after dropping its rows past `resumed_step`: a run killed between checkpoints wrote rows
-  // for updates that the resumed run does again, and a step must not appear twice.
+  // for updates that the resumed run does again, and a step must not appear twice. The
+  // earlier runs' TensorBoard event files are trimmed the same way.
   MetricsWriter(const std::string& dir, std::vector<std::string> columns, int64_t resumed_step);
   ~MetricsWriter();
   MetricsWriter(const MetricsWriter&) = delete;

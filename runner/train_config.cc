@@ -221,6 +221,11 @@ void ValidateTrainConfig(const TrainConfig& c) {
           std::to_string(c.batch_episodes()), "1 to 100000");
   Require(c.max_policy_lag() >= 0, "max_policy_lag", std::to_string(c.max_policy_lag()), ">= 0");
   Require(c.env_steps() >= 1, "env_steps", std::to_string(c.env_steps()), ">= 1");
+  // The budget is checked after each update, and an episode has at least one step: a batch of
+  // more episodes than the budget has steps would overshoot it before the first check.
+  Require(static_cast<uint64_t>(c.batch_episodes()) <= c.env_steps(), "batch_episodes",
+          std::to_string(c.batch_episodes()) + " with env_steps = " + std::to_string(c.env_steps()),
+          "at most env_steps episodes per update (each episode has at least one step)");
   Require(c.checkpoint_every() >= 1, "checkpoint_every", std::to_string(c.checkpoint_every()),
           ">= 1");
   Require(c.keep_checkpoints() >= 1 && c.keep_checkpoints() <= 1000, "keep_checkpoints",

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <future>
+#include <map>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -23,6 +24,7 @@
 #include "runner/checkpoint_files.h"
 #include "runner/discriminator_stage.h"
 #include "runner/metrics_writer.h"
+#include "runner/run_folder.h"
 #include "runner/train_config.h"
 
 namespace rilo::runner {
@@ -30,6 +32,24 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kLearnerCheckpoint = "ckpt";
+
+// Removes a folder on scope exit unless dismissed: a run that fails before its folder holds a
+// run leaves nothing behind.
+class FolderCleanup {
+ public:
+  FolderCleanup(fs::path dir, bool armed) : dir_(std::move(dir)), armed_(armed) {}
+  ~FolderCleanup() {
+    std::error_code ignored;
+    if (armed_) fs::remove_all(dir_, ignored);
+  }
+  FolderCleanup(const FolderCleanup&) = delete;
+  FolderCleanup& operator=(const FolderCleanup&) = delete;
+  void Dismiss() { armed_ = false; }
+
+ private:
+  fs::path dir_;
+  bool armed_;
+};
 
 }  // namespace
 
@@ -41,17 +61,29 @@ TrainConfig StoredTrainConfig(const std::string& out) {
   return config;
 }
 
-TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions& options,
+TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptions& options,
                             const std::atomic<bool>& stop) {
-  ValidateTrainConfig(config);
+  ValidateTrainConfig(requested);
+  TrainConfig config = requested;
+  config.set_demos(AbsoluteDemosPath(config.demos()));
   const env::GridConfig grid = GridConfigOf(config);
   const model::PolicyNetworkConfig network = NetworkConfigOf(config);
   if (options.out.empty()) throw InputError("a run folder (--out) is required");
   const fs::path out(options.out);
   const fs::path checkpoint_dir = out / "checkpoints";
-  if (!options.resume && fs::exists(out / "config.pbtxt") && !options.overwrite) {
-    throw InputError(options.out +
-                     " already holds a run; resume it (--resume) or start over (--force)");
+  // A folder this call makes is removed again if the run fails before it holds a run.
+  std::error_code exists_error;
+  FolderCleanup cleanup(out, !fs::exists(out, exists_error));
+  const RunFolderLock lock(options.out);
+  if (options.resume) {
+    TrainConfig stored = StoredTrainConfig(options.out);
+    CheckResumeChanges(stored, config);
+  } else if (const std::vector<std::string> files = RunFiles(options.out);
+             !files.empty() && !options.overwrite) {
+    std::string names;
+    for (const std::string& f : files) names += (names.empty() ? "" : ", ") + f;
+    throw InputError(options.out + " already holds run files (" + names +
+                     "); resume it (--resume) or start over with --force, which deletes them");
   }
   zmq::context_t context;
   // A short trajectory queue keeps the policy lag small: when the learner falls behind, the
@@ -73,13 +105,7 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
                  config.normalize().c_str(), config.self_explore() ? ", self-exploration" : "");
   }
 
-  fs::create_directories(checkpoint_dir);
-  if (!options.resume) {
-    for (const char* prefix : {kLearnerCheckpoint, "disc"}) {
-      for (const fs::path& old : CheckpointFiles(checkpoint_dir, prefix)) fs::remove(old);
-    }
-  }
-  WriteFileAtomically((out / "config.pbtxt").string(), FormatTrainConfig(config));
+  if (!options.resume) RemoveRunFiles(options.out);  // --force: the old run goes whole
 
   model::UseOneComputeThread();
   learner::Learner learner(grid, network, LearnerConfigOf(config), config.seed());
@@ -87,39 +113,42 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   uint64_t learned_steps = 0;
   int64_t earlier_ms = 0;  // training time of the runs this one resumes
   if (options.resume) {
-    for (const fs::path& path : CheckpointFiles(checkpoint_dir, kLearnerCheckpoint)) {
-      try {
-        learner::Learner candidate(grid, network, LearnerConfigOf(config), config.seed());
-        const auto counters = candidate.LoadCheckpoint(ReadFileToString(path.string()));
-        learner.LoadCheckpoint(ReadFileToString(path.string()));
-        learned_steps =
-            static_cast<uint64_t>(counters.count("env_steps") ? counters.at("env_steps") : 0);
-        earlier_ms = counters.count("elapsed_ms") ? counters.at("elapsed_ms") : 0;
-        summary.resumed_from = path.string();
-        break;
-      } catch (const InputError& e) {
-        std::fprintf(stderr, "rilo: warning: checkpoint %s is damaged (%s); trying an older one\n",
-                     path.c_str(), e.what());
-      }
-    }
-    if (summary.resumed_from.empty()) {
+    std::map<std::string, int64_t> counters;
+    const fs::path loaded = LoadNewestCheckpoint(
+        checkpoint_dir, kLearnerCheckpoint,
+        [&](const std::string& archive) {
+          // Into a fresh learner first: a checkpoint that fails halfway leaves `learner` as it was.
+          learner::Learner candidate(grid, network, LearnerConfigOf(config), config.seed());
+          candidate.LoadCheckpoint(archive);
+          counters = learner.LoadCheckpoint(archive);
+        },
+        stderr);
+    if (loaded.empty()) {
       throw InputError(options.out + " has no checkpoint that loads; cannot resume");
     }
+    learned_steps =
+        static_cast<uint64_t>(counters.count("env_steps") ? counters.at("env_steps") : 0);
+    earlier_ms = counters.count("elapsed_ms") ? counters.at("elapsed_ms") : 0;
+    summary.resumed_from = loaded.string();
     std::fprintf(options.log, "resuming from %s: version %lld, %llu env steps, v %.3f\n",
                  summary.resumed_from.c_str(), static_cast<long long>(learner.version()),
                  static_cast<unsigned long long>(learned_steps), learner.success_rate());
-    if (learned_steps >= config.env_steps()) {
-      // A finished run stays as it is: no update past its budget.
-      std::fprintf(options.log,
-                   "the budget of %llu env steps is learned already; nothing to train (raise "
-                   "--steps to continue)\n",
-                   static_cast<unsigned long long>(config.env_steps()));
-      summary.env_steps = learned_steps;
-      summary.version = learner.version();
-      summary.success_rate = learner.success_rate();
-      summary.discriminator = discriminator != nullptr;
-      return summary;
-    }
+  }
+  // Only now, with the checkpoint loaded: a refused resume leaves the stored config as it was.
+  fs::create_directories(checkpoint_dir);
+  WriteFileAtomically((out / "config.pbtxt").string(), FormatTrainConfig(config));
+  cleanup.Dismiss();
+  if (options.resume && learned_steps >= config.env_steps()) {
+    // A finished run stays as it is: no update past its budget.
+    std::fprintf(options.log,
+                 "the budget of %llu env steps is learned already; nothing to train (raise "
+                 "--steps to continue)\n",
+                 static_cast<unsigned long long>(config.env_steps()));
+    summary.env_steps = learned_steps;
+    summary.version = learner.version();
+    summary.success_rate = learner.success_rate();
+    summary.discriminator = discriminator != nullptr;
+    return summary;
   }
 
   const bool imitation = !config.demos().empty();
@@ -145,8 +174,8 @@ TrainingSummary RunTraining(const TrainConfig& config, const TrainingRunOptions&
   };
   PolicyUpdate weights;
   auto checkpoint = [&] {
-    WriteFileAtomically(
-        (checkpoint_dir / CheckpointFileName(kLearnerCheckpoint, learner.version())).string(),
+    WriteCheckpointFile(
+        checkpoint_dir / CheckpointFileName(kLearnerCheckpoint, learner.version()),
         learner.SaveCheckpoint(
             {{"env_steps", static_cast<int64_t>(learned_steps)},
              {"elapsed_ms", static_cast<int64_t>(std::llround(1e3 * elapsed_seconds()))}}));

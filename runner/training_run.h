@@ -1,15 +1,21 @@
 // A training run in one process: the learner service and N actor services as threads over
 // inproc:// ZeroMQ (the same components the distributed deployment starts as processes), with
 // a run folder holding
-//   config.pbtxt            the effective TrainConfig
+//   config.pbtxt            the effective TrainConfig (rewritten only once a resume has loaded
+//                           its checkpoint)
 //   metrics.csv             one row per update
-//   checkpoints/ckpt-V.pt   learner checkpoints (policy, Adam, version, v, counters), written
-//                           atomically every checkpoint_every updates and at the end; the last
-//                           keep_checkpoints are kept
+//   events.out.tfevents.*   the same rows for TensorBoard, one file per session of the run
+//   checkpoints/ckpt-V.pt   learner checkpoints (policy, Adam, version, v, counters), framed
+//                           with checksums and written atomically every checkpoint_every
+//                           updates and at the end; the last keep_checkpoints are kept
+//   checkpoints/disc-N.pt   the discriminator's, when the run imitates
 //   policy.pb               the latest weights as a PolicySnapshot (for eval and demos)
-// Resuming restores the newest checkpoint that loads (a damaged one falls back to the one
-// before, with a warning); the learner continues bit-exactly from it, and the actors start
-// fresh environments seeded from (seed, version).
+//   run.lock                held (flock) by the run that writes the folder
+// The folder's rules (one writer, no silent overwrite, what a resume may change) are in
+// run_folder.h. Resuming restores the newest checkpoint that loads (a damaged one falls back
+// to the one before, with a warning); the learner continues bit-exactly from it, and the
+// actors start fresh environments seeded from (seed, version). Rows and events past the
+// restored version (written after the last checkpoint of a killed run) are dropped.
 // Thread safety: RunTraining blocks its caller; `stop` may be set from any thread or a
 // signal handler.
 #ifndef RILO_RUNNER_TRAINING_RUN_H_

@@ -21,3 +21,6 @@ rilo_test(pipeline_test SRCS pipeline_test.cc DEPS rilo_actor rilo_learner TIMEO
 # Actors, the discriminator service and the learner over inproc and tcp in one process.
 rilo_test(three_role_pipeline_test SRCS three_role_pipeline_test.cc
           DEPS rilo_actor rilo_discriminator rilo_learner rilo_expert TIMEOUT 600)
+
+# Training runs as a user drives them: resumes, the run folder's rules.
+rilo_test(training_run_test SRCS training_run_test.cc DEPS rilo_runner TIMEOUT 600)

@@ -43,7 +43,6 @@ TEST(A2CLearningTest, FourWayOnAnOpenGridReachesHighSuccess) {
 
   PolicyUpdate update;
   learner.MakePolicyUpdate(&update);
-  update.set_version(1);  // the actor starts at version 0
   std::vector<TrajectoryMessage> finished;
   std::deque<double> recent;
   double best = 0;

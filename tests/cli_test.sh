@@ -36,7 +36,7 @@ expect_ok() {
 }
 
 # Help everywhere.
-for cmd in "" "env" "env show" "demos" "log" "log stat" "log cat" "train" "eval"; do
+for cmd in "" "env" "env show" "demos" "log" "log stat" "log cat" "log repair" "train" "eval" "reward"; do
   # shellcheck disable=SC2086
   if "$rilo" $cmd --help | grep -q "Usage"; then ok; else bad "rilo $cmd --help"; fi
 done
@@ -101,6 +101,13 @@ printf '\x55' | dd of="$tmp/flip.tfrecord" bs=1 seek=$((size / 2)) conv=notrunc 
 flip=$("$rilo" log stat "$tmp/flip.tfrecord" 2>&1)
 grep -q "499 trajectories" <<<"$flip" && ok || bad "bit-flipped log count: $flip"
 expect_fail "checksum" log cat --strict "$tmp/flip.tfrecord"
+# log repair salvages the whole records into a clean log.
+repair=$("$rilo" log repair "$tmp/flip.tfrecord" "$tmp/repaired.tfrecord" 2>&1) && ok || bad "log repair: $repair"
+grep -q "header + 499 trajectories" <<<"$repair" && ok || bad "log repair count: $repair"
+"$rilo" log stat --strict "$tmp/repaired.tfrecord" | grep -q "1 header + 499 trajectories" && ok \
+  || bad "repaired log is not clean"
+expect_fail "overwrite" log repair "$tmp/flip.tfrecord" "$tmp/repaired.tfrecord"
+expect_fail "no readable log header" log stat /dev/zero
 
 # env show, text and PNG.
 show=$("$rilo" env show --env grid-f --moves knight --seed 7 --png "$tmp/map.png")
@@ -152,19 +159,85 @@ dups=$(cut -d, -f1 "$run/metrics.csv" | sort | uniq -d | wc -l)
 # elapsed_s counts the training time of both runs.
 awk -F, -v last="$last" -v e="$last_elapsed" 'NR > 1 && $1 == last + 1 {exit !($3 >= e)}' \
   "$run/metrics.csv" && ok || bad "elapsed_s restarted after resuming"
+# TensorBoard shows no step twice after the resume (the killed run's extra row is trimmed).
+tb_steps=""
+for f in "$run"/events.out.tfevents.*; do
+  tb_steps+=" $("$python" "$here/independent_reader.py" --events "$proto_dir" "$f" | awk '/^steps/ {$1 = ""; print}')"
+done
+tb_dups=$(tr ' ' '\n' <<<"$tb_steps" | grep -v '^$' | sort | uniq -d | wc -l)
+[ "$tb_dups" -eq 0 ] && ok || bad "TensorBoard events repeat $tb_dups steps after resuming"
 # A finished run resumed with its own budget trains nothing (a study's rerun only re-evaluates).
 rows_before=$(wc -l <"$run/metrics.csv")
 again=$("$rilo" train --resume "$run" --steps 6000 --quiet 2>&1) && ok || bad "resume of a finished run: $again"
 grep -q "learned already; nothing to train" <<<"$again" && ok || bad "finished run not reported: $again"
 [ "$(wc -l <"$run/metrics.csv")" -eq "$rows_before" ] && ok || bad "a finished run trained again"
-# SIGINT stops cleanly with a final checkpoint.
+# SIGINT stops cleanly with a final checkpoint and exit code 130; while it trains, the folder
+# has one writer: a second train in it is refused with the first one's pid.
 "$rilo" train "${small[@]}" --steps 100000000 --out "$tmp/sigint" --quiet >"$tmp/sigint.log" 2>&1 &
 pid=$!
 for _ in $(seq 1 300); do [ -s "$tmp/sigint/metrics.csv" ] && [ "$(wc -l <"$tmp/sigint/metrics.csv")" -gt 3 ] && break; sleep 0.1; done
+expect_fail "in use by another rilo run (pid $pid)" train --resume "$tmp/sigint" --quiet
+expect_fail "in use by another rilo run (pid $pid)" train "${small[@]}" --out "$tmp/sigint" --force --quiet
 kill -INT "$pid"
-if wait "$pid"; then ok; else bad "train after SIGINT exited non-zero: $(cat "$tmp/sigint.log")"; fi
+wait "$pid"
+code=$?
+[ "$code" -eq 130 ] && ok || bad "train after SIGINT exited $code, expected 130: $(cat "$tmp/sigint.log")"
 grep -q "^stopped after" "$tmp/sigint.log" && ok || bad "no clean stop: $(cat "$tmp/sigint.log")"
+grep -q "rilo train --resume" "$tmp/sigint.log" && ok || bad "no resume hint after SIGINT"
 ls "$tmp/sigint/checkpoints/" | grep -q "ckpt-" && ok || bad "no checkpoint after SIGINT"
+# Flags that change what the run is are refused on resume, naming the fields, and the stored
+# config stays as it was; the run still resumes afterwards.
+cp "$tmp/sigint/config.pbtxt" "$tmp/config-before.pbtxt"
+expect_fail "moves: the run has \"king\", asked \"knight\"" train --resume "$tmp/sigint" --moves knight --quiet
+expect_fail "channels: the run has 4, asked 8" train --resume "$tmp/sigint" --channels 8 --quiet
+cmp -s "$tmp/sigint/config.pbtxt" "$tmp/config-before.pbtxt" && ok || bad "a refused resume rewrote config.pbtxt"
+sig_steps=$(tail -1 "$tmp/sigint/metrics.csv" | cut -d, -f2)
+expect_ok train --resume "$tmp/sigint" --steps $((sig_steps + 500)) --checkpoint-every 3 --quiet
+# A flipped byte in the newest checkpoint is found: the one before is used.
+newest=$(ls "$tmp/sigint/checkpoints" | sort | tail -1)
+ckpt="$tmp/sigint/checkpoints/$newest"
+printf '\x5a' | dd of="$ckpt" bs=1 seek=$(($(stat -c %s "$ckpt") / 2)) conv=notrunc status=none
+flipped=$("$rilo" train --resume "$tmp/sigint" --steps $((sig_steps + 900)) --quiet 2>&1) && ok \
+  || bad "resume past a flipped checkpoint failed: $flipped"
+grep -q "$newest is damaged (.*checksum" <<<"$flipped" && ok || bad "flipped checkpoint not reported: $flipped"
+# A flipped byte in policy.pb is refused by eval, not played.
+cp "$tmp/sigint/policy.pb" "$tmp/flipped-policy.pb"
+printf '\x5a' | dd of="$tmp/flipped-policy.pb" bs=1 seek=$(($(stat -c %s "$tmp/flipped-policy.pb") / 2)) \
+  conv=notrunc status=none
+expect_fail "checksum" eval --policy "$tmp/flipped-policy.pb" --episodes 5
+# A folder with run files but no config.pbtxt is not overwritten without --force.
+mkdir -p "$tmp/leftover/checkpoints"
+echo "step" >"$tmp/leftover/metrics.csv"
+expect_fail "--force" train "${small[@]}" --steps 500 --out "$tmp/leftover"
+[ -e "$tmp/leftover/metrics.csv" ] && ok || bad "refused run deleted metrics.csv"
+expect_ok train "${small[@]}" --steps 500 --out "$tmp/leftover" --force --quiet
+# Bad numbers and paths are refused with what is accepted; nothing aborts.
+expect_fail "-1 is negative" train "${small[@]}" --steps -1 --out "$tmp/never"
+expect_fail "out of range" train "${small[@]}" --seed 99999999999999999999 --out "$tmp/never"
+expect_fail "abc is not a whole number" demos --size abc --out "$tmp/never.tfrecord"
+expect_fail "out of range" reward --method atd --states 100000
+expect_fail "batch_episodes = 100000" train --env grid-f --size 7 --batch 100000 --steps 2000 --out "$tmp/never"
+printf 'x' >"$tmp/afile"
+expect_fail "is a file" train "${small[@]}" --steps 500 --out "$tmp/afile"
+for args in "train ${small[*]} --steps 500 --out $tmp/afile/run" \
+  "demos --episodes 3 --out $tmp/afile/x.tfrecord" \
+  "env show --png $tmp/afile/map.png" \
+  "eval --policy $run --episodes 3 --seed 1"; do
+  # shellcheck disable=SC2086
+  "$rilo" $args >"$tmp/unwritable.log" 2>&1
+  code=$?
+  case "$args" in
+  eval*) [ "$code" -eq 0 ] && ok || bad "rilo $args exited $code" ;;
+  *) { [ "$code" -eq 1 ] || [ "$code" -eq 2 ]; } && grep -q "rilo: error: .*afile" "$tmp/unwritable.log" \
+    && ok || bad "rilo $args into an unwritable path exited $code: $(cat "$tmp/unwritable.log")" ;;
+  esac
+done
+[ -s "$tmp/afile" ] && [ "$(cat "$tmp/afile")" = x ] && ok || bad "a refused command changed $tmp/afile"
+# The top level: help, version, the exit codes.
+"$rilo" help | grep -q "train" && ok || bad "rilo help lists no commands"
+"$rilo" --version | grep -q "^rilo [0-9]" && ok || bad "rilo --version"
+"$rilo" --help | grep -q "130" && ok || bad "rilo --help documents no exit codes"
+"$rilo" train --help | grep -q "\[env_steps\]" && ok || bad "train --help names no config fields"
 eval_out=$("$rilo" eval --policy "$run" --episodes 50 --expert-moves 4-way 2>&1)
 grep -q "^success rate" <<<"$eval_out" && ok || bad "eval: $eval_out"
 grep -q "moves outside the 4-way set" <<<"$eval_out" && ok || bad "eval --expert-moves: $eval_out"
@@ -187,7 +260,10 @@ imit="$tmp/imit"
 learner_flags=(--env grid-f --moves knight --size 7 --channels 4 --hidden 16 --batch 16 --envs 8
   --method atd --self-explore --disc-batch 8)
 imitation=("${learner_flags[@]}" --demos "$tmp/demos-7.tfrecord")
-expect_ok train "${imitation[@]}" --steps 3000 --checkpoint-every 10 --out "$imit" --quiet
+# Started with a relative demos path: the run stores it absolute, so it resumes from anywhere.
+(cd "$tmp" && "$rilo" train "${learner_flags[@]}" --demos demos-7.tfrecord --steps 3000 \
+  --checkpoint-every 10 --out "$imit" --quiet) >"$tmp/imit.log" 2>&1 && ok \
+  || bad "imitation run failed: $(cat "$tmp/imit.log")"
 head -1 "$imit/metrics.csv" | grep -q "tau_rate,imitation_return,d_loss" && ok \
   || bad "imitation metrics columns: $(head -1 "$imit/metrics.csv")"
 ls "$imit/checkpoints" | grep -q "^disc-" && ok || bad "no discriminator checkpoint"
@@ -197,6 +273,10 @@ resumed=$("$rilo" train --resume "$imit" --steps 5000 --quiet 2>&1) && ok || bad
 grep -q "discriminator resumed from .*disc-" <<<"$resumed" && ok \
   || bad "discriminator not restored on resume: $resumed"
 grep -q "episodes scored" <<<"$resumed" && ok || bad "no discriminator summary: $resumed"
+grep -q "^demos: \"/" "$imit/config.pbtxt" && ok || bad "demos path not stored absolute: $(grep demos "$imit/config.pbtxt")"
+expect_fail "demos: the run has" train --resume "$imit" --demos '' --quiet
+(cd / && "$rilo" train --resume "$imit" --steps 6000 --quiet >/dev/null 2>&1) && ok \
+  || bad "imitation resume from another directory failed"
 # A self-exploring policy is evaluated in its free mode (tau 0) unless told otherwise.
 grep -q "tau 0," <<<"$("$rilo" eval --policy "$imit" --episodes 20)" && ok || bad "eval tau auto"
 grep -q "tau 1," <<<"$("$rilo" eval --policy "$imit" --episodes 20 --tau 1)" && ok || bad "eval --tau 1"

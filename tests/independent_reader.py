@@ -69,10 +69,11 @@ def compile_proto(proto_dir, name):
 
 
 def read_events(proto_dir, events_file):
-    """TensorBoard event file: prints the event count and the scalar tags."""
+    """TensorBoard event file: prints the event count, the scalar tags and the steps."""
     pb = compile_proto(proto_dir, "tensorboard/event.proto")
     events = 0
     tags = set()
+    steps = []
     for i, payload in enumerate(records(events_file)):
         e = pb.Event()
         e.ParseFromString(payload)
@@ -81,8 +82,10 @@ def read_events(proto_dir, events_file):
         else:
             assert e.WhichOneof("what") == "summary"
             tags.update(v.tag for v in e.summary.value)
+            steps.append(e.step)
         events += 1
     print(f"events {events}")
+    print("steps " + " ".join(str(s) for s in steps))
     print("tags " + " ".join(sorted(tags)))
 
 

@@ -1,10 +1,13 @@
 #include "trajectory_log/trajectory_log.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <span>
 
 #include "common/check.h"
 #include "env/grid_map.h"
+#include "env/move_style.h"
 
 namespace rilo::trajlog {
 
@@ -55,12 +58,16 @@ TrajectoryLogReader::TrajectoryLogReader(std::unique_ptr<ByteSource> source,
     : reader_(std::move(source), options), mode_(options.mode) {
   std::string_view payload;
   // The header decides how everything after it is read, so it must be intact in both modes.
+  // Read strictly, so that a file without a header at its start (a foreign file, /dev/zero)
+  // is refused at once instead of searched to its end.
   bool have = false;
+  reader_.SetMode(ReadMode::kStrict);
   try {
     have = reader_.Next(&payload);
   } catch (const RecordFormatError& e) {
     throw InputError(reader_.source_name() + ": no readable log header (" + e.what() + ")");
   }
+  reader_.SetMode(mode_);
   if (!reader_.report().clean()) {
     throw InputError(reader_.source_name() + ": no readable log header (" +
                      reader_.report().problems.front().Describe() + ")");
@@ -76,6 +83,11 @@ TrajectoryLogReader::TrajectoryLogReader(std::unique_ptr<ByteSource> source,
     throw InputError(reader_.source_name() + ": header grid size " +
                      std::to_string(header_.grid_size()) + " is out of range; accepted: 1 to " +
                      std::to_string(env::kMaxSide));
+  }
+  try {
+    env::ParseMoveStyle(header_.move_style());
+  } catch (const InputError& e) {
+    throw InputError(reader_.source_name() + ": header: " + e.what());
   }
   if (header_.schema_version() != kSchemaVersion) {
     throw InputError(reader_.source_name() + ": schema version " +
@@ -266,6 +278,20 @@ void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
     }
     if (cells[cell] == kGoal && i != n - 1) {
       throw InputError("state " + std::to_string(i) + " is on the goal but is not the last");
+    }
+  }
+  // Consecutive states are one move of the header's style apart; a trap ends the episode with
+  // the agent where it was, so the last state may repeat the one before.
+  const std::span<const env::Move> moves = env::Moves(env::ParseMoveStyle(header.move_style()));
+  const int width = layout.width();
+  for (int i = 1; i < n; ++i) {
+    const int from = t.positions(i - 1), to = t.positions(i);
+    const env::Move delta{to / width - from / width, to % width - from % width};
+    if (delta == env::Move{0, 0} && i == n - 1 && t.outcome() == OUTCOME_TRAP) continue;
+    if (std::find(moves.begin(), moves.end(), delta) == moves.end()) {
+      throw InputError("state " + std::to_string(i) + ": a move of (" + std::to_string(delta.drow) +
+                       ", " + std::to_string(delta.dcol) + ") rows/columns is not a " +
+                       header.move_style() + " move");
     }
   }
   if (t.outcome() == OUTCOME_GOAL && cells[t.positions(n - 1)] != kGoal) {

@@ -5,7 +5,9 @@
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
+#include <memory>
 
 #include "common/file_util.h"
 #include "env/grid_world.h"
@@ -246,6 +248,87 @@ TEST(LogStatsTest, CountsOutcomesAndLengths) {
   EXPECT_DOUBLE_EQ(stats.success_rate(), 0.5);
   EXPECT_DOUBLE_EQ(stats.mean_actions(), 1.5);
   EXPECT_DOUBLE_EQ(stats.mean_success_actions(), 2.0);
+}
+
+}  // namespace
+}  // namespace rilo::trajlog
+
+namespace rilo::trajlog {
+namespace {
+
+// Consecutive states must be one move of the header's style apart: a 4-way log with a jump
+// in it is refused record by record (it used to read fine and give an optimum ratio of 0.33).
+TEST_F(TrajectoryLogTest, MovesOutsideTheHeadersStyleAreRejected) {
+  std::vector<Trajectory> trajectories = SomeTrajectories(3);
+  Trajectory& bad = trajectories[1];
+  // Replace the walk by a start and a jump two columns over (both free cells).
+  const std::string& cells = bad.layout().cells();
+  const int width = bad.layout().width();
+  int from = -1;
+  for (int c = width; c + 2 < static_cast<int>(cells.size()); ++c) {
+    if (cells[c] == 0 && cells[c + 2] == 0 && c % width + 2 < width) {
+      from = c;
+      break;
+    }
+  }
+  ASSERT_GE(from, 0);
+  bad.clear_positions();
+  bad.clear_actions();
+  bad.clear_rewards();
+  bad.add_positions(from);
+  bad.add_positions(from + 2);
+  bad.set_outcome(OUTCOME_TIMEOUT);
+  Write(trajectories);
+  RecordReaderOptions tolerant;
+  tolerant.mode = ReadMode::kTolerant;
+  TrajectoryLogReader reader = TrajectoryLogReader::OpenFile(path_, tolerant);
+  Trajectory t;
+  int read = 0;
+  while (reader.Next(&t)) ++read;
+  EXPECT_EQ(read, 2);
+  EXPECT_EQ(reader.rejected_records(), 1u);
+  EXPECT_NE(reader.Summary().find("a move of (0, 2) rows/columns is not a 4-way move"),
+            std::string::npos)
+      << reader.Summary();
+  EXPECT_THROW(
+      {
+        TrajectoryLogReader strict = TrajectoryLogReader::OpenFile(path_);
+        while (strict.Next(&t)) {
+        }
+      },
+      InputError);
+}
+
+// An endless input without a header at its start (/dev/zero) is refused at once.
+TEST(TrajectoryLogReaderTest, AnEndlessFileWithoutAHeaderIsRefusedAtOnce) {
+  class Zeros final : public ByteSource {
+   public:
+    explicit Zeros(size_t* read) : read_(read) {}
+    size_t Read(char* dst, size_t size) override {
+      *read_ += size;
+      if (*read_ > (size_t{64} << 20)) return 0;  // a bound for the test, never reached
+      std::memset(dst, 0, size);
+      return size;
+    }
+    const std::string& name() const override { return name_; }
+
+   private:
+    size_t* read_;
+    std::string name_ = "/dev/zero";
+  };
+  size_t read = 0;
+  auto zeros = std::make_unique<Zeros>(&read);
+  RecordReaderOptions tolerant;
+  tolerant.mode = ReadMode::kTolerant;
+  tolerant.buffer_bytes = 1 << 16;
+  try {
+    TrajectoryLogReader reader(std::move(zeros), tolerant);
+    FAIL() << "a file of zeros was read as a log";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: no readable log header"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_LE(read, size_t{1} << 20);
 }
 
 }  // namespace

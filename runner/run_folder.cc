@@ -1,0 +1,119 @@
+#include "runner/run_folder.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <filesystem>
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/text_format.h>
+
+#include "common/error.h"
+
+namespace rilo::runner {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr const char* kLockFile = "run.lock";
+
+bool IsRunFile(const std::string& name) {
+  return name == "config.pbtxt" || name == "metrics.csv" || name == "policy.pb" ||
+         name == "checkpoints" || name.rfind("events.out.tfevents.", 0) == 0;
+}
+
+std::string FieldText(const TrainConfig& c, const google::protobuf::FieldDescriptor* field) {
+  std::string out;
+  google::protobuf::TextFormat::PrintFieldValueToString(c, field, -1, &out);
+  return out;
+}
+
+}  // namespace
+
+RunFolderLock::RunFolderLock(const std::string& dir) {
+  std::error_code error;
+  if (fs::exists(dir, error) && !fs::is_directory(dir, error)) {
+    throw InputError(dir + " is a file, not a run folder");
+  }
+  fs::create_directories(dir, error);
+  if (error) throw IoError("cannot create the run folder " + dir + ": " + error.message());
+  const std::string path = (fs::path(dir) / kLockFile).string();
+  fd_ = OpenOrThrow(path, O_RDWR | O_CREAT | O_CLOEXEC);
+  if (::flock(fd_.get(), LOCK_EX | LOCK_NB) != 0) {
+    if (errno != EWOULDBLOCK) throw IoError(ErrnoMessage("cannot lock", path, errno));
+    char pid[32] = {};
+    const ssize_t n = ::pread(fd_.get(), pid, sizeof pid - 1, 0);
+    std::string holder = n > 0 ? std::string(pid, static_cast<size_t>(n)) : "unknown";
+    holder.erase(std::remove(holder.begin(), holder.end(), '\n'), holder.end());
+    throw InputError(dir + " is in use by another rilo run (pid " + holder +
+                     "); wait for it to end or stop it (one writer per run folder)");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd_.get(), 0) != 0) throw IoError(ErrnoMessage("cannot write", path, errno));
+  if (::pwrite(fd_.get(), pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    throw IoError(ErrnoMessage("cannot write", path, errno));
+  }
+}
+
+std::vector<std::string> RunFiles(const std::string& dir) {
+  std::vector<std::string> out;
+  std::error_code error;
+  if (!fs::is_directory(dir, error)) return out;
+  for (const auto& entry : fs::directory_iterator(dir, error)) {
+    const std::string name = entry.path().filename().string();
+    if (IsRunFile(name)) out.push_back(name);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void RemoveRunFiles(const std::string& dir) {
+  for (const std::string& name : RunFiles(dir)) {
+    std::error_code error;
+    fs::remove_all(fs::path(dir) / name, error);
+    if (error)
+      throw IoError("cannot remove " + (fs::path(dir) / name).string() + ": " + error.message());
+  }
+}
+
+const std::vector<std::string>& ResumableFields() {
+  static const std::vector<std::string> fields = {
+      "env_steps",           "learning_rate_end", "learning_rate_decay_steps", "entropy_coef_end",
+      "entropy_decay_steps", "checkpoint_every",  "keep_checkpoints",          "actors",
+      "envs_per_actor",      "max_policy_lag"};
+  return fields;
+}
+
+void CheckResumeChanges(const TrainConfig& stored, const TrainConfig& requested) {
+  const google::protobuf::Descriptor* descriptor = TrainConfig::descriptor();
+  const std::vector<std::string>& resumable = ResumableFields();
+  std::string differences;
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const google::protobuf::FieldDescriptor* field = descriptor->field(i);
+    if (std::find(resumable.begin(), resumable.end(), field->name()) != resumable.end()) continue;
+    std::string was = FieldText(stored, field), now = FieldText(requested, field);
+    if (field->name() == "demos") {
+      was = AbsoluteDemosPath(stored.demos());
+      now = AbsoluteDemosPath(requested.demos());
+    }
+    if (was == now) continue;
+    differences += (differences.empty() ? "" : "; ") + field->name() + ": the run has " +
+                   (was.empty() ? "\"\"" : was) + ", asked " + (now.empty() ? "\"\"" : now);
+  }
+  if (!differences.empty()) {
+    std::string accepted;
+    for (const std::string& f : resumable) accepted += (accepted.empty() ? "" : ", ") + f;
+    throw InputError("--resume cannot change what the run is (" + differences +
+                     "); a resume may change only: " + accepted +
+                     ". Start a new run (--out) for the others");
+  }
+}
+
+std::string AbsoluteDemosPath(const std::string& demos) {
+  if (demos.empty()) return demos;
+  return fs::absolute(demos).lexically_normal().string();
+}
+
+}  // namespace rilo::runner

@@ -1,0 +1,193 @@
+// A training run as a user drives it, in process (runner/training_run.h): resumes from a
+// checkpoint far beyond the policy-lag bound train at once, every time. Each run has a
+// watchdog that stops it after a deadline, so a livelock fails the test instead of hanging it.
+#include "runner/training_run.h"
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "common/error.h"
+#include "common/file_util.h"
+#include "runner/run_folder.h"
+#include "runner/train_config.h"
+#include "tests/testing/temp_path.h"
+
+namespace rilo {
+namespace {
+
+namespace fs = std::filesystem;
+
+TrainConfig SmallConfig() {
+  TrainConfig c = runner::DefaultTrainConfig();
+  c.set_env("grid-f");
+  c.set_moves("king");
+  c.set_size(7);
+  c.set_channels(4);
+  c.set_norm_groups(2);
+  c.set_hidden(16);
+  c.set_batch_episodes(8);
+  c.set_envs_per_actor(8);
+  c.set_checkpoint_every(5);
+  return c;
+}
+
+// Runs with a watchdog: `stop` is set when the run takes longer than `deadline`.
+runner::TrainingSummary RunWithDeadline(const TrainConfig& config,
+                                        const runner::TrainingRunOptions& options,
+                                        std::chrono::seconds deadline, bool* timed_out) {
+  std::atomic<bool> stop{false};
+  std::mutex mutex;
+  std::condition_variable done_cv;
+  bool done = false;
+  std::thread watchdog([&] {
+    std::unique_lock<std::mutex> lock(mutex);
+    if (!done_cv.wait_for(lock, deadline, [&] { return done; })) stop.store(true);
+  });
+  runner::TrainingSummary summary;
+  try {
+    summary = runner::RunTraining(config, options, stop);
+  } catch (...) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      done = true;
+    }
+    done_cv.notify_one();
+    watchdog.join();
+    throw;
+  }
+  *timed_out = stop.load();
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    done = true;
+  }
+  done_cv.notify_one();
+  watchdog.join();
+  return summary;
+}
+
+class TrainingRunTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::TempPath(
+        "run_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    log_ = std::fopen("/dev/null", "w");
+    ASSERT_NE(log_, nullptr);
+  }
+  void TearDown() override {
+    std::fclose(log_);
+    fs::remove_all(dir_);
+  }
+  runner::TrainingRunOptions Options(bool resume) const {
+    runner::TrainingRunOptions o;
+    o.out = dir_;
+    o.resume = resume;
+    o.progress = false;
+    o.log = log_;
+    return o;
+  }
+
+  std::string dir_;
+  std::FILE* log_ = nullptr;
+};
+
+// The learner's checkpoint is far beyond max_policy_lag: actors that acted on their own
+// initial weights would send only stale episodes. Every resume must train at once.
+TEST_F(TrainingRunTest, ResumesBeyondTheLagBoundTwentyTimes) {
+  TrainConfig config = SmallConfig();
+  config.set_max_policy_lag(2);
+  config.set_env_steps(2500);
+  bool timed_out = false;
+  runner::TrainingSummary first =
+      RunWithDeadline(config, Options(false), std::chrono::seconds(120), &timed_out);
+  ASSERT_FALSE(timed_out);
+  ASSERT_GT(first.version, 3 * config.max_policy_lag());
+  int64_t version = first.version;
+  uint64_t steps = first.env_steps;
+  for (int i = 0; i < 20; ++i) {
+    config.set_env_steps(steps + 300);
+    const auto start = std::chrono::steady_clock::now();
+    const runner::TrainingSummary s =
+        RunWithDeadline(config, Options(true), std::chrono::seconds(60), &timed_out);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("resume %d from version %lld: %lld updates, %llu received, %llu stale, %.1f s\n", i,
+                static_cast<long long>(version), static_cast<long long>(s.version - version),
+                static_cast<unsigned long long>(s.received),
+                static_cast<unsigned long long>(s.stale), seconds);
+    ASSERT_FALSE(timed_out) << "resume " << i << " did not reach its budget: " << s.received
+                            << " received, " << s.stale << " stale";
+    EXPECT_FALSE(s.stopped);
+    EXPECT_GT(s.version, version);
+    EXPECT_GE(s.env_steps, steps + 300);
+    // Actors act on the learner's weights from their first step: before the fix every episode
+    // was stale; now only the odd long episode that outlives a few updates is.
+    EXPECT_LE(s.stale * 4, s.received) << "resume " << i;
+    version = s.version;
+    steps = s.env_steps;
+  }
+}
+
+TEST_F(TrainingRunTest, ASecondWriterIsRefusedWithThePidOfTheFirst) {
+  const runner::RunFolderLock first(dir_);
+  try {
+    const runner::RunFolderLock second(dir_);
+    FAIL() << "two locks on one run folder";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("in use by another rilo run (pid " +
+                                         std::to_string(::getpid()) + ")"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(TrainingRunTest, ResumeRefusesChangesToWhatTheRunIsAndKeepsItsConfig) {
+  TrainConfig config = SmallConfig();
+  config.set_env_steps(300);
+  bool timed_out = false;
+  RunWithDeadline(config, Options(false), std::chrono::seconds(120), &timed_out);
+  ASSERT_FALSE(timed_out);
+  const std::string stored = ReadFileToString(dir_ + "/config.pbtxt");
+  TrainConfig changed = config;
+  changed.set_moves("knight");
+  changed.set_hidden(32);
+  changed.set_env_steps(600);  // may change
+  try {
+    RunWithDeadline(changed, Options(true), std::chrono::seconds(60), &timed_out);
+    FAIL() << "a resume changed the move style";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("moves: the run has \"king\", asked \"knight\""), std::string::npos) << m;
+    EXPECT_NE(m.find("hidden: the run has 16, asked 32"), std::string::npos) << m;
+    EXPECT_EQ(m.find("env_steps:"), std::string::npos) << m;
+  }
+  EXPECT_EQ(ReadFileToString(dir_ + "/config.pbtxt"), stored);
+  // What may change, changes.
+  TrainConfig longer = config;
+  longer.set_env_steps(600);
+  longer.set_checkpoint_every(2);
+  const runner::TrainingSummary s =
+      RunWithDeadline(longer, Options(true), std::chrono::seconds(60), &timed_out);
+  EXPECT_GE(s.env_steps, 600u);
+  EXPECT_NE(ReadFileToString(dir_ + "/config.pbtxt").find("checkpoint_every: 2"),
+            std::string::npos);
+}
+
+TEST(RunFolderTest, EveryResumableFieldIsAConfigField) {
+  for (const std::string& name : runner::ResumableFields()) {
+    EXPECT_NE(TrainConfig::descriptor()->FindFieldByName(name), nullptr) << name;
+  }
+}
+
+}  // namespace
+}  // namespace rilo
