@@ -84,11 +84,15 @@ MetricsWriter::MetricsWriter(const std::string& dir, std::vector<std::string> co
     }
   }
   const auto now = static_cast<long long>(WallTime());
-  const std::string events =
-      (std::filesystem::path(dir) /
-       ("events.out.tfevents." + std::to_string(now) + "." + std::to_string(::getpid()) + ".rilo"))
-          .string();
-  events_ = std::make_unique<RecordWriter>(events);
+  // TensorBoard reads every file with "tfevents" in its name. A session that starts in the
+  // same second as the one before it in this process (a quick resume) gets a numbered name.
+  const std::string stem =
+      "events.out.tfevents." + std::to_string(now) + "." + std::to_string(::getpid());
+  std::filesystem::path events = std::filesystem::path(dir) / (stem + ".rilo");
+  for (int n = 1; std::filesystem::exists(events); ++n) {
+    events = std::filesystem::path(dir) / (stem + "." + std::to_string(n) + ".rilo");
+  }
+  events_ = std::make_unique<RecordWriter>(events.string());
   tensorboard::Event first;
   first.set_wall_time(WallTime());
   first.set_file_version("brain.Event:2");

@@ -15,9 +15,11 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "common/error.h"
 #include "common/file_util.h"
+#include "runner/metrics_writer.h"
 #include "runner/run_folder.h"
 #include "runner/train_config.h"
 #include "tests/testing/temp_path.h"
@@ -181,6 +183,26 @@ TEST_F(TrainingRunTest, ResumeRefusesChangesToWhatTheRunIsAndKeepsItsConfig) {
   EXPECT_GE(s.env_steps, 600u);
   EXPECT_NE(ReadFileToString(dir_ + "/config.pbtxt").find("checkpoint_every: 2"),
             std::string::npos);
+}
+
+// Two sessions of a run in one process within one second (a quick resume) each get an event
+// file: the second used to find the first one's name taken and fail.
+TEST_F(TrainingRunTest, SessionsInTheSameSecondEachGetAnEventFile) {
+  fs::create_directories(dir_);
+  const std::vector<std::string> columns = {"loss"};
+  {
+    runner::MetricsWriter first(dir_, columns, -1);
+    first.Write(1, {0.5});
+    first.Flush();
+  }
+  runner::MetricsWriter second(dir_, columns, 1);
+  second.Write(2, {0.25});
+  second.Flush();
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    files += entry.path().filename().string().rfind("events.out.tfevents.", 0) == 0;
+  }
+  EXPECT_EQ(files, 2);
 }
 
 TEST(RunFolderTest, EveryResumableFieldIsAConfigField) {
