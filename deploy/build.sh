@@ -10,5 +10,9 @@ if [ $# -lt 1 ]; then
 fi
 dir=$1
 shift
+# ccache keys without this checkout's path: a fresh clone elsewhere (CI's, /tmp/fresh) reuses
+# what an earlier build on this machine compiled (debug info then names the first path).
+export CCACHE_BASEDIR="$PWD"
+export CCACHE_NOHASHDIR=1
 cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE="${RILO_BUILD_TYPE:-RelWithDebInfo}" "$@"
 cmake --build "$dir" -j "$(nproc)"
