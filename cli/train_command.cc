@@ -160,13 +160,9 @@ void AddTrainCommand(CLI::App& app) {
   cmd->add_option("--out", f->out,
                   "run folder to create (config.pbtxt, metrics.csv, checkpoints, policy); "
                   "required unless --resume");
-  std::string resumable;
-  for (const std::string& field : runner::ResumableFields()) {
-    resumable += (resumable.empty() ? "" : ", ") + field;
-  }
   cmd->add_option("--resume", f->resume,
                   "continue the run in this folder; flags may change only the config fields " +
-                      resumable + " (--steps sets env_steps)")
+                      runner::ResumableFieldList() + " (--steps sets env_steps)")
       ->check(CLI::ExistingDirectory);
   cmd->add_flag("--print-config", f->print_config, "print the effective config and exit");
   cmd->add_flag("--force", f->force, "start over in a folder that holds a run");

@@ -22,9 +22,7 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
   config.seed = recording.seed;
   const model::PolicyNetworkConfig network = actor::NetworkConfigFor(policy.env, policy.network);
   actor::Actor actor(config, network);
-  PolicyUpdate weights = policy.weights;
-  weights.set_version(std::max<int64_t>(weights.version(), 1));
-  actor.ApplyUpdate(weights);
+  actor.ApplyUpdate(policy.weights);  // a fresh actor takes any version, 0 included
 
   RecordWriterOptions options;
   options.overwrite = recording.overwrite;

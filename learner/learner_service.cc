@@ -84,7 +84,7 @@ void LearnerService::Run(
   auto last_publish = Clock::now();
   // Since when every trajectory that arrived was stale (while `stale_streak`).
   bool stale_streak = false;
-  Clock::time_point stale_since = Clock::now();
+  Clock::time_point stale_since;
   bool stale_warned = false;
   auto publish = [&] {
     Publish(weights);
@@ -94,8 +94,9 @@ void LearnerService::Run(
     if (config_.max_env_steps > 0 && counters_.env_steps.load() >= config_.max_env_steps) break;
     if (TakeSubscriptions(weights)) publish();
     std::optional<zmq::message_t> frame = transport::ReceiveFrame(trajectories, &receive);
+    const Clock::time_point now = Clock::now();
     // Subscribers that joined late or lost a message get the weights again now and then.
-    if (Clock::now() - last_publish > std::chrono::seconds(1)) publish();
+    if (now - last_publish > std::chrono::seconds(1)) publish();
     if (!frame) continue;
     ++counters_.received;
     if (!envelope.ParseFromArray(frame->data(), static_cast<int>(frame->size())) ||
@@ -106,12 +107,12 @@ void LearnerService::Run(
     const Verdict verdict = Admit(envelope.trajectory());
     if (verdict == Verdict::kStale) {
       // An actor is acting on old weights: bring it up to date rather than keep dropping.
-      if (Clock::now() - last_publish > config_.stale_republish_interval) publish();
+      if (now - last_publish > config_.stale_republish_interval) publish();
       if (!stale_streak) {
         stale_streak = true;
-        stale_since = Clock::now();
+        stale_since = now;
       }
-      if (!stale_warned && Clock::now() - stale_since > config_.stale_warning) {
+      if (!stale_warned && now - stale_since > config_.stale_warning) {
         stale_warned = true;
         RoleLogger("learner")->warn(
             "every trajectory for the last {} ms was stale (acted by weights more than {} "

@@ -86,6 +86,12 @@ const std::vector<std::string>& ResumableFields() {
   return fields;
 }
 
+std::string ResumableFieldList() {
+  std::string out;
+  for (const std::string& f : ResumableFields()) out += (out.empty() ? "" : ", ") + f;
+  return out;
+}
+
 void CheckResumeChanges(const TrainConfig& stored, const TrainConfig& requested) {
   const google::protobuf::Descriptor* descriptor = TrainConfig::descriptor();
   const std::vector<std::string>& resumable = ResumableFields();
@@ -103,10 +109,8 @@ void CheckResumeChanges(const TrainConfig& stored, const TrainConfig& requested)
                    (was.empty() ? "\"\"" : was) + ", asked " + (now.empty() ? "\"\"" : now);
   }
   if (!differences.empty()) {
-    std::string accepted;
-    for (const std::string& f : resumable) accepted += (accepted.empty() ? "" : ", ") + f;
     throw InputError("--resume cannot change what the run is (" + differences +
-                     "); a resume may change only: " + accepted +
+                     "); a resume may change only: " + ResumableFieldList() +
                      ". Start a new run (--out) for the others");
   }
 }

@@ -38,8 +38,9 @@ std::vector<std::string> RunFiles(const std::string& dir);
 // Removes every run file of `dir` (a start over with --force).
 void RemoveRunFiles(const std::string& dir);
 
-// The TrainConfig fields a resume may change.
+// The TrainConfig fields a resume may change, and the same as one comma-separated line.
 const std::vector<std::string>& ResumableFields();
+std::string ResumableFieldList();
 
 // Throws InputError naming every field outside ResumableFields() whose value differs between
 // the stored config and the requested one, with both values.

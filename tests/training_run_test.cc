@@ -12,6 +12,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -55,25 +56,20 @@ runner::TrainingSummary RunWithDeadline(const TrainConfig& config,
     std::unique_lock<std::mutex> lock(mutex);
     if (!done_cv.wait_for(lock, deadline, [&] { return done; })) stop.store(true);
   });
-  runner::TrainingSummary summary;
-  try {
-    summary = runner::RunTraining(config, options, stop);
-  } catch (...) {
+  // Ends the watchdog however RunTraining returns.
+  struct Finish {
+    std::function<void()> run;
+    ~Finish() { run(); }
+  } finish{[&] {
     {
       const std::lock_guard<std::mutex> lock(mutex);
       done = true;
     }
     done_cv.notify_one();
     watchdog.join();
-    throw;
-  }
+  }};
+  runner::TrainingSummary summary = runner::RunTraining(config, options, stop);
   *timed_out = stop.load();
-  {
-    const std::lock_guard<std::mutex> lock(mutex);
-    done = true;
-  }
-  done_cv.notify_one();
-  watchdog.join();
   return summary;
 }
 
