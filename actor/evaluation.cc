@@ -9,7 +9,8 @@ namespace rilo::actor {
 
 EvaluationResult Evaluate(const env::GridConfig& env_config,
                           const model::PolicyNetworkConfig& network, const PolicyUpdate& weights,
-                          const EvaluationConfig& config) {
+                          const EvaluationConfig& config,
+                          const std::function<void(uint64_t)>& progress) {
   ActorConfig actor_config;
   actor_config.env = env_config;
   actor_config.env.reward = env::RewardKind::kSparse;
@@ -20,9 +21,7 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
   actor_config.seed = config.seed;
   actor_config.tau = config.tau;
   Actor actor(actor_config, network);
-  PolicyUpdate update = weights;
-  update.set_version(std::max<int64_t>(weights.version(), 1));
-  actor.ApplyUpdate(update);
+  actor.ApplyUpdate(weights);  // a fresh actor takes any version, 0 included
 
   const env::MoveStyle moves = env_config.moves;
   EvaluationResult result;
@@ -58,6 +57,7 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
       }
     }
     finished.clear();
+    if (progress) progress(result.episodes);
   }
   if (result.successes > 0) {
     result.mean_steps_on_success =

@@ -6,6 +6,7 @@
 #define RILO_ACTOR_EVALUATION_H_
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 
 #include "env/grid_config.h"
@@ -45,10 +46,12 @@ struct EvaluationResult {
   }
 };
 
-// Plays `config.episodes` episodes of `env` with the given weights. Throws InputError when
-// the weights do not fit the network.
+// Plays `config.episodes` episodes of `env` with the given weights; `progress` (may be empty)
+// gets the count of finished episodes after every batched step. Throws InputError when the
+// weights do not fit the network.
 EvaluationResult Evaluate(const env::GridConfig& env, const model::PolicyNetworkConfig& network,
-                          const PolicyUpdate& weights, const EvaluationConfig& config);
+                          const PolicyUpdate& weights, const EvaluationConfig& config,
+                          const std::function<void(uint64_t)>& progress = {});
 
 }  // namespace rilo::actor
 

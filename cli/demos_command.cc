@@ -1,4 +1,6 @@
 // rilo demos: record expert demonstrations (states only) to a trajectory log.
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -14,6 +16,9 @@
 
 namespace rilo::cli {
 namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnDemosSignal(int) { g_stop.store(true); }
 
 struct DemosFlags {
   GridFlags grid;
@@ -45,7 +50,10 @@ void RunDemos(const DemosFlags& flags) {
   recording.overwrite = flags.force;
   recording.producer = "rilo demos --expert " + flags.expert;
 
-  const RemoveOnFailure cleanup(flags.out);
+  RemoveOnFailure cleanup(flags.out);
+  recording.stop = &g_stop;
+  std::signal(SIGINT, OnDemosSignal);
+  std::signal(SIGTERM, OnDemosSignal);
   std::unique_ptr<ProgressReporter> progress;
   if (!flags.quiet)
     progress = std::make_unique<ProgressReporter>("demos", flags.episodes, "episodes");
@@ -55,7 +63,8 @@ void RunDemos(const DemosFlags& flags) {
   const expert::DemoSummary summary =
       planner ? expert::RecordPlannerDemos(recording, report)
               : expert::RecordPolicyDemos(flags.expert, recording, report);
-  if (progress) progress->Finish(flags.episodes);
+  if (progress) progress->Finish(summary.stats.trajectories);
+  cleanup.Keep();
 
   const trajlog::LogStats& s = summary.stats;
   std::printf("wrote %s: %llu %s %s demos by the %s expert, %llu bytes\n", flags.out.c_str(),
@@ -71,6 +80,11 @@ void RunDemos(const DemosFlags& flags) {
   if (planner) {
     std::printf("layouts redrawn because the goal was out of reach: %llu\n",
                 static_cast<unsigned long long>(summary.maps_redrawn));
+  }
+  if (summary.interrupted) {
+    throw Interrupted("demos stopped by a signal after " + std::to_string(s.trajectories) + " of " +
+                      std::to_string(flags.episodes) + " episodes; " + flags.out +
+                      " is whole but partial (rilo log stat says so)");
   }
 }
 

@@ -10,6 +10,7 @@
 #include "actor/evaluation.h"
 #include "cli/commands.h"
 #include "cli/number_flags.h"
+#include "common/progress.h"
 #include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
 #include "runner/training_run.h"
@@ -25,6 +26,7 @@ struct EvalFlags {
   double epsilon = 0.0;
   std::string expert_moves;
   std::string tau = "auto";
+  bool quiet = false;
 };
 
 // auto: 0 for a run folder whose config self-explores (its env-reward mode, the behaviour the
@@ -47,7 +49,13 @@ void RunEval(const EvalFlags& f) {
   config.tau = TauOf(f);
   if (!f.expert_moves.empty()) config.expert_moves = env::ParseMoveStyle(f.expert_moves);
   const model::PolicyNetworkConfig network = actor::NetworkConfigFor(policy.env, policy.network);
-  const actor::EvaluationResult r = actor::Evaluate(policy.env, network, policy.weights, config);
+  std::unique_ptr<ProgressReporter> progress;
+  if (!f.quiet) progress = std::make_unique<ProgressReporter>("eval", f.episodes, "episodes");
+  const actor::EvaluationResult r =
+      actor::Evaluate(policy.env, network, policy.weights, config, [&](uint64_t done) {
+        if (progress) progress->Update(done);
+      });
+  if (progress) progress->Finish(r.episodes);
   std::printf("policy %s: %s, %s moves, %dx%d, version %lld, %llu env steps learned\n",
               f.policy.c_str(), std::string(env::GridKindName(policy.env.kind)).c_str(),
               std::string(env::MoveStyleName(policy.env.moves)).c_str(), policy.env.size,
@@ -86,6 +94,7 @@ void AddEvalCommand(CLI::App& app) {
       ->check(UnsignedIn(0, UINT64_MAX))
       ->capture_default_str();
   cmd->add_flag("--greedy", f->greedy, "take the most probable action");
+  cmd->add_flag("--quiet", f->quiet, "no progress display");
   cmd->add_option("--epsilon", f->epsilon, "random-action rate while evaluating")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();

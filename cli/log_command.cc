@@ -5,12 +5,14 @@
 
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <memory>
 
 #include "cli/commands.h"
 #include "cli/number_flags.h"
 #include "cli/output_file.h"
 #include "common/error.h"
+#include "common/progress.h"
 #include "env/grid_config.h"
 #include "env/grid_map.h"
 #include "env/move_style.h"
@@ -26,6 +28,9 @@ struct LogFlags {
   bool json = false;
   uint64_t limit = 0;
 };
+
+// Logs at least this large get a progress display in log stat.
+constexpr uintmax_t kProgressBytes = uintmax_t{64} << 20;
 
 RecordReaderOptions ReaderOptions(const LogFlags& flags) {
   RecordReaderOptions options;
@@ -70,7 +75,15 @@ void RunStat(const LogFlags& flags) {
   uint64_t optimal_on_success = 0;
   Trajectory t;
   env::DistanceField distances;
+  std::error_code size_error;
+  // Big logs take a while (a planner search per successful episode): show progress by bytes.
+  const auto size = std::filesystem::file_size(flags.file, size_error);
+  std::unique_ptr<ProgressReporter> progress;
+  if (!size_error && size >= kProgressBytes) {
+    progress = std::make_unique<ProgressReporter>("log stat", size, "bytes");
+  }
   while (reader.Next(&t)) {
+    if (progress) progress->Update(reader.record_offset());
     stats.Add(t);
     if (t.outcome() == OUTCOME_GOAL) {
       env::GridMap map =
@@ -79,9 +92,17 @@ void RunStat(const LogFlags& flags) {
       optimal_on_success += distances.At(t.positions(0));
     }
   }
+  if (progress) progress->Finish(size);
   std::printf("records:     %llu (1 header + %llu trajectories)\n",
               static_cast<unsigned long long>(reader.framing_report().records),
               static_cast<unsigned long long>(stats.trajectories));
+  if (h.requested_trajectories() > 0) {
+    const bool whole = stats.trajectories + reader.rejected_records() >= h.requested_trajectories();
+    std::printf("complete:    %s (%llu of %llu requested trajectories)\n",
+                whole ? "yes" : "no, partial: its producer was interrupted or crashed",
+                static_cast<unsigned long long>(stats.trajectories),
+                static_cast<unsigned long long>(h.requested_trajectories()));
+  }
   std::printf("outcomes:    goal %llu, trap %llu, timeout %llu\n",
               static_cast<unsigned long long>(stats.goals),
               static_cast<unsigned long long>(stats.traps),

@@ -24,6 +24,8 @@ class RemoveOnFailure {
       std::filesystem::remove(path_, ignored_);
     }
   }
+  // The file stays even if the command fails from here on (a partial log kept on purpose).
+  void Keep() { existed_ = true; }
   RemoveOnFailure(const RemoveOnFailure&) = delete;
   RemoveOnFailure& operator=(const RemoveOnFailure&) = delete;
 

@@ -14,18 +14,22 @@ DemoSummary RecordPlannerDemos(const DemoRecording& recording,
   env::PlannerExpert planner(world.config().moves, DeriveSeed(recording.seed, 1));
   RecordWriterOptions options;
   options.overwrite = recording.overwrite;
-  trajlog::TrajectoryLogWriter writer(
-      recording.out,
+  LogHeader header =
       trajlog::MakeHeader(std::string(env::GridKindName(world.config().kind)),
                           std::string(env::MoveStyleName(world.config().moves)), recording.producer,
-                          world.config().size, world.max_actions(), recording.seed),
-      options);
+                          world.config().size, world.max_actions(), recording.seed);
+  header.set_requested_trajectories(recording.episodes);
+  trajlog::TrajectoryLogWriter writer(recording.out, header, options);
 
   DemoSummary summary;
   summary.env = std::string(env::GridKindName(world.config().kind));
   summary.moves = std::string(env::MoveStyleName(world.config().moves));
   Trajectory trajectory;
   for (uint64_t episode = 0; episode < recording.episodes; ++episode) {
+    if (recording.stop != nullptr && recording.stop->load()) {
+      summary.interrupted = true;
+      break;
+    }
     world.Reset();
     planner.Plan(world.map());
     trajlog::BeginGridTrajectory(world.map(), &trajectory);

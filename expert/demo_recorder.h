@@ -4,6 +4,7 @@
 #ifndef RILO_EXPERT_DEMO_RECORDER_H_
 #define RILO_EXPERT_DEMO_RECORDER_H_
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -20,6 +21,9 @@ struct DemoRecording {
   std::string out;         // the log file to create
   bool overwrite = false;  // replace an existing file
   std::string producer = "rilo demos --expert planner";
+  // Set (from a signal handler or another thread) to stop after the episode in progress: the
+  // log is closed whole, with fewer trajectories than its header requested.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct DemoSummary {
@@ -28,6 +32,7 @@ struct DemoSummary {
   trajlog::LogStats stats;
   uint64_t bytes = 0;
   uint64_t maps_redrawn = 0;  // layouts drawn again because the goal was out of reach
+  bool interrupted = false;   // `stop` ended it before `episodes` were written
 };
 
 // Plays `episodes` planner episodes and writes them to `out`. `progress` (may be empty) is

@@ -5,6 +5,7 @@
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 
 #include "env/planner.h"
@@ -79,6 +80,38 @@ TEST(DemoRecorderTest, RefusesToOverwriteAnExistingLog) {
   RecordPlannerDemos(recording);
   recording.overwrite = false;
   EXPECT_THROW(RecordPlannerDemos(recording), InputError);
+  std::filesystem::remove(recording.out);
+}
+
+}  // namespace
+}  // namespace rilo::expert
+
+namespace rilo::expert {
+namespace {
+
+// Stopped part way (Ctrl-C), the recorder closes a whole log whose header still says how many
+// trajectories were requested, so a reader can tell it is partial.
+TEST(DemoRecorderTest, AStoppedRecordingIsWholeAndSaysWhatWasRequested) {
+  std::atomic<bool> stop{false};
+  DemoRecording recording;
+  recording.episodes = 1000;
+  recording.out = testing::TempPath("stopped");
+  recording.overwrite = true;
+  recording.stop = &stop;
+  uint64_t seen = 0;
+  const DemoSummary summary = RecordPlannerDemos(recording, [&](uint64_t done) {
+    seen = done;
+    if (done == 40) stop.store(true);
+  });
+  EXPECT_TRUE(summary.interrupted);
+  EXPECT_EQ(summary.stats.trajectories, 40u);
+  EXPECT_EQ(seen, 40u);
+  auto reader = trajlog::TrajectoryLogReader::OpenFile(recording.out);  // strict: whole
+  EXPECT_EQ(reader.header().requested_trajectories(), 1000u);
+  Trajectory t;
+  uint64_t read = 0;
+  while (reader.Next(&t)) ++read;
+  EXPECT_EQ(read, 40u);
   std::filesystem::remove(recording.out);
 }
 

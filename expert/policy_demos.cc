@@ -28,11 +28,10 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
   options.overwrite = recording.overwrite;
   const std::string env_name(env::GridKindName(policy.env.kind));
   const std::string moves(env::MoveStyleName(policy.env.moves));
-  trajlog::TrajectoryLogWriter writer(
-      recording.out,
-      trajlog::MakeHeader(env_name, moves, "rilo demos --expert " + policy_path, policy.env.size,
-                          policy.env.max_actions, recording.seed),
-      options);
+  LogHeader header = trajlog::MakeHeader(env_name, moves, "rilo demos --expert " + policy_path,
+                                         policy.env.size, policy.env.max_actions, recording.seed);
+  header.set_requested_trajectories(recording.episodes);
+  trajlog::TrajectoryLogWriter writer(recording.out, header, options);
   DemoSummary summary;
   summary.env = env_name;
   summary.moves = moves;
@@ -40,6 +39,10 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
   Trajectory demo;
   uint64_t written = 0;
   while (written < recording.episodes) {
+    if (recording.stop != nullptr && recording.stop->load()) {
+      summary.interrupted = true;
+      break;
+    }
     actor.Step(&finished);
     for (TrajectoryMessage& m : finished) {
       if (written == recording.episodes) break;

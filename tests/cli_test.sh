@@ -63,6 +63,18 @@ expect_ok demos --env grid-f --moves 4-way --expert planner --episodes 500 --see
 stat=$("$rilo" log stat "$log")
 grep -q "1 header + 500 trajectories" <<<"$stat" && ok || bad "log stat count: $stat"
 grep -q "damage:      none" <<<"$stat" && ok || bad "log stat damage: $stat"
+grep -q "complete:    yes (500 of 500 requested" <<<"$stat" && ok || bad "log stat completeness: $stat"
+# Ctrl-C on demos: exit 130, a whole log that says it is partial.
+"$rilo" demos --episodes 100000000 --out "$tmp/partial.tfrecord" --quiet >"$tmp/partial.out" 2>&1 &
+pid=$!
+for _ in $(seq 1 200); do [ -s "$tmp/partial.tfrecord" ] && break; sleep 0.1; done
+kill -INT "$pid"
+wait "$pid"
+code=$?
+[ "$code" -eq 130 ] && ok || bad "demos after SIGINT exited $code: $(cat "$tmp/partial.out")"
+grep -q "is whole but partial" "$tmp/partial.out" && ok || bad "demos SIGINT message: $(cat "$tmp/partial.out")"
+pstat=$("$rilo" log stat --strict "$tmp/partial.tfrecord" 2>&1) && ok || bad "partial log is damaged: $pstat"
+grep -q "complete:    no, partial" <<<"$pstat" && ok || bad "partial log not reported: $pstat"
 lines=$("$rilo" log cat "$log" --json | wc -l)
 [ "$lines" -eq 501 ] && ok || bad "log cat --json printed $lines lines, expected 501"
 if "$rilo" log cat "$log" --json | "$python" -c '
