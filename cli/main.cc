@@ -15,8 +15,9 @@
 namespace {
 
 constexpr const char* kExitCodes =
-    "Exit codes: 0 done; 1 a file or the system failed (cannot read, write or create); 2 the\n"
-    "command line, the config or an input file is wrong (the message names it); 130 stopped\n"
+    "Exit codes: 0 done; 1 an input file is damaged, foreign or of the wrong kind, or the\n"
+    "system failed (cannot read, write or create); 2 the command line or the config is wrong\n"
+    "(the message names it); 130 stopped\n"
     "by Ctrl-C / SIGTERM after saving its work (rilo train: a final checkpoint).";
 
 int Report(const char* what) {
@@ -78,6 +79,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return 2;
+  } catch (const rilo::DataError& e) {
+    return Report(e.what());
   } catch (const rilo::InputError& e) {
     std::fprintf(stderr, "rilo: error: %s\n", e.what());
     return 2;

@@ -36,18 +36,17 @@ std::string UnframeCheckedPayload(const std::string& name, std::string bytes,
   }
   if (!framed) {
     if (unframed_format && unframed_format(bytes)) return bytes;
-    throw InputError(name +
-                     " is damaged or not a rilo file: its length field fails its checksum (" +
-                     std::to_string(bytes.size()) + " bytes)");
+    throw DataError(name + " is damaged or not a rilo file: its length field fails its checksum (" +
+                    std::to_string(bytes.size()) + " bytes)");
   }
   const uint64_t expected = kRecordHeaderBytes + length + kRecordFooterBytes;
   if (length > bytes.size() || bytes.size() != expected) {
-    throw InputError(name + " is cut or padded: " + std::to_string(bytes.size()) +
-                     " bytes where its header promises " + std::to_string(expected));
+    throw DataError(name + " is cut or padded: " + std::to_string(bytes.size()) +
+                    " bytes where its header promises " + std::to_string(expected));
   }
   const uint32_t stored = crc32c::Unmask(u32(kRecordHeaderBytes + length));
   if (stored != crc32c::Value(bytes.data() + kRecordHeaderBytes, length)) {
-    throw InputError(name + " is damaged: its contents fail their checksum");
+    throw DataError(name + " is damaged: its contents fail their checksum");
   }
   bytes.resize(kRecordHeaderBytes + length);
   bytes.erase(0, kRecordHeaderBytes);

@@ -16,6 +16,14 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An input file's contents are wrong: damaged (a checksum fails, a cut record), foreign (not
+// a rilo file), or of another kind than asked for (demos of another env). A kind of
+// InputError; commands exit 1 for it where a wrong command line or config exits 2.
+class DataError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // The operating system refused a file operation; the message holds the path and errno text.
 class IoError : public std::runtime_error {
  public:

@@ -182,7 +182,7 @@ std::string ReadReport::Summary() const {
 }
 
 RecordFormatError::RecordFormatError(const std::string& source, const ReadProblem& problem)
-    : InputError(source + ": " + problem.Describe()), problem_(problem) {}
+    : DataError(source + ": " + problem.Describe()), problem_(problem) {}
 
 RecordReader::RecordReader(std::unique_ptr<ByteSource> source, RecordReaderOptions options)
     : source_(std::move(source)), options_(options) {

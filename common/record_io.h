@@ -136,7 +136,7 @@ struct ReadReport {
 };
 
 // Damage found by a strict reader; names the source, the offset and what is wrong.
-class RecordFormatError : public InputError {
+class RecordFormatError : public DataError {
  public:
   RecordFormatError(const std::string& source, const ReadProblem& problem);
   const ReadProblem& problem() const { return problem_; }

@@ -55,11 +55,11 @@ std::vector<Trajectory> LoadExpertDemos(const std::string& path, const env::Grid
   const LogHeader& header = reader.header();
   const std::string want(env::GridKindName(env.kind));
   if (header.env() != want || header.grid_size() != env.size) {
-    throw InputError("demo log " + path + " holds " + header.env() + " " +
-                     std::to_string(header.grid_size()) + "x" + std::to_string(header.grid_size()) +
-                     " episodes; this run is " + want + " " + std::to_string(env.size) + "x" +
-                     std::to_string(env.size) + " (record demos for it with `rilo demos --env " +
-                     want + "`)");
+    throw DataError("demo log " + path + " holds " + header.env() + " " +
+                    std::to_string(header.grid_size()) + "x" + std::to_string(header.grid_size()) +
+                    " episodes; this run is " + want + " " + std::to_string(env.size) + "x" +
+                    std::to_string(env.size) + " (record demos for it with `rilo demos --env " +
+                    want + "`)");
   }
   std::vector<Trajectory> demos;
   Trajectory t;
@@ -67,7 +67,7 @@ std::vector<Trajectory> LoadExpertDemos(const std::string& path, const env::Grid
     if (t.positions_size() >= 2) demos.push_back(t);
   }
   if (demos.empty()) {
-    throw InputError("demo log " + path + " holds no trajectory with at least one action");
+    throw DataError("demo log " + path + " holds no trajectory with at least one action");
   }
   return demos;
 }

@@ -41,11 +41,11 @@ LoadedPolicy ReadSnapshot(const std::string& path) {
   try {
     bytes = ReadCheckedFile(file, bare_snapshot);
   } catch (const InputError& e) {
-    throw InputError(file + ": not a rilo policy snapshot, or a damaged one: " + e.what());
+    throw DataError(file + ": not a rilo policy snapshot, or a damaged one: " + e.what());
   }
   PolicySnapshot s;
   if (!s.ParseFromString(bytes)) {
-    throw InputError(file + ": not a rilo policy snapshot");
+    throw DataError(file + ": not a rilo policy snapshot");
   }
   LoadedPolicy p;
   try {
@@ -56,10 +56,10 @@ LoadedPolicy ReadSnapshot(const std::string& path) {
     p.env.trap_probability = s.trap_probability();
     p.env = env::ValidateGridConfig(p.env);
     if (s.input_encoding() != "planes" && s.input_encoding() != "paper") {
-      throw InputError("input_encoding '" + s.input_encoding() + "'; accepted: planes, paper");
+      throw DataError("input_encoding '" + s.input_encoding() + "'; accepted: planes, paper");
     }
     if (s.head() != "ff" && s.head() != "lstm") {
-      throw InputError("head '" + s.head() + "'; accepted: ff, lstm");
+      throw DataError("head '" + s.head() + "'; accepted: ff, lstm");
     }
     p.network.input =
         s.input_encoding() == "planes" ? InputEncoding::kPlanes : InputEncoding::kPaper;
@@ -69,7 +69,7 @@ LoadedPolicy ReadSnapshot(const std::string& path) {
     p.network.head = s.head() == "lstm" ? HeadKind::kLstm : HeadKind::kFeedForward;
     p.network.hidden = s.hidden();
   } catch (const InputError& e) {
-    throw InputError(file + ": " + e.what());
+    throw DataError(file + ": " + e.what());
   }
   p.weights = s.weights();
   p.env_steps = s.env_steps();

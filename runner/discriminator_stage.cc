@@ -36,7 +36,7 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
       std::fprintf(log, "discriminator resumed from %s: %lld updates\n", loaded.c_str(),
                    static_cast<long long>(discriminator_->updates()));
     } else if (!none) {
-      throw InputError(checkpoint_dir_.string() + " has no discriminator checkpoint that loads");
+      throw DataError(checkpoint_dir_.string() + " has no discriminator checkpoint that loads");
     }
   }
   discriminator::DiscriminatorServiceConfig service_config;

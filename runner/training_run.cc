@@ -124,7 +124,7 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
         },
         stderr);
     if (loaded.empty()) {
-      throw InputError(options.out + " has no checkpoint that loads; cannot resume");
+      throw DataError(options.out + " has no checkpoint that loads; cannot resume");
     }
     learned_steps =
         static_cast<uint64_t>(counters.count("env_steps") ? counters.at("env_steps") : 0);

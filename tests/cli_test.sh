@@ -249,6 +249,19 @@ done
 "$rilo" help | grep -q "train" && ok || bad "rilo help lists no commands"
 "$rilo" --version | grep -q "^rilo [0-9]" && ok || bad "rilo --version"
 "$rilo" --help | grep -q "130" && ok || bad "rilo --help documents no exit codes"
+# One exit-code scheme: a damaged or foreign input file 1, a wrong command line 2.
+"$rilo" log stat "$tmp/text.tfrecord" >/dev/null 2>&1
+code=$?
+[ "$code" -eq 1 ] && ok || bad "log stat of a foreign file exited $code, expected 1"
+"$rilo" eval --policy "$tmp/flipped-policy.pb" --episodes 5 >/dev/null 2>&1
+code=$?
+[ "$code" -eq 1 ] && ok || bad "eval of a damaged policy exited $code, expected 1"
+"$rilo" train --steps -1 --out "$tmp/never" >/dev/null 2>&1
+code=$?
+[ "$code" -eq 2 ] && ok || bad "a bad flag exited $code, expected 2"
+"$rilo" train --env grid-f --size 7 --lr 5 --out "$tmp/never" >/dev/null 2>&1
+code=$?
+[ "$code" -eq 2 ] && ok || bad "a bad config value exited $code, expected 2"
 "$rilo" train --help | grep -q "\[env_steps\]" && ok || bad "train --help names no config fields"
 eval_out=$("$rilo" eval --policy "$run" --episodes 50 --expert-moves 4-way 2>&1)
 grep -q "^success rate" <<<"$eval_out" && ok || bad "eval: $eval_out"

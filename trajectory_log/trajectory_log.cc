@@ -65,34 +65,34 @@ TrajectoryLogReader::TrajectoryLogReader(std::unique_ptr<ByteSource> source,
   try {
     have = reader_.Next(&payload);
   } catch (const RecordFormatError& e) {
-    throw InputError(reader_.source_name() + ": no readable log header (" + e.what() + ")");
+    throw DataError(reader_.source_name() + ": no readable log header (" + e.what() + ")");
   }
   reader_.SetMode(mode_);
   if (!reader_.report().clean()) {
-    throw InputError(reader_.source_name() + ": no readable log header (" +
-                     reader_.report().problems.front().Describe() + ")");
+    throw DataError(reader_.source_name() + ": no readable log header (" +
+                    reader_.report().problems.front().Describe() + ")");
   }
-  if (!have) throw InputError(reader_.source_name() + ": empty log, expected a header record");
+  if (!have) throw DataError(reader_.source_name() + ": empty log, expected a header record");
   if (!record_.ParseFromArray(payload.data(), static_cast<int>(payload.size())) ||
       !record_.has_header()) {
-    throw InputError(reader_.source_name() +
-                     ": first record is not a rilo LogHeader (not a rilo trajectory log?)");
+    throw DataError(reader_.source_name() +
+                    ": first record is not a rilo LogHeader (not a rilo trajectory log?)");
   }
   header_ = record_.header();
   if (header_.grid_size() < 1 || header_.grid_size() > env::kMaxSide) {
-    throw InputError(reader_.source_name() + ": header grid size " +
-                     std::to_string(header_.grid_size()) + " is out of range; accepted: 1 to " +
-                     std::to_string(env::kMaxSide));
+    throw DataError(reader_.source_name() + ": header grid size " +
+                    std::to_string(header_.grid_size()) + " is out of range; accepted: 1 to " +
+                    std::to_string(env::kMaxSide));
   }
   try {
     env::ParseMoveStyle(header_.move_style());
   } catch (const InputError& e) {
-    throw InputError(reader_.source_name() + ": header: " + e.what());
+    throw DataError(reader_.source_name() + ": header: " + e.what());
   }
   if (header_.schema_version() != kSchemaVersion) {
-    throw InputError(reader_.source_name() + ": schema version " +
-                     std::to_string(header_.schema_version()) +
-                     " is not supported; accepted: " + std::to_string(kSchemaVersion));
+    throw DataError(reader_.source_name() + ": schema version " +
+                    std::to_string(header_.schema_version()) +
+                    " is not supported; accepted: " + std::to_string(kSchemaVersion));
   }
 }
 
@@ -104,7 +104,7 @@ TrajectoryLogReader TrajectoryLogReader::OpenFile(const std::string& path,
 void TrajectoryLogReader::Reject(const std::string& why) {
   const std::string message = reader_.source_name() + ": record at offset " +
                               std::to_string(reader_.record_offset()) + ": " + why;
-  if (mode_ == ReadMode::kStrict) throw InputError(message);
+  if (mode_ == ReadMode::kStrict) throw DataError(message);
   if (rejected_++ == 0) first_rejection_ = message;
 }
 
@@ -229,17 +229,17 @@ double LogStats::mean_success_actions() const {
 void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
   const GridLayout& layout = t.layout();
   if (layout.width() != header.grid_size() || layout.height() != header.grid_size()) {
-    throw InputError("layout " + std::to_string(layout.width()) + "x" +
-                     std::to_string(layout.height()) + " does not match the header's grid size " +
-                     std::to_string(header.grid_size()));
+    throw DataError("layout " + std::to_string(layout.width()) + "x" +
+                    std::to_string(layout.height()) + " does not match the header's grid size " +
+                    std::to_string(header.grid_size()));
   }
   // Checked on the bytes directly (not through env::DecodeCells): this runs for every record
   // read, and is most of the cost of reading a log beyond parsing.
   const std::string& cells = layout.cells();
   const int num_cells = layout.width() * layout.height();
   if (cells.size() != static_cast<size_t>(num_cells)) {
-    throw InputError("layout needs " + std::to_string(num_cells) + " cell bytes, got " +
-                     std::to_string(cells.size()));
+    throw DataError("layout needs " + std::to_string(num_cells) + " cell bytes, got " +
+                    std::to_string(cells.size()));
   }
   constexpr auto kTrap = static_cast<char>(env::CellCode::kTrap);
   constexpr auto kGoal = static_cast<char>(env::CellCode::kGoal);
@@ -261,23 +261,23 @@ void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
     env::DecodeCells(layout.width(), layout.height(), cells);  // throws, naming the problem
   }
   const int n = t.positions_size();
-  if (n < 1) throw InputError("trajectory has no states");
+  if (n < 1) throw DataError("trajectory has no states");
   if (header.max_actions() > 0 && n > header.max_actions() + 2) {
-    throw InputError("trajectory has " + std::to_string(n) + " states, more than " +
-                     std::to_string(header.max_actions()) + " actions allow");
+    throw DataError("trajectory has " + std::to_string(n) + " states, more than " +
+                    std::to_string(header.max_actions()) + " actions allow");
   }
   for (int i = 0; i < n; ++i) {
     const int cell = t.positions(i);
     if (cell < 0 || cell >= num_cells) {
-      throw InputError("state " + std::to_string(i) + ": position " + std::to_string(cell) +
-                       " is outside the grid");
+      throw DataError("state " + std::to_string(i) + ": position " + std::to_string(cell) +
+                      " is outside the grid");
     }
     if (cells[cell] == kTrap) {
-      throw InputError("state " + std::to_string(i) + ": position " + std::to_string(cell) +
-                       " is on a trap");
+      throw DataError("state " + std::to_string(i) + ": position " + std::to_string(cell) +
+                      " is on a trap");
     }
     if (cells[cell] == kGoal && i != n - 1) {
-      throw InputError("state " + std::to_string(i) + " is on the goal but is not the last");
+      throw DataError("state " + std::to_string(i) + " is on the goal but is not the last");
     }
   }
   // Consecutive states are one move of the header's style apart; a trap ends the episode with
@@ -289,21 +289,21 @@ void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
     const env::Move delta{to / width - from / width, to % width - from % width};
     if (delta == env::Move{0, 0} && i == n - 1 && t.outcome() == OUTCOME_TRAP) continue;
     if (std::find(moves.begin(), moves.end(), delta) == moves.end()) {
-      throw InputError("state " + std::to_string(i) + ": a move of (" + std::to_string(delta.drow) +
-                       ", " + std::to_string(delta.dcol) + ") rows/columns is not a " +
-                       header.move_style() + " move");
+      throw DataError("state " + std::to_string(i) + ": a move of (" + std::to_string(delta.drow) +
+                      ", " + std::to_string(delta.dcol) + ") rows/columns is not a " +
+                      header.move_style() + " move");
     }
   }
   if (t.outcome() == OUTCOME_GOAL && cells[t.positions(n - 1)] != kGoal) {
-    throw InputError("outcome is goal but the last state is not on the goal");
+    throw DataError("outcome is goal but the last state is not on the goal");
   }
   if (t.actions_size() != 0 && t.actions_size() != n - 1) {
-    throw InputError(std::to_string(t.actions_size()) + " actions for " + std::to_string(n) +
-                     " states; expected " + std::to_string(n - 1) + " or none");
+    throw DataError(std::to_string(t.actions_size()) + " actions for " + std::to_string(n) +
+                    " states; expected " + std::to_string(n - 1) + " or none");
   }
   if (t.rewards_size() != 0 && t.rewards_size() != n - 1) {
-    throw InputError(std::to_string(t.rewards_size()) + " rewards for " + std::to_string(n) +
-                     " states; expected " + std::to_string(n - 1) + " or none");
+    throw DataError(std::to_string(t.rewards_size()) + " rewards for " + std::to_string(n) +
+                    " states; expected " + std::to_string(n - 1) + " or none");
   }
 }
 
