@@ -175,7 +175,9 @@ std::string ReadProblem::Describe() const {
 std::string ReadReport::Summary() const {
   std::string s = std::to_string(records) + " records";
   if (clean()) return s + ", no damage";
-  s += ", " + std::to_string(problem_count) + " damaged stretches";
+  // Each damaged stretch cost at least one record; how many more it held cannot be known.
+  s += ", " + std::to_string(problem_count) + " damaged stretches (at least " +
+       std::to_string(problem_count) + (problem_count == 1 ? " record" : " records") + " lost)";
   if (torn_tail_bytes > 0) s += ", torn tail of " + std::to_string(torn_tail_bytes) + " bytes";
   if (corrupt_bytes > 0) s += ", " + std::to_string(corrupt_bytes) + " corrupt bytes skipped";
   return s;

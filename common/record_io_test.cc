@@ -297,6 +297,9 @@ TEST(RecordReaderResyncTest, ALengthPastTheEndDoesNotHideTheRecordsAfterIt) {
   EXPECT_EQ(reader.report().problems[0].offset, damage_at);
   EXPECT_EQ(reader.report().problems[0].bytes, kRecordHeaderBytes);
   EXPECT_EQ(reader.report().torn_tail_bytes, 0u);
+  EXPECT_NE(reader.report().Summary().find("1 damaged stretches (at least 1 record lost)"),
+            std::string::npos)
+      << reader.report().Summary();
   // With nothing whole after it, the same length is a torn tail, as before.
   RecordReader torn(MakeMemorySource(std::string_view(bytes).substr(0, damage_at + 20)), options);
   got.clear();

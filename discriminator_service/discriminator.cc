@@ -59,7 +59,7 @@ std::vector<Trajectory> LoadExpertDemos(const std::string& path, const env::Grid
                     std::to_string(header.grid_size()) + "x" + std::to_string(header.grid_size()) +
                     " episodes; this run is " + want + " " + std::to_string(env.size) + "x" +
                     std::to_string(env.size) + " (record demos for it with `rilo demos --env " +
-                    want + "`)");
+                    want + " --size " + std::to_string(env.size) + "`)");
   }
   std::vector<Trajectory> demos;
   Trajectory t;

@@ -309,6 +309,8 @@ expect_fail "tau" eval --policy "$imit" --tau 2
 expect_ok demos --env grid-p --moves 4-way --size 7 --episodes 5 --out "$tmp/demos-p.tfrecord" --quiet
 expect_fail "holds grid-p" train "${learner_flags[@]}" --demos "$tmp/demos-p.tfrecord" \
   --steps 100 --out "$tmp/wrong-env"
+expect_fail "rilo demos --env grid-f --size 7" train "${learner_flags[@]}" \
+  --demos "$tmp/demos-p.tfrecord" --steps 100 --out "$tmp/wrong-env"
 [ -e "$tmp/wrong-env/config.pbtxt" ] && bad "refused demos left a run folder behind" || ok
 # rilo reward: ATD on hand-made D outputs. The mean of (0.9, 0.1, 0.2, 0.8) is 0.5, so the clamp
 # raises 0.1 and 0.2 to 0.5: mu_1 = (0.1 + 0.5) / 2 = 0.3, mu_2 = (0.5 + 0.2) / 2 = 0.35, and
