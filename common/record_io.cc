@@ -1,6 +1,7 @@
 #include "common/record_io.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -106,9 +107,14 @@ RecordWriter::RecordWriter(std::string path, RecordWriterOptions options)
   const int flags = O_WRONLY | O_CREAT | (options_.overwrite ? O_TRUNC : O_EXCL);
   const int fd = ::open(path_.c_str(), flags | O_CLOEXEC, 0644);
   if (fd < 0) {
+    struct stat st {};
+    if ((errno == EEXIST || errno == EISDIR) && ::stat(path_.c_str(), &st) == 0 &&
+        S_ISDIR(st.st_mode)) {
+      throw InputError(path_ + " is a folder; a log is written to a file");
+    }
     if (errno == EEXIST) {
       throw InputError("refusing to overwrite existing file " + path_ +
-                       " (remove it or ask for overwrite)");
+                       " (remove it, or replace it with --force)");
     }
     throw IoError(ErrnoMessage("cannot create", path_, errno));
   }

@@ -57,7 +57,8 @@ if "$rilo" >/dev/null 2>&1; then bad "rilo without a command exited 0"; else ok;
 # The documented flow.
 log="$tmp/demos.tfrecord"
 expect_ok demos --env grid-f --moves 4-way --expert planner --episodes 500 --seed 1 --out "$log" --quiet
-expect_fail "overwrite" demos --episodes 5 --out "$log" --quiet
+expect_fail "--force" demos --episodes 5 --out "$log" --quiet
+expect_fail "$tmp is a folder" demos --episodes 5 --out "$tmp" --quiet
 expect_ok demos --episodes 5 --out "$log" --quiet --force
 expect_ok demos --env grid-f --moves 4-way --expert planner --episodes 500 --seed 1 --out "$log" --quiet --force
 stat=$("$rilo" log stat "$log")
@@ -234,6 +235,7 @@ expect_fail "is a file" train "${small[@]}" --steps 500 --out "$tmp/afile"
 for args in "train ${small[*]} --steps 500 --out $tmp/afile/run" \
   "demos --episodes 3 --out $tmp/afile/x.tfrecord" \
   "env show --png $tmp/afile/map.png" \
+  "log repair $log $tmp/afile/repaired.tfrecord" \
   "eval --policy $run --episodes 3 --seed 1"; do
   # shellcheck disable=SC2086
   "$rilo" $args >"$tmp/unwritable.log" 2>&1
