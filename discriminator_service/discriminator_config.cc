@@ -13,10 +13,15 @@ void ValidateDiscriminatorConfig(const DiscriminatorConfig& config) {
     throw InputError("discriminator learning_rate = " + std::to_string(config.learning_rate) +
                      " is invalid; accepted: a positive number (the paper uses 1e-4)");
   }
-  if (config.hidden < 1 || config.channels < 1 || config.conv_layers < 1) {
+  // The policy network's bounds (model/network_config.cc): beyond them D would not fit in
+  // memory, and an allocation failure is no message for a user.
+  if (config.hidden < 1 || config.hidden > 8192 || config.channels < 1 || config.channels > 1024 ||
+      config.conv_layers < 1 || config.conv_layers > 32) {
     throw InputError("discriminator sizes (hidden " + std::to_string(config.hidden) +
                      ", channels " + std::to_string(config.channels) + ", conv_layers " +
-                     std::to_string(config.conv_layers) + ") are invalid; accepted: at least 1");
+                     std::to_string(config.conv_layers) +
+                     ") are invalid; accepted: hidden 1 to 8192, channels 1 to 1024, conv_layers "
+                     "1 to 32");
   }
   if (config.norm_groups < 0 || (config.norm_groups > 0 && config.channels % config.norm_groups)) {
     throw InputError("discriminator norm_groups = " + std::to_string(config.norm_groups) +

@@ -236,3 +236,26 @@ TEST(DiscriminatorTest, RejectsATrajectoryOffTheMap) {
 
 }  // namespace
 }  // namespace rilo::discriminator
+
+namespace rilo::discriminator {
+namespace {
+
+// Sizes beyond the policy network's bounds are refused with the accepted ranges, instead of
+// failing to allocate (--disc-channels 100000 used to be accepted).
+TEST(DiscriminatorConfigTest, SizesAreBounded) {
+  DiscriminatorConfig config;
+  EXPECT_NO_THROW(ValidateDiscriminatorConfig(config));
+  config.channels = 100000;
+  try {
+    ValidateDiscriminatorConfig(config);
+    FAIL() << "channels 100000 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("channels 1 to 1024"), std::string::npos) << e.what();
+  }
+  config = DiscriminatorConfig{};
+  config.hidden = 100000;
+  EXPECT_THROW(ValidateDiscriminatorConfig(config), InputError);
+}
+
+}  // namespace
+}  // namespace rilo::discriminator
