@@ -10,9 +10,10 @@
 //
 // BM_EndToEndImitation: the embedded three-role pipeline (actor, discriminator, learner over
 // inproc://, grid-f 4-way learner imitating 4-way planner demos with ATD) against the bound the
-// three tight loops set on two cores: each role is one thread, so the pipeline can go no faster
-// than its slowest role, nor than two cores doing all three roles' work:
-// ceiling = min(act, disc, learn, 2 / (1/act + 1/disc + 1/learn)); ratio = end_to_end / ceiling.
+// three tight loops set on two cores: the actor and D are one thread each, so the pipeline can
+// go no faster than either, nor than two cores doing all three roles' work (`split`);
+// ceiling = min(act, disc, split), and also <= learn when the learner has one thread;
+// ratio = end_to_end / ceiling.
 #include <benchmark/benchmark.h>
 
 #include <torch/torch.h>
@@ -151,6 +152,8 @@ BENCHMARK(DiscriminatorThroughput)
 
 void EndToEndImitation(benchmark::State& state) {
   const auto budget = static_cast<uint64_t>(state.range(0));
+  const int learner_threads = static_cast<int>(state.range(1));
+  const int disc_channels = static_cast<int>(state.range(2));
   const env::GridConfig env = GridF(env::MoveStyle::kFourWay);
   const std::string demo_log = testing::TempPath("discriminator_bench_e2e_demos");
   {
@@ -169,6 +172,8 @@ void EndToEndImitation(benchmark::State& state) {
   config.set_imitation_method("atd");
   config.set_env_steps(budget);
   config.set_checkpoint_every(1 << 30);
+  config.set_learner_threads(learner_threads);
+  config.set_discriminator_channels(disc_channels);
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
   for (auto _ : state) {
@@ -189,8 +194,10 @@ void EndToEndImitation(benchmark::State& state) {
     const double disc = DiscriminatorStatesPerSecond(env, runner::DiscriminatorConfigOf(config),
                                                      demos, demos, mean_states, &trajectories);
     const double end_to_end = static_cast<double>(summary.env_steps) / seconds;
+    // A learner of two threads or more is not bound by one core: only the even split is.
+    const double split = 2.0 / (1.0 / act + 1.0 / learn + 1.0 / disc);
     const double ceiling =
-        std::min({act, learn, disc, 2.0 / (1.0 / act + 1.0 / learn + 1.0 / disc)});
+        learner_threads > 1 ? std::min({act, disc, split}) : std::min({act, learn, disc, split});
     state.counters["end_to_end"] = end_to_end;
     state.counters["act"] = act;
     state.counters["learn"] = learn;
@@ -199,14 +206,18 @@ void EndToEndImitation(benchmark::State& state) {
         static_cast<double>(summary.env_steps) / static_cast<double>(episodes);
     state.counters["ceiling"] = ceiling;
     state.counters["ratio"] = end_to_end / ceiling;
+    state.counters["split"] = split;
   }
   std::filesystem::remove(demo_log);
 }
 
+// {env-step budget, learner threads, discriminator channels}
 BENCHMARK(EndToEndImitation)
     ->Name("BM_EndToEndImitation")
-    ->ArgName("steps")
-    ->Arg(100000)
+    ->ArgNames({"steps", "learner_threads", "disc_channels"})
+    ->Args({100000, 1, 8})
+    ->Args({100000, 2, 8})
+    ->Args({100000, 2, 16})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -8,7 +8,9 @@
 // With one intra-op thread per role, acting and learning run side by side on the two cores,
 // so the pipeline can go no faster than the slower of the two loops: `ceiling` =
 // min(act, learn) states/s and `ratio` = end_to_end / ceiling. `split` is the bound if the
-// work could be split perfectly over two cores, 2 / (1/act + 1/learn), shown for reference.
+// work could be split perfectly over two cores, 2 / (1/act + 1/learn), and `of_split` =
+// end_to_end / split: with learner_threads 2 the update runs on both cores (two shards of the
+// batch), so `split` is the bound it is measured against.
 #include <benchmark/benchmark.h>
 
 #include <torch/torch.h>
@@ -29,6 +31,7 @@ void EndToEnd(benchmark::State& state) {
   const int channels = static_cast<int>(state.range(0));
   const int hidden = static_cast<int>(state.range(1));
   const uint64_t budget = static_cast<uint64_t>(state.range(2));
+  const int learner_threads = static_cast<int>(state.range(3));
   TrainConfig config = runner::DefaultTrainConfig();
   config.set_env("grid-f");
   config.set_moves("4-way");
@@ -36,6 +39,7 @@ void EndToEnd(benchmark::State& state) {
   config.set_channels(channels);
   config.set_hidden(hidden);
   config.set_env_steps(budget);
+  config.set_learner_threads(learner_threads);
   config.set_checkpoint_every(1 << 30);  // only the final checkpoint
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
@@ -55,18 +59,21 @@ void EndToEnd(benchmark::State& state) {
     state.counters["states_per_update"] = static_cast<double>(states_per_update);
     state.counters["ceiling"] = ceiling;
     state.counters["ratio"] = end_to_end / ceiling;
-    state.counters["split"] = 2.0 / (1.0 / act + 1.0 / learn);
+    const double split = 2.0 / (1.0 / act + 1.0 / learn);
+    state.counters["split"] = split;
+    state.counters["of_split"] = end_to_end / split;
     state.counters["learn_GFLOP/s"] =
         6.0 * static_cast<double>(model::MultiplyAddsPerState(network)) * learn * 1e-9;
   }
 }
 
-// {channels, hidden, env-step budget}
+// {channels, hidden, env-step budget, learner threads}
 BENCHMARK(EndToEnd)
     ->Name("BM_EndToEnd")
-    ->ArgNames({"channels", "hidden", "steps"})
-    ->Args({8, 128, 200000})
-    ->Args({16, 256, 200000})
+    ->ArgNames({"channels", "hidden", "steps", "learner_threads"})
+    ->Args({8, 128, 200000, 1})
+    ->Args({16, 256, 200000, 1})
+    ->Args({16, 256, 200000, 2})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

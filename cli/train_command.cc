@@ -184,6 +184,9 @@ void AddTrainCommand(CLI::App& app) {
                      &TrainConfig::set_seed);
   Override<int32_t>(cmd, f.get(), "actors", "actor threads", &TrainConfig::actors,
                     &TrainConfig::set_actors);
+  Override<int32_t>(cmd, f.get(), "learner-threads",
+                    "threads of each update (0: two on two cores or more)",
+                    &TrainConfig::learner_threads, &TrainConfig::set_learner_threads);
   Override<int32_t>(cmd, f.get(), "envs", "environments per actor", &TrainConfig::envs_per_actor,
                     &TrainConfig::set_envs_per_actor);
   Override<int32_t>(cmd, f.get(), "batch", "episodes per update", &TrainConfig::batch_episodes,

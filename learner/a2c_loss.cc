@@ -24,7 +24,9 @@ A2CLossTerms A2CLoss(const torch::Tensor& logits, const torch::Tensor& values,
   RILO_CHECK_EQ(logits.dim(), 3);
   RILO_CHECK(values.sizes() == mask.sizes());
   RILO_CHECK(actions.sizes() == mask.sizes());
-  const torch::Tensor count = mask.sum().clamp_min(1.0);
+  const torch::Tensor count = options.state_count > 0
+                                  ? torch::full({}, options.state_count, mask.options())
+                                  : mask.sum().clamp_min(1.0);
   const torch::Tensor log_pi = torch::log_softmax(logits, -1);
   const torch::Tensor taken = BehaviourLogProbs(logits, actions, options.behaviour_epsilon);
 

@@ -17,6 +17,10 @@ struct A2CLossOptions {
   // behaviour that sampled the action, log((1 - eps) pi(a) + eps / K), so that epsilon's
   // random actions do not sharpen pi (measured in shared/notes/rl-findings.md).
   double behaviour_epsilon = 0.0;
+  // The sums over states are divided by this many states; 0: by the mask's count. A shard of
+  // a batch passes the whole batch's count, so that the shards' losses (and gradients) add up
+  // to the batch's.
+  double state_count = 0.0;
 };
 
 struct A2CLossTerms {

@@ -13,6 +13,7 @@
 #include "learner/returns.h"
 #include "learner/reward_assembly.h"
 #include "learner/schedule.h"
+#include "learner/shard_pool.h"
 #include "model/policy_network.h"
 #include "model/weights.h"
 
@@ -42,20 +43,100 @@ void ValidateLearnerConfig(const LearnerConfig& c) {
           c.success_rate_step, "(0, 1]");
   require(c.env_reward_weight >= 0 && std::isfinite(c.env_reward_weight), "env_reward_weight",
           c.env_reward_weight, ">= 0 (1: the env reward, 0: pure imitation)");
+  require(c.compute_threads >= 1 && c.compute_threads <= kMaxComputeThreads, "compute_threads",
+          c.compute_threads, "1 to 16");
   require(c.imitation_weight >= 0 && std::isfinite(c.imitation_weight), "imitation_weight",
           c.imitation_weight, ">= 0 (the paper's lambda, 1)");
 }
 
+namespace {
+
+// One shard's part of an update: its episodes' columns of the batch and what the two phases
+// compute from them.
+struct ShardWork {
+  torch::Tensor actions;  // [T, B_shard]
+  torch::Tensor mask;
+  model::PolicyOutput out;
+  torch::Tensor log_pi;
+  torch::Tensor advantages;
+  torch::Tensor value_targets;
+  A2CLossTerms loss;
+};
+
+// The network's outputs for padded [T, B] episodes.
+model::PolicyOutput ShardForward(model::PolicyNetworkImpl& net, const torch::Tensor& maps,
+                                 const torch::Tensor& features, const torch::Tensor& mask) {
+  net.train();
+  if (net.config().head != model::HeadKind::kFeedForward) return net.Sequence(maps, features);
+  // Episodes differ in length (grid-f: 1 to 26 steps, mean about 6 for a young policy), so
+  // most of the padded [T, B] batch is padding: run the network on the real steps only and
+  // scatter the outputs back.
+  const int64_t t_len = maps.size(0);
+  const int64_t b_size = maps.size(1);
+  const torch::Tensor real = mask.flatten().nonzero().squeeze(1);
+  model::RecurrentState none;
+  const model::PolicyOutput packed = net.Step(maps.flatten(0, 1).index_select(0, real),
+                                              features.flatten(0, 1).index_select(0, real), &none);
+  model::PolicyOutput out;
+  out.logits = torch::zeros({t_len * b_size, packed.logits.size(1)})
+                   .index_copy(0, real, packed.logits)
+                   .view({t_len, b_size, -1});
+  out.values =
+      torch::zeros({t_len * b_size}).index_copy(0, real, packed.values).view({t_len, b_size});
+  return out;
+}
+
+}  // namespace
+
 struct Learner::Impl {
-  Impl(const env::GridConfig& env_config, const model::PolicyNetworkConfig& network, double lr)
+  Impl(const env::GridConfig& env_config, const model::PolicyNetworkConfig& network, double lr,
+       int shards)
       : env(env::ValidateGridConfig(env_config)),
         encoder(env),
         net(network),
-        optimizer(net->parameters(), torch::optim::AdamOptions(lr)) {}
+        optimizer(net->parameters(), torch::optim::AdamOptions(lr)),
+        pool(shards) {
+    for (int s = 1; s < shards; ++s) replicas.emplace_back(network);
+  }
+
+  model::PolicyNetworkImpl& NetOf(int shard) {
+    return shard == 0 ? *net : *replicas[static_cast<size_t>(shard - 1)];
+  }
+
+  // The first `count` replicas take the master's weights.
+  void SyncReplicas(int count) {
+    torch::NoGradGuard no_grad;
+    const std::vector<torch::Tensor> master = net->parameters();
+    for (int r = 0; r < count; ++r) {
+      const std::vector<torch::Tensor> copy = replicas[static_cast<size_t>(r)]->parameters();
+      for (size_t i = 0; i < master.size(); ++i) copy[i].copy_(master[i]);
+    }
+  }
+
+  // The master's gradients become the sum over itself and the first `count` replicas.
+  void AddReplicaGradients(int count) {
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> master = net->parameters();
+    for (int r = 0; r < count; ++r) {
+      const std::vector<torch::Tensor> copy = replicas[static_cast<size_t>(r)]->parameters();
+      for (size_t i = 0; i < master.size(); ++i) {
+        const torch::Tensor& g = copy[i].grad();
+        if (!g.defined()) continue;
+        if (master[i].grad().defined()) {
+          master[i].mutable_grad().add_(g);
+        } else {
+          master[i].mutable_grad() = g.clone();
+        }
+      }
+    }
+  }
+
   env::GridConfig env;
   env::GridObservationEncoder encoder;
-  model::PolicyNetwork net;
+  model::PolicyNetwork net;                    // the master: Adam steps it; shard 0 computes on it
+  std::vector<model::PolicyNetwork> replicas;  // shards 1 ...: copies taken at each update
   torch::optim::Adam optimizer;
+  ShardPool pool;
 };
 
 Learner::Learner(const env::GridConfig& env, const model::PolicyNetworkConfig& network,
@@ -63,7 +144,7 @@ Learner::Learner(const env::GridConfig& env, const model::PolicyNetworkConfig& n
     : config_(config) {
   ValidateLearnerConfig(config_);
   torch::manual_seed(seed);
-  impl_ = std::make_unique<Impl>(env, network, config_.learning_rate);
+  impl_ = std::make_unique<Impl>(env, network, config_.learning_rate, config_.compute_threads);
 }
 
 Learner::~Learner() = default;
@@ -240,35 +321,53 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
     metrics.states += n;
   }
 
-  impl_->net->train();
-  model::PolicyOutput out;
-  if (impl_->net->config().head == model::HeadKind::kFeedForward) {
-    // Episodes differ in length (grid-f: 1 to 26 steps, mean about 6 for a young policy), so
-    // most of the padded [T, B] batch is padding: run the network on the real steps only and
-    // scatter the outputs back.
-    const torch::Tensor real = mask.flatten().nonzero().squeeze(1);
-    model::RecurrentState none;
-    const model::PolicyOutput packed =
-        impl_->net->Step(maps.flatten(0, 1).index_select(0, real),
-                         features.flatten(0, 1).index_select(0, real), &none);
-    out.logits = torch::zeros({t_len * b_size, packed.logits.size(1)})
-                     .index_copy(0, real, packed.logits)
-                     .view({t_len, b_size, -1});
-    out.values =
-        torch::zeros({t_len * b_size}).index_copy(0, real, packed.values).view({t_len, b_size});
-  } else {
-    out = impl_->net->Sequence(maps, features);
+  // The data-parallel update: each shard runs a share of the episodes through its own copy
+  // of the network, forward and backward, and the gradients are summed into the master
+  // network's. Every piece of the loss is per episode (V-trace runs along each episode,
+  // GroupNorm is per state) except the advantage normalization and the loss's mean, which use
+  // the whole batch's statistics, so the summed gradient is the whole batch's up to float
+  // rounding.
+  std::vector<int64_t> lengths(static_cast<size_t>(b_size));
+  for (int64_t b = 0; b < b_size; ++b) {
+    lengths[static_cast<size_t>(b)] = batch[static_cast<size_t>(b)].trajectory().actions_size();
   }
-  const torch::Tensor log_pi = BehaviourLogProbs(out.logits, actions, config_.epsilon);
-  const VTraceTargets targets =
-      VTrace(log_pi.detach() - behaviour, rewards, out.values.detach(), mask, config_.gamma,
-             config_.rho_bar, config_.c_bar, config_.trace_lambda);
-  torch::Tensor advantages = targets.pg_advantages;
+  const std::vector<int64_t> bounds = ShardColumns(lengths, impl_->pool.shards());
+  const int used = static_cast<int>(bounds.size()) - 1;
+  std::vector<ShardWork> shards(static_cast<size_t>(used));
+  if (used > 1) impl_->SyncReplicas(used - 1);
+  impl_->pool.Run([&](int s) {
+    if (s >= used) return;
+    ShardWork& w = shards[static_cast<size_t>(s)];
+    int64_t shard_len = 0;
+    for (int64_t b = bounds[static_cast<size_t>(s)]; b < bounds[static_cast<size_t>(s) + 1]; ++b) {
+      shard_len = std::max(shard_len, lengths[static_cast<size_t>(b)]);
+    }
+    auto columns = [&](const torch::Tensor& t) {
+      return t.slice(0, 0, shard_len)
+          .slice(1, bounds[static_cast<size_t>(s)], bounds[static_cast<size_t>(s) + 1])
+          .contiguous();
+    };
+    w.actions = columns(actions);
+    w.mask = columns(mask);
+    w.out = ShardForward(impl_->NetOf(s), columns(maps), columns(features), w.mask);
+    w.log_pi = BehaviourLogProbs(w.out.logits, w.actions, config_.epsilon);
+    const VTraceTargets targets =
+        VTrace(w.log_pi.detach() - columns(behaviour), columns(rewards), w.out.values.detach(),
+               w.mask, config_.gamma, config_.rho_bar, config_.c_bar, config_.trace_lambda);
+    w.advantages = targets.pg_advantages;
+    w.value_targets = targets.vs.clamp(-config_.value_clip, config_.value_clip);
+  });
+  const double count = std::max(1.0, static_cast<double>(metrics.states));
   if (config_.normalize_advantages) {
-    const torch::Tensor count = mask.sum().clamp_min(1.0);
-    const torch::Tensor mean = (advantages * mask).sum() / count;
-    const torch::Tensor var = ((advantages - mean).pow(2) * mask).sum() / count;
-    advantages = (advantages - mean) / (var.sqrt() + 1e-6) * mask;
+    double sum = 0;
+    for (const ShardWork& w : shards) sum += (w.advantages * w.mask).sum().item<double>();
+    const double mean = sum / count;
+    double squares = 0;
+    for (const ShardWork& w : shards) {
+      squares += ((w.advantages - mean).pow(2) * w.mask).sum().item<double>();
+    }
+    const double scale = 1.0 / (std::sqrt(squares / count) + 1e-6);
+    for (ShardWork& w : shards) w.advantages = (w.advantages - mean) * scale * w.mask;
   }
   const double lr = LinearSchedule(config_.learning_rate, config_.learning_rate_end,
                                    config_.learning_rate_decay_steps, learned_steps_);
@@ -282,11 +381,18 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   loss_options.entropy_coef = entropy_coef;
   loss_options.huber_delta = config_.huber_delta;
   loss_options.behaviour_epsilon = config_.epsilon;
-  const A2CLossTerms loss =
-      A2CLoss(out.logits, out.values, actions, advantages,
-              targets.vs.clamp(-config_.value_clip, config_.value_clip), mask, loss_options);
+  loss_options.state_count = count;
   impl_->optimizer.zero_grad();
-  loss.total.backward();
+  impl_->pool.Run([&](int s) {
+    if (s >= used) return;
+    ShardWork& w = shards[static_cast<size_t>(s)];
+    if (s > 0) impl_->NetOf(s).zero_grad();
+    w.loss = A2CLoss(w.out.logits, w.out.values, w.actions, w.advantages, w.value_targets, w.mask,
+                     loss_options);
+    w.loss.total.backward();
+    w.out = {};  // the graph's tensors go with the shard's thread
+  });
+  if (used > 1) impl_->AddReplicaGradients(used - 1);
   metrics.grad_norm =
       torch::nn::utils::clip_grad_norm_(impl_->net->parameters(), config_.grad_clip);
   impl_->optimizer.step();
@@ -304,9 +410,11 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   metrics.tau_rate = static_cast<double>(taus) / static_cast<double>(b_size);
   metrics.mean_imitation_return =
       imitated > 0 ? total_imitation / static_cast<double>(imitated) : 0.0;
-  metrics.policy_loss = loss.policy.item<double>();
-  metrics.value_loss = loss.value.item<double>();
-  metrics.entropy = loss.entropy.item<double>();
+  for (const ShardWork& w : shards) {
+    metrics.policy_loss += w.loss.policy.item<double>();
+    metrics.value_loss += w.loss.value.item<double>();
+    metrics.entropy += w.loss.entropy.item<double>();
+  }
   metrics.policy_lag = total_lag / static_cast<double>(b_size);
   return metrics;
 }

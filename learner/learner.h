@@ -49,7 +49,14 @@ struct LearnerConfig {
   // the trajectory from the discriminator (none: 0); env_reward_weight 0 is pure imitation.
   double env_reward_weight = 1.0;
   double imitation_weight = 1.0;
+  // Threads an update computes on: the batch's episodes are split into this many shards of
+  // about equal state counts, each run forward and backward on its own copy of the network,
+  // and the gradients summed (the whole batch's gradient up to float rounding). 1: the update
+  // runs on the calling thread alone.
+  int compute_threads = 1;
 };
+
+inline constexpr int kMaxComputeThreads = 16;
 
 void ValidateLearnerConfig(const LearnerConfig& config);
 

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <string>
 #include <vector>
 
 #include "common/error.h"
@@ -194,6 +197,69 @@ TEST(LearnerTest, SuccessRateAverageFollowsOutcomes) {
   for (auto& m : batch) m.mutable_trajectory()->set_outcome(OUTCOME_GOAL);
   a.Update(batch);
   EXPECT_DOUBLE_EQ(a.success_rate(), 0.75);  // 0 -> 0.5 -> 0.75
+}
+
+// The weights of a learner as floats, in parameter order.
+std::vector<float> WeightsOf(const Learner& learner) {
+  PolicyUpdate update;
+  learner.MakePolicyUpdate(&update);
+  std::vector<float> out;
+  for (const auto& t : update.tensors()) {
+    const size_t n = t.data().size() / sizeof(float);
+    const size_t at = out.size();
+    out.resize(at + n);
+    std::memcpy(out.data() + at, t.data().data(), n * sizeof(float));
+  }
+  return out;
+}
+
+// A sharded update computes the whole batch's gradient: the same updates on 2 and 3 threads
+// land where one thread does, up to float rounding, for both heads. A shard that normalized
+// its loss or its advantages by its own states, or lost a shard's gradient, moves the weights
+// elsewhere (the one-thread learner differs from a differently seeded one by about 1e-3 here).
+TEST(LearnerTest, ShardedUpdatesMatchTheOneThreadUpdate) {
+  for (const model::HeadKind head : {model::HeadKind::kFeedForward, model::HeadKind::kLstm}) {
+    const model::PolicyNetworkConfig network = model::testing::TinyNetwork(7, 4, 4, head);
+    LearnerConfig config;
+    config.learning_rate = 1e-3;
+    std::vector<std::vector<float>> weights;
+    std::vector<UpdateMetrics> metrics;
+    for (const int threads : {1, 2, 3}) {
+      config.compute_threads = threads;
+      Learner learner(Grid(), network, config, 7);
+      UpdateMetrics m;
+      for (int i = 0; i < 3; ++i) m = learner.Update(Episodes(9, 30 + i));
+      weights.push_back(WeightsOf(learner));
+      metrics.push_back(m);
+    }
+    for (size_t k = 1; k < weights.size(); ++k) {
+      ASSERT_EQ(weights[k].size(), weights[0].size());
+      double max_difference = 0;
+      for (size_t i = 0; i < weights[0].size(); ++i) {
+        max_difference =
+            std::max(max_difference, static_cast<double>(std::abs(weights[k][i] - weights[0][i])));
+      }
+      EXPECT_LT(max_difference, 2e-5) << "threads " << k + 1;
+      EXPECT_NEAR(metrics[k].policy_loss, metrics[0].policy_loss, 1e-5);
+      EXPECT_NEAR(metrics[k].value_loss, metrics[0].value_loss, 1e-5);
+      EXPECT_NEAR(metrics[k].entropy, metrics[0].entropy, 1e-5);
+      EXPECT_NEAR(metrics[k].grad_norm, metrics[0].grad_norm, 1e-5);
+      EXPECT_EQ(metrics[k].states, metrics[0].states);
+    }
+  }
+}
+
+TEST(LearnerTest, ComputeThreadsOutsideTheirRangeAreRefused) {
+  for (const int threads : {0, kMaxComputeThreads + 1}) {
+    LearnerConfig config;
+    config.compute_threads = threads;
+    try {
+      Learner learner(Grid(), Network(), config, 7);
+      ADD_FAILURE() << "compute_threads " << threads << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("compute_threads"), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

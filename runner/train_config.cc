@@ -1,5 +1,7 @@
 #include "runner/train_config.h"
 
+#include <thread>
+
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
@@ -148,6 +150,11 @@ model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& c) {
   return n;
 }
 
+int LearnerThreadsOf(const TrainConfig& c) {
+  if (c.learner_threads() != 0) return c.learner_threads();
+  return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+}
+
 learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
   learner::LearnerConfig l;
   l.gamma = c.gamma();
@@ -168,6 +175,7 @@ learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
   l.entropy_decay_steps = c.entropy_decay_steps();
   l.env_reward_weight = c.env_reward_weight();
   l.imitation_weight = c.imitation_weight();
+  l.compute_threads = LearnerThreadsOf(c);
   learner::ValidateLearnerConfig(l);
   return l;
 }
@@ -205,6 +213,9 @@ discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
 }
 
 void ValidateTrainConfig(const TrainConfig& c) {
+  Require(c.learner_threads() >= 0 && c.learner_threads() <= learner::kMaxComputeThreads,
+          "learner_threads", std::to_string(c.learner_threads()),
+          "0 (two on two cores or more) to " + std::to_string(learner::kMaxComputeThreads));
   GridConfigOf(c);
   NetworkConfigOf(c);
   LearnerConfigOf(c);

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <deque>
 #include <numeric>
+#include <string>
 
 #include <torch/torch.h>
 
@@ -16,7 +17,10 @@
 namespace rilo {
 namespace {
 
-TEST(A2CLearningTest, FourWayOnAnOpenGridReachesHighSuccess) {
+// The learner's compute threads: one, and the two-shard update that training uses on two cores.
+class A2CLearningTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(A2CLearningTest, FourWayOnAnOpenGridReachesHighSuccess) {
   // One intra-op thread: reductions in a fixed order, so the run is the same every time.
   model::UseOneComputeThread();
   env::GridConfig grid;
@@ -39,6 +43,7 @@ TEST(A2CLearningTest, FourWayOnAnOpenGridReachesHighSuccess) {
   actor::Actor actor(actor_config, network);
   learner::LearnerConfig learner_config;
   learner_config.learning_rate = 1e-3;
+  learner_config.compute_threads = GetParam();
   learner::Learner learner(grid, network, learner_config, 5);
 
   PolicyUpdate update;
@@ -71,6 +76,11 @@ TEST(A2CLearningTest, FourWayOnAnOpenGridReachesHighSuccess) {
   old.set_version(update.version() - 1);
   EXPECT_FALSE(actor.ApplyUpdate(old));
 }
+
+INSTANTIATE_TEST_SUITE_P(ComputeThreads, A2CLearningTest, ::testing::Values(1, 2),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return std::to_string(p.param) + "Threads";
+                         });
 
 }  // namespace
 }  // namespace rilo

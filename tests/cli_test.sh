@@ -141,6 +141,7 @@ printf 'env: "grid-f"\nsize: 7\nchannels: 4\nhidden: 12\n' >"$tmp/good.pbtxt"
 "$rilo" train --config "$tmp/good.pbtxt" --hidden 16 --print-config | grep -q "^hidden: 16$" \
   && ok || bad "flags do not override the config file"
 expect_fail "learning_rate = 5" train "${small[@]}" --lr 5 --out "$run"
+expect_fail "learner_threads = 17" train "${small[@]}" --learner-threads 17 --out "$run"
 expect_ok train "${small[@]}" --steps 3000 --out "$run"
 [ -s "$run/policy.pb" ] && ok || bad "train wrote no policy.pb"
 rows=$(($(wc -l <"$run/metrics.csv") - 1))

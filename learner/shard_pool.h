@@ -1,0 +1,53 @@
+// A fork-join pool for the learner's data-parallel update: Run(fn) calls fn(0) on the
+// caller's thread and fn(1) ... fn(shards - 1) on helper threads, one each, and returns when
+// all have returned. The helpers live as long as the pool, so an update starts no thread.
+// An exception thrown by any shard is rethrown by Run (the first one, by shard index) after
+// every shard has finished; the pool stays usable.
+// Thread safety: Run is called by one thread at a time (the learner's).
+#ifndef RILO_LEARNER_SHARD_POOL_H_
+#define RILO_LEARNER_SHARD_POOL_H_
+
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace rilo::learner {
+
+class ShardPool {
+ public:
+  // shards >= 1; shards - 1 helper threads are started.
+  explicit ShardPool(int shards);
+  ~ShardPool();
+  ShardPool(const ShardPool&) = delete;
+  ShardPool& operator=(const ShardPool&) = delete;
+
+  void Run(const std::function<void(int shard)>& fn);
+  int shards() const { return shards_; }
+
+ private:
+  void Helper(int shard);
+
+  const int shards_;
+  std::mutex mutex_;
+  std::condition_variable wake_;  // helpers wait here for a new generation or stop
+  std::condition_variable done_;  // Run waits here for the helpers of its generation
+  const std::function<void(int)>* task_ = nullptr;
+  long generation_ = 0;
+  int pending_ = 0;
+  bool stop_ = false;
+  std::vector<std::exception_ptr> failures_;
+  std::vector<std::thread> helpers_;
+};
+
+// Splits episodes of `lengths` states, in order, into at most `shards` non-empty runs of
+// about equal state counts: returns the run boundaries b_0 = 0 < b_1 < ... < b_k = n (run i
+// is episodes [b_i, b_i+1)), k = min(shards, n).
+std::vector<int64_t> ShardColumns(const std::vector<int64_t>& lengths, int shards);
+
+}  // namespace rilo::learner
+
+#endif  // RILO_LEARNER_SHARD_POOL_H_

@@ -1,0 +1,78 @@
+#include "learner/shard_pool.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <numeric>
+#include <stdexcept>
+#include <thread>
+
+namespace rilo::learner {
+namespace {
+
+TEST(ShardPoolTest, RunsEveryShardOnceEachOnItsOwnThread) {
+  ShardPool pool(3);
+  for (int round = 0; round < 100; ++round) {
+    std::vector<int> calls(3, 0);
+    std::vector<std::thread::id> ids(3);
+    pool.Run([&](int s) {
+      ++calls[static_cast<size_t>(s)];
+      ids[static_cast<size_t>(s)] = std::this_thread::get_id();
+    });
+    EXPECT_EQ(calls, std::vector<int>({1, 1, 1}));
+    EXPECT_EQ(ids[0], std::this_thread::get_id());  // shard 0 runs on the caller
+    EXPECT_NE(ids[1], ids[0]);
+    EXPECT_NE(ids[2], ids[1]);
+  }
+}
+
+TEST(ShardPoolTest, AShardsExceptionReachesTheCallerAndThePoolGoesOn) {
+  ShardPool pool(2);
+  std::atomic<int> finished{0};
+  EXPECT_THROW(pool.Run([&](int s) {
+    if (s == 1) throw std::runtime_error("shard 1 failed");
+    ++finished;
+  }),
+               std::runtime_error);
+  EXPECT_EQ(finished.load(), 1);  // shard 0 still ran to its end
+  int sum = 0;
+  std::mutex m;
+  pool.Run([&](int s) {
+    std::lock_guard<std::mutex> lock(m);
+    sum += s + 1;
+  });
+  EXPECT_EQ(sum, 3);
+}
+
+TEST(ShardPoolTest, OneShardRunsOnTheCallerAlone) {
+  ShardPool pool(1);
+  int calls = 0;
+  pool.Run([&](int s) {
+    EXPECT_EQ(s, 0);
+    ++calls;
+  });
+  EXPECT_EQ(calls, 1);
+}
+
+int64_t StatesIn(const std::vector<int64_t>& lengths, int64_t from, int64_t to) {
+  return std::accumulate(lengths.begin() + from, lengths.begin() + to, int64_t{0});
+}
+
+TEST(ShardColumnsTest, SplitsStatesEvenlyInOrder) {
+  const std::vector<int64_t> lengths = {1, 9, 2, 2, 8, 3, 1, 6};  // 32 states
+  EXPECT_EQ(ShardColumns(lengths, 1), std::vector<int64_t>({0, 8}));
+  const std::vector<int64_t> two = ShardColumns(lengths, 2);
+  ASSERT_EQ(two.size(), 3u);
+  EXPECT_EQ(StatesIn(lengths, 0, two[1]), 14);  // the closest cut to 16: 14 | 18
+  const std::vector<int64_t> four = ShardColumns(lengths, 4);
+  EXPECT_EQ(four, std::vector<int64_t>({0, 2, 4, 6, 8}));  // 10 | 4 | 11 | 7: cuts nearest 8, 16, 24
+}
+
+TEST(ShardColumnsTest, NeverMakesAnEmptyShard) {
+  EXPECT_EQ(ShardColumns({5, 1}, 3), std::vector<int64_t>({0, 1, 2}));
+  EXPECT_EQ(ShardColumns({100, 1, 1}, 3), std::vector<int64_t>({0, 1, 2, 3}));
+  EXPECT_EQ(ShardColumns({}, 2), std::vector<int64_t>({0}));
+}
+
+}  // namespace
+}  // namespace rilo::learner
