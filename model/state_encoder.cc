@@ -3,6 +3,7 @@
 #include <string>
 
 #include "common/check.h"
+#include "model/residual_norm_relu.h"
 
 namespace rilo::model {
 namespace nn = torch::nn;
@@ -50,9 +51,14 @@ torch::Tensor StateEncoder::Forward(const torch::Tensor& maps, const torch::Tens
   RILO_CHECK_EQ(features.size(-1), config_.num_features);
   torch::Tensor x = torch::relu(convs_[0]->forward(InputPlanes(maps)));
   for (size_t i = 1; i < convs_.size(); ++i) {
-    torch::Tensor y = convs_[i]->forward(x);
-    if (!norms_.empty()) y = norms_[i - 1]->forward(y);
-    x = torch::relu(x + y);
+    const torch::Tensor y = convs_[i]->forward(x);
+    if (norms_.empty()) {
+      x = torch::relu(x + y);
+    } else {
+      const torch::nn::GroupNormOptions& norm = norms_[i - 1]->options;
+      x = ResidualNormRelu(x, y, norms_[i - 1]->weight, norms_[i - 1]->bias, norm.num_groups(),
+                           norm.eps(), false)[0];
+    }
   }
   return torch::cat({x.flatten(1), features}, 1);
 }

@@ -16,6 +16,14 @@ failed=0
 ok() { passed=$((passed + 1)); }
 bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
 
+# flip_byte FILE OFFSET: inverts every bit of one byte, so the file always changes (writing a
+# fixed byte left it as it was whenever the byte there was already that value).
+flip_byte() {
+  local byte
+  byte=$(od -An -tu1 -j "$2" -N 1 "$1" | tr -d ' ')
+  printf "\\$(printf '%03o' $((byte ^ 255)))" | dd of="$1" bs=1 seek="$2" conv=notrunc status=none
+}
+
 # expect_fail NEEDLE ARGS...: the command must exit non-zero and say NEEDLE on stderr/stdout.
 expect_fail() {
   local needle=$1
@@ -210,14 +218,13 @@ expect_ok train --resume "$tmp/sigint" --steps $((sig_steps + 500)) --checkpoint
 # A flipped byte in the newest checkpoint is found: the one before is used.
 newest=$(ls "$tmp/sigint/checkpoints" | sort | tail -1)
 ckpt="$tmp/sigint/checkpoints/$newest"
-printf '\x5a' | dd of="$ckpt" bs=1 seek=$(($(stat -c %s "$ckpt") / 2)) conv=notrunc status=none
+flip_byte "$ckpt" $(($(stat -c %s "$ckpt") / 2))
 flipped=$("$rilo" train --resume "$tmp/sigint" --steps $((sig_steps + 900)) --quiet 2>&1) && ok \
   || bad "resume past a flipped checkpoint failed: $flipped"
 grep -q "$newest is damaged (.*checksum" <<<"$flipped" && ok || bad "flipped checkpoint not reported: $flipped"
 # A flipped byte in policy.pb is refused by eval, not played.
 cp "$tmp/sigint/policy.pb" "$tmp/flipped-policy.pb"
-printf '\x5a' | dd of="$tmp/flipped-policy.pb" bs=1 seek=$(($(stat -c %s "$tmp/flipped-policy.pb") / 2)) \
-  conv=notrunc status=none
+flip_byte "$tmp/flipped-policy.pb" $(($(stat -c %s "$tmp/flipped-policy.pb") / 2))
 expect_fail "checksum" eval --policy "$tmp/flipped-policy.pb" --episodes 5
 # A folder with run files but no config.pbtxt is not overwritten without --force.
 mkdir -p "$tmp/leftover/checkpoints"
