@@ -12,7 +12,7 @@
 namespace rilo::bench {
 namespace {
 
-model::PolicyNetworkConfig GridF(int channels) {
+model::PolicyNetworkConfig GridF(int channels, int64_t bf16 = 0) {
   model::PolicyNetworkConfig c;
   c.height = 13;
   c.width = 13;
@@ -21,6 +21,7 @@ model::PolicyNetworkConfig GridF(int channels) {
   c.channels = channels;
   c.norm_groups = channels >= 4 ? 4 : 0;
   c.hidden = 256;
+  c.precision = bf16 != 0 ? model::Precision::kBFloat16 : model::Precision::kFloat32;
   return c;
 }
 
@@ -29,7 +30,7 @@ torch::Tensor Maps(int64_t n) { return torch::randint(-1, 4, {n, 13, 13}).to(tor
 void Inference(benchmark::State& state) {
   model::UseOneComputeThread();
   const int64_t batch = state.range(0);
-  const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)));
+  const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)), state.range(2));
   model::PolicyNetwork net(config);
   net->eval();
   const torch::Tensor maps = Maps(batch);
@@ -47,7 +48,7 @@ void TrainStep(benchmark::State& state) {
   model::UseOneComputeThread();
   const int64_t steps = 8;
   const int64_t batch = state.range(0) / steps;
-  const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)));
+  const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)), state.range(2));
   model::PolicyNetwork net(config);
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
   const torch::Tensor maps = Maps(steps * batch).view({steps, batch, 13, 13});
@@ -65,20 +66,22 @@ void TrainStep(benchmark::State& state) {
       benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// {batch states, channels}
+// {batch states, channels, bf16 convolutions}
 BENCHMARK(Inference)
     ->Name("BM_PolicyInference")
-    ->ArgNames({"batch", "channels"})
-    ->Args({64, 16})
-    ->Args({256, 16})
-    ->Args({64, 8})
-    ->Args({64, 32});
+    ->ArgNames({"batch", "channels", "bf16"})
+    ->Args({64, 16, 0})
+    ->Args({64, 16, 1})
+    ->Args({256, 16, 0})
+    ->Args({64, 8, 0})
+    ->Args({64, 32, 0});
 BENCHMARK(TrainStep)
     ->Name("BM_PolicyTrainStep")
-    ->ArgNames({"states", "channels"})
-    ->Args({640, 16})
-    ->Args({640, 8})
-    ->Args({640, 32})
+    ->ArgNames({"states", "channels", "bf16"})
+    ->Args({640, 16, 0})
+    ->Args({640, 16, 1})
+    ->Args({640, 8, 0})
+    ->Args({640, 32, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -184,6 +184,8 @@ void AddTrainCommand(CLI::App& app) {
                      &TrainConfig::set_seed);
   Override<int32_t>(cmd, f.get(), "actors", "actor threads", &TrainConfig::actors,
                     &TrainConfig::set_actors);
+  OverrideString(cmd, f.get(), "precision", "encoder convolutions in fp32, bf16 or auto",
+                 &TrainConfig::precision, &TrainConfig::set_precision, {"fp32", "bf16", "auto"});
   Override<int32_t>(cmd, f.get(), "learner-threads",
                     "threads of each update (0: two on two cores or more)",
                     &TrainConfig::learner_threads, &TrainConfig::set_learner_threads);

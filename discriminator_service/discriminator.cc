@@ -25,6 +25,7 @@ DiscriminatorNetworkConfig NetworkConfigOf(const env::ObservationSpec& spec,
   c.encoder.conv_layers = config.conv_layers;
   c.encoder.channels = config.channels;
   c.encoder.norm_groups = config.norm_groups;
+  c.encoder.precision = config.precision;
   c.hidden = config.hidden;
   return c;
 }

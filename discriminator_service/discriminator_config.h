@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "discriminator_service/imitation_reward.h"
+#include "model/network_config.h"
 
 namespace rilo::discriminator {
 
@@ -23,6 +24,7 @@ struct DiscriminatorConfig {
   int conv_layers = 5;
   int channels = 8;
   int norm_groups = 4;
+  model::Precision precision = model::Precision::kFloat32;
   uint64_t seed = 1;
 };
 

@@ -17,4 +17,8 @@ bool UseOneComputeThread() {
   return true;
 }
 
+bool CpuHasBf16Compute() {
+  return __builtin_cpu_supports("avx512bf16") || __builtin_cpu_supports("amx-bf16");
+}
+
 }  // namespace rilo::model

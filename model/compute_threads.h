@@ -12,6 +12,11 @@ namespace rilo::model {
 // threading is left as it is).
 bool UseOneComputeThread();
 
+// Whether this CPU has bfloat16 arithmetic (AVX512-BF16 or AMX-BF16), which the bf16
+// convolutions of Precision::kBFloat16 need to be fast: elsewhere oneDNN falls back to
+// emulation or reference code.
+bool CpuHasBf16Compute();
+
 }  // namespace rilo::model
 
 #endif  // RILO_MODEL_COMPUTE_THREADS_H_

@@ -13,6 +13,15 @@ enum class InputEncoding {
   kPlanes,  // three 0/1 planes: trap, agent, goal (learned better in our prototype)
 };
 
+// What the encoder's convolutions compute in. The weights, the residual stream, the
+// normalization statistics and the head stay float32 in both.
+enum class Precision {
+  kFloat32,
+  // bfloat16 convolutions (oneDNN; on CPUs with AMX or AVX-512 BF16 these run on bf16
+  // instructions), their outputs normalized in float32 (model/residual_norm_relu.h).
+  kBFloat16,
+};
+
 enum class HeadKind {
   kFeedForward,  // FC + ReLU (the paper's grid-f head)
   kLstm,         // LSTM cell (the paper's grid-p head: the view needs memory)
@@ -32,6 +41,7 @@ struct PolicyNetworkConfig {
   int conv_layers = 5;
   int channels = 16;
   int norm_groups = 4;
+  Precision precision = Precision::kFloat32;
   HeadKind head = HeadKind::kFeedForward;
   int hidden = 256;
 };

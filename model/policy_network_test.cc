@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error.h"
+#include "model/compute_threads.h"
 #include "model/test_networks.h"
 
 namespace rilo::model {
@@ -112,6 +113,48 @@ TEST(PolicyNetworkTest, MultiplyAddsMatchTheLayerSizes) {
   // conv0: 25 cells * 8 out * 3 in * 9; four 8->8 convs; FC (200 + 3) * 32; heads 32 * 9.
   const int64_t expected = 25 * 8 * 3 * 9 + 4 * 25 * 8 * 8 * 9 + 203 * 32 + 32 * 9;
   EXPECT_EQ(MultiplyAddsPerState(c), expected);
+}
+
+// The bf16 encoder computes what the fp32 one does, to bf16's rounding: the same weights give
+// logits, values and gradients within a few percent of their scale. (Convolutions of fp32
+// weights cast with a wrong layout, or a missed bf16 copy between layers, miss by far more.)
+TEST(PolicyNetworkTest, Bf16ConvolutionsMatchFp32ToBf16Rounding) {
+  if (!CpuHasBf16Compute()) GTEST_SKIP() << "this CPU has no bf16 arithmetic";
+  UseOneComputeThread();
+  torch::manual_seed(4);
+  PolicyNetworkConfig config = testing::TinyNetwork(7, 4, 16);
+  config.norm_groups = 4;
+  PolicyNetwork fp32(config);
+  config.precision = Precision::kBFloat16;
+  PolicyNetwork bf16(config);
+  {
+    torch::NoGradGuard no_grad;
+    const auto from = fp32->parameters();
+    const auto to = bf16->parameters();
+    for (size_t i = 0; i < from.size(); ++i) to[i].copy_(from[i]);
+  }
+  const torch::Tensor maps = torch::randint(-1, 4, {32, 7, 7}).to(torch::kFloat32);
+  const torch::Tensor features = torch::rand({32, 3});
+  RecurrentState none;
+  const PolicyOutput a = fp32->Step(maps, features, &none);
+  const PolicyOutput b = bf16->Step(maps, features, &none);
+  auto relative = [](const torch::Tensor& x, const torch::Tensor& y) {
+    return ((x - y).abs().max() / y.abs().max().clamp_min(1e-6)).item<double>();
+  };
+  EXPECT_LT(relative(b.values, a.values), 0.05);
+  const torch::Tensor encoding_a = fp32->Encode(maps, features);
+  const torch::Tensor encoding_b = bf16->Encode(maps, features);
+  EXPECT_LT(relative(encoding_b, encoding_a), 0.05);
+  EXPECT_GT(encoding_a.abs().max().item<double>(), 0.1);  // not all zero
+  (a.values.sum() + a.logits.logsumexp(-1).sum()).backward();
+  (b.values.sum() + b.logits.logsumexp(-1).sum()).backward();
+  const auto ga = fp32->named_parameters();
+  const auto gb = bf16->named_parameters();
+  for (const auto& item : ga) {
+    const torch::Tensor& grad_b = gb[item.key()].grad();
+    ASSERT_TRUE(grad_b.defined()) << item.key();
+    EXPECT_LT(relative(grad_b, item.value().grad()), 0.1) << item.key();
+  }
 }
 
 }  // namespace

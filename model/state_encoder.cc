@@ -17,6 +17,7 @@ StateEncoderConfig EncoderConfigOf(const PolicyNetworkConfig& config) {
   e.conv_layers = config.conv_layers;
   e.channels = config.channels;
   e.norm_groups = config.norm_groups;
+  e.precision = config.precision;
   return e;
 }
 
@@ -49,6 +50,7 @@ torch::Tensor StateEncoder::Forward(const torch::Tensor& maps, const torch::Tens
   RILO_CHECK_EQ(maps.size(1), config_.height);
   RILO_CHECK_EQ(maps.size(2), config_.width);
   RILO_CHECK_EQ(features.size(-1), config_.num_features);
+  if (config_.precision == Precision::kBFloat16) return ForwardBf16(maps, features);
   torch::Tensor x = torch::relu(convs_[0]->forward(InputPlanes(maps)));
   for (size_t i = 1; i < convs_.size(); ++i) {
     const torch::Tensor y = convs_[i]->forward(x);
@@ -58,6 +60,31 @@ torch::Tensor StateEncoder::Forward(const torch::Tensor& maps, const torch::Tens
       const torch::nn::GroupNormOptions& norm = norms_[i - 1]->options;
       x = ResidualNormRelu(x, y, norms_[i - 1]->weight, norms_[i - 1]->bias, norm.num_groups(),
                            norm.eps(), false)[0];
+    }
+  }
+  return torch::cat({x.flatten(1), features}, 1);
+}
+
+torch::Tensor StateEncoder::ForwardBf16(const torch::Tensor& maps, const torch::Tensor& features) {
+  const auto bf16 = torch::kBFloat16;
+  auto conv = [&](size_t i, const torch::Tensor& in) {
+    return torch::conv2d(in, convs_[i]->weight.to(bf16), convs_[i]->bias.to(bf16), 1, 1);
+  };
+  // x is the float32 residual stream, x_bf16 the same values as the next convolution's input.
+  torch::Tensor x_bf16 = torch::relu(conv(0, InputPlanes(maps).to(bf16)));
+  torch::Tensor x = x_bf16.to(torch::kFloat32);
+  for (size_t i = 1; i < convs_.size(); ++i) {
+    const torch::Tensor y = conv(i, x_bf16);
+    const bool last = i + 1 == convs_.size();
+    if (norms_.empty()) {
+      x = torch::relu(x + y.to(torch::kFloat32));
+      if (!last) x_bf16 = x.to(bf16);
+    } else {
+      const torch::nn::GroupNormOptions& norm = norms_[i - 1]->options;
+      const std::vector<torch::Tensor> out = ResidualNormRelu(
+          x, y, norms_[i - 1]->weight, norms_[i - 1]->bias, norm.num_groups(), norm.eps(), !last);
+      x = out[0];
+      if (!last) x_bf16 = out[1];
     }
   }
   return torch::cat({x.flatten(1), features}, 1);

@@ -23,6 +23,7 @@ struct StateEncoderConfig {
   int conv_layers = 5;
   int channels = 16;
   int norm_groups = 4;  // 0: no normalization
+  Precision precision = Precision::kFloat32;
 };
 
 // The encoder part of a policy network's config.
@@ -40,6 +41,7 @@ class StateEncoder {
 
  private:
   torch::Tensor InputPlanes(const torch::Tensor& maps) const;
+  torch::Tensor ForwardBf16(const torch::Tensor& maps, const torch::Tensor& features);
 
   StateEncoderConfig config_;
   std::vector<torch::nn::Conv2d> convs_;

@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "common/file_util.h"
 #include "common/rng.h"
+#include "model/compute_threads.h"
 
 namespace rilo::runner {
 namespace {
@@ -50,6 +51,7 @@ TrainConfig DefaultTrainConfig() {
   c.set_trap_probability(grid.trap_probability);
   c.set_max_actions(0);
   c.set_input_encoding("planes");
+  c.set_precision("fp32");
   c.set_conv_layers(net.conv_layers);
   c.set_channels(net.channels);
   c.set_norm_groups(net.norm_groups);
@@ -129,6 +131,17 @@ env::GridConfig GridConfigOf(const TrainConfig& c) {
   return env::ValidateGridConfig(g);
 }
 
+model::Precision PrecisionOf(const TrainConfig& c) {
+  // Configs written before the field existed have none: they computed in fp32.
+  const std::string& p = c.precision().empty() ? std::string("fp32") : c.precision();
+  Require(p == "fp32" || p == "bf16" || p == "auto", "precision", p, "fp32, bf16, auto");
+  if (p == "fp32") return model::Precision::kFloat32;
+  const bool bf16 = model::CpuHasBf16Compute();
+  Require(bf16 || p == "auto", "precision", p,
+          "fp32 or auto on this CPU (it has neither AVX512-BF16 nor AMX-BF16)");
+  return bf16 ? model::Precision::kBFloat16 : model::Precision::kFloat32;
+}
+
 model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& c) {
   Require(c.input_encoding() == "planes" || c.input_encoding() == "paper", "input_encoding",
           c.input_encoding(), "planes, paper");
@@ -141,6 +154,7 @@ model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& c) {
   n.conv_layers = c.conv_layers();
   n.channels = c.channels();
   n.norm_groups = c.norm_groups();
+  n.precision = PrecisionOf(c);
   const bool lstm =
       c.head() == "lstm" || (c.head() == "auto" && grid.kind == env::GridKind::kPartial);
   n.head = lstm ? model::HeadKind::kLstm : model::HeadKind::kFeedForward;
@@ -205,6 +219,7 @@ discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
   d.learning_rate = c.discriminator_learning_rate();
   d.hidden = c.discriminator_hidden();
   d.conv_layers = c.conv_layers();
+  d.precision = PrecisionOf(c);
   d.channels = c.discriminator_channels();
   d.norm_groups = c.norm_groups();
   d.seed = DeriveSeed(c.seed(), 77);

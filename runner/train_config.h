@@ -28,6 +28,8 @@ std::string FormatTrainConfig(const TrainConfig& config);
 env::GridConfig GridConfigOf(const TrainConfig& config);  // validated
 model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& config);
 learner::LearnerConfig LearnerConfigOf(const TrainConfig& config);
+// precision, with "auto" resolved for this CPU; throws InputError for bf16 on a CPU without it.
+model::Precision PrecisionOf(const TrainConfig& config);
 // learner_threads, with 0 resolved for this machine.
 int LearnerThreadsOf(const TrainConfig& config);
 actor::ActorConfig ActorConfigOf(const TrainConfig& config, int actor_id);

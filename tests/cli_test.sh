@@ -150,6 +150,9 @@ printf 'env: "grid-f"\nsize: 7\nchannels: 4\nhidden: 12\n' >"$tmp/good.pbtxt"
   && ok || bad "flags do not override the config file"
 expect_fail "learning_rate = 5" train "${small[@]}" --lr 5 --out "$run"
 expect_fail "learner_threads = 17" train "${small[@]}" --learner-threads 17 --out "$run"
+expect_fail "fp16" train "${small[@]}" --precision fp16 --out "$run"
+# "auto" trains wherever it runs: bf16 convolutions where the CPU has them, else fp32.
+expect_ok train "${small[@]}" --precision auto --steps 1000 --out "$tmp/auto-precision" --quiet
 expect_ok train "${small[@]}" --steps 3000 --out "$run"
 [ -s "$run/policy.pb" ] && ok || bad "train wrote no policy.pb"
 rows=$(($(wc -l <"$run/metrics.csv") - 1))
