@@ -17,10 +17,19 @@
 namespace rilo {
 namespace {
 
-// The learner's compute threads: one, and the two-shard update that training uses on two cores.
-class A2CLearningTest : public ::testing::TestWithParam<int> {};
+// The learner's compute threads (one, and the two-shard update that training uses on two
+// cores) and the encoder's precision (bf16 convolutions where the CPU has them).
+struct LearningCase {
+  int threads;
+  bool bf16;
+};
+
+class A2CLearningTest : public ::testing::TestWithParam<LearningCase> {};
 
 TEST_P(A2CLearningTest, FourWayOnAnOpenGridReachesHighSuccess) {
+  if (GetParam().bf16 && !model::CpuHasBf16Compute()) {
+    GTEST_SKIP() << "this CPU has no bf16 arithmetic";
+  }
   // One intra-op thread: reductions in a fixed order, so the run is the same every time.
   model::UseOneComputeThread();
   env::GridConfig grid;
@@ -34,6 +43,7 @@ TEST_P(A2CLearningTest, FourWayOnAnOpenGridReachesHighSuccess) {
   sizes.channels = 8;
   sizes.norm_groups = 4;
   sizes.hidden = 64;
+  sizes.precision = GetParam().bf16 ? model::Precision::kBFloat16 : model::Precision::kFloat32;
   const model::PolicyNetworkConfig network = actor::NetworkConfigFor(grid, sizes);
 
   actor::ActorConfig actor_config;
@@ -43,7 +53,7 @@ TEST_P(A2CLearningTest, FourWayOnAnOpenGridReachesHighSuccess) {
   actor::Actor actor(actor_config, network);
   learner::LearnerConfig learner_config;
   learner_config.learning_rate = 1e-3;
-  learner_config.compute_threads = GetParam();
+  learner_config.compute_threads = GetParam().threads;
   learner::Learner learner(grid, network, learner_config, 5);
 
   PolicyUpdate update;
@@ -77,9 +87,12 @@ TEST_P(A2CLearningTest, FourWayOnAnOpenGridReachesHighSuccess) {
   EXPECT_FALSE(actor.ApplyUpdate(old));
 }
 
-INSTANTIATE_TEST_SUITE_P(ComputeThreads, A2CLearningTest, ::testing::Values(1, 2),
-                         [](const ::testing::TestParamInfo<int>& p) {
-                           return std::to_string(p.param) + "Threads";
+INSTANTIATE_TEST_SUITE_P(Compute, A2CLearningTest,
+                         ::testing::Values(LearningCase{1, false}, LearningCase{2, false},
+                                           LearningCase{2, true}),
+                         [](const ::testing::TestParamInfo<LearningCase>& p) {
+                           return std::to_string(p.param.threads) + "Threads" +
+                                  (p.param.bf16 ? "Bf16" : "");
                          });
 
 }  // namespace
