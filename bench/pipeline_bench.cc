@@ -32,6 +32,7 @@ void EndToEnd(benchmark::State& state) {
   const int hidden = static_cast<int>(state.range(1));
   const uint64_t budget = static_cast<uint64_t>(state.range(2));
   const int learner_threads = static_cast<int>(state.range(3));
+  const bool bf16 = state.range(4) != 0;
   TrainConfig config = runner::DefaultTrainConfig();
   config.set_env("grid-f");
   config.set_moves("4-way");
@@ -40,9 +41,14 @@ void EndToEnd(benchmark::State& state) {
   config.set_hidden(hidden);
   config.set_env_steps(budget);
   config.set_learner_threads(learner_threads);
+  config.set_precision(bf16 ? "bf16" : "fp32");
   config.set_checkpoint_every(1 << 30);  // only the final checkpoint
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
+  if (bf16 && !model::CpuHasBf16Compute()) {
+    state.SkipWithError("this CPU has no bf16 arithmetic");
+    return;
+  }
   for (auto _ : state) {
     const TimedRun run = TrainQuietly(config, "pipeline_bench_run");
     const runner::TrainingSummary& summary = run.summary;
@@ -67,13 +73,14 @@ void EndToEnd(benchmark::State& state) {
   }
 }
 
-// {channels, hidden, env-step budget, learner threads}
+// {channels, hidden, env-step budget, learner threads, bf16 convolutions}
 BENCHMARK(EndToEnd)
     ->Name("BM_EndToEnd")
-    ->ArgNames({"channels", "hidden", "steps", "learner_threads"})
-    ->Args({8, 128, 200000, 1})
-    ->Args({16, 256, 200000, 1})
-    ->Args({16, 256, 200000, 2})
+    ->ArgNames({"channels", "hidden", "steps", "learner_threads", "bf16"})
+    ->Args({8, 128, 200000, 1, 0})
+    ->Args({16, 256, 200000, 1, 0})
+    ->Args({16, 256, 200000, 2, 0})
+    ->Args({16, 256, 200000, 2, 1})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
