@@ -1,7 +1,9 @@
 // The paper's state encoder (appendix B), shared by the policy network and the discriminator
 // (each with its own weights): the map as input planes, `conv_layers` 3x3 convolutions, every
 // layer after the first residual, x = relu(x + norm(conv(x))), flattened and joined with the
-// extra features. Not a module of its own: it registers its layers in the owning module as
+// extra features. With Precision::kBFloat16 the convolutions run in bfloat16 on cast weights
+// while the residual stream stays float32 (ResidualNormRelu hands each convolution its bf16
+// input). Not a module of its own: it registers its layers in the owning module as
 // conv0, conv1, ... and norm1, norm2, ..., so a network's parameter names stay flat.
 // Thread safety: as the owning module (one thread at a time).
 #ifndef RILO_MODEL_STATE_ENCODER_H_
