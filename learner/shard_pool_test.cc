@@ -65,7 +65,8 @@ TEST(ShardColumnsTest, SplitsStatesEvenlyInOrder) {
   ASSERT_EQ(two.size(), 3u);
   EXPECT_EQ(StatesIn(lengths, 0, two[1]), 14);  // the closest cut to 16: 14 | 18
   const std::vector<int64_t> four = ShardColumns(lengths, 4);
-  EXPECT_EQ(four, std::vector<int64_t>({0, 2, 4, 6, 8}));  // 10 | 4 | 11 | 7: cuts nearest 8, 16, 24
+  // 10 | 4 | 11 | 7: the cuts nearest 8, 16 and 24 states.
+  EXPECT_EQ(four, std::vector<int64_t>({0, 2, 4, 6, 8}));
 }
 
 TEST(ShardColumnsTest, NeverMakesAnEmptyShard) {
