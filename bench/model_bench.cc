@@ -29,6 +29,10 @@ torch::Tensor Maps(int64_t n) { return torch::randint(-1, 4, {n, 13, 13}).to(tor
 
 void Inference(benchmark::State& state) {
   model::UseOneComputeThread();
+  if (state.range(2) != 0 && !model::CpuHasBf16Compute()) {
+    state.SkipWithError("this CPU has no bf16 arithmetic");
+    return;
+  }
   const int64_t batch = state.range(0);
   const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)), state.range(2));
   model::PolicyNetwork net(config);
@@ -46,6 +50,10 @@ void Inference(benchmark::State& state) {
 
 void TrainStep(benchmark::State& state) {
   model::UseOneComputeThread();
+  if (state.range(2) != 0 && !model::CpuHasBf16Compute()) {
+    state.SkipWithError("this CPU has no bf16 arithmetic");
+    return;
+  }
   const int64_t steps = 8;
   const int64_t batch = state.range(0) / steps;
   const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)), state.range(2));

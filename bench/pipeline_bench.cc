@@ -33,6 +33,10 @@ void EndToEnd(benchmark::State& state) {
   const uint64_t budget = static_cast<uint64_t>(state.range(2));
   const int learner_threads = static_cast<int>(state.range(3));
   const bool bf16 = state.range(4) != 0;
+  if (bf16 && !model::CpuHasBf16Compute()) {  // before NetworkConfigOf, which refuses bf16 here
+    state.SkipWithError("this CPU has no bf16 arithmetic");
+    return;
+  }
   TrainConfig config = runner::DefaultTrainConfig();
   config.set_env("grid-f");
   config.set_moves("4-way");
@@ -45,10 +49,6 @@ void EndToEnd(benchmark::State& state) {
   config.set_checkpoint_every(1 << 30);  // only the final checkpoint
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
-  if (bf16 && !model::CpuHasBf16Compute()) {
-    state.SkipWithError("this CPU has no bf16 arithmetic");
-    return;
-  }
   for (auto _ : state) {
     const TimedRun run = TrainQuietly(config, "pipeline_bench_run");
     const runner::TrainingSummary& summary = run.summary;
