@@ -1,9 +1,10 @@
 // The discriminator role against the learner it feeds, in one run (ratios, not absolute
 // figures, are what matter on this noisy machine).
 //
-// BM_Discriminator/method/channels: Discriminator::ScoreAndTrain on batches of 16 tau = 1
-// learner trajectories (grid-f 13x13, knight planner episodes: the paper's disjoint-action
-// learner) against 4-way planner demos, D's encoder at the given width. `trajectories` =
+// BM_Discriminator/method/channels/train_episodes: Discriminator::ScoreAndTrain on batches of
+// 16 tau = 1 learner trajectories (grid-f 13x13, knight planner episodes: the paper's
+// disjoint-action learner) against 4-way planner demos, D's encoder at the given width,
+// training on that many of the 16 per step (0: all). `trajectories` =
 // scored trajectories/s; `states` = learner states/s; `learner` = the policy learner's
 // tight-loop train step on the same states per update (64 such episodes); `ratio` = states /
 // learner: above 1, D keeps up with the learner when each has a core.
@@ -126,6 +127,7 @@ void DiscriminatorThroughput(benchmark::State& state) {
   discriminator::DiscriminatorConfig config = runner::DiscriminatorConfigOf(train);
   config.method = MethodOf(state.range(0));
   config.channels = static_cast<int>(state.range(1));
+  config.train_episodes = static_cast<int>(state.range(2));
   for (auto _ : state) {
     double trajectories = 0;
     const double states =
@@ -144,8 +146,8 @@ void DiscriminatorThroughput(benchmark::State& state) {
 
 BENCHMARK(DiscriminatorThroughput)
     ->Name("BM_Discriminator")
-    ->ArgNames({"csd_ssd_rtgd_atd", "channels"})
-    ->ArgsProduct({{0, 1, 2, 3}, {8, 16}})
+    ->ArgNames({"csd_ssd_rtgd_atd", "channels", "train_episodes"})
+    ->ArgsProduct({{0, 1, 2, 3}, {8, 16}, {0, 4}})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
@@ -154,6 +156,12 @@ void EndToEndImitation(benchmark::State& state) {
   const auto budget = static_cast<uint64_t>(state.range(0));
   const int learner_threads = static_cast<int>(state.range(1));
   const int disc_channels = static_cast<int>(state.range(2));
+  const int disc_train = static_cast<int>(state.range(3));
+  const bool bf16 = state.range(4) != 0;
+  if (bf16 && !model::CpuHasBf16Compute()) {  // before NetworkConfigOf, which refuses bf16 here
+    state.SkipWithError("this CPU has no bf16 arithmetic");
+    return;
+  }
   const env::GridConfig env = GridF(env::MoveStyle::kFourWay);
   const std::string demo_log = testing::TempPath("discriminator_bench_e2e_demos");
   {
@@ -174,6 +182,8 @@ void EndToEndImitation(benchmark::State& state) {
   config.set_checkpoint_every(1 << 30);
   config.set_learner_threads(learner_threads);
   config.set_discriminator_channels(disc_channels);
+  config.set_discriminator_train_episodes(disc_train);
+  config.set_precision(bf16 ? "bf16" : "fp32");
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
   for (auto _ : state) {
@@ -211,13 +221,17 @@ void EndToEndImitation(benchmark::State& state) {
   std::filesystem::remove(demo_log);
 }
 
-// {env-step budget, learner threads, discriminator channels}
+// {env-step budget, learner threads, discriminator channels, episodes D trains on per step
+// (0: all), bf16 convolutions}
 BENCHMARK(EndToEndImitation)
     ->Name("BM_EndToEndImitation")
-    ->ArgNames({"steps", "learner_threads", "disc_channels"})
-    ->Args({100000, 1, 8})
-    ->Args({100000, 2, 8})
-    ->Args({100000, 2, 16})
+    ->ArgNames({"steps", "learner_threads", "disc_channels", "disc_train", "bf16"})
+    ->Args({100000, 1, 8, 0, 0})
+    ->Args({100000, 2, 8, 0, 0})
+    ->Args({100000, 2, 16, 0, 0})
+    ->Args({100000, 2, 16, 4, 0})
+    ->Args({100000, 2, 16, 2, 0})
+    ->Args({100000, 2, 16, 4, 1})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -233,6 +233,10 @@ void AddTrainCommand(CLI::App& app) {
                    &TrainConfig::set_discriminator_learning_rate);
   Override<int32_t>(cmd, f.get(), "disc-batch", "episodes per discriminator step",
                     &TrainConfig::discriminator_batch, &TrainConfig::set_discriminator_batch);
+  Override<int32_t>(cmd, f.get(), "disc-train-episodes",
+                    "of those, episodes D trains on per step (0: all, the paper's)",
+                    &TrainConfig::discriminator_train_episodes,
+                    &TrainConfig::set_discriminator_train_episodes);
   Override<int32_t>(cmd, f.get(), "disc-channels", "discriminator encoder channels",
                     &TrainConfig::discriminator_channels, &TrainConfig::set_discriminator_channels);
   cmd->add_flag("--self-explore", f->self_explore,

@@ -10,6 +10,7 @@
 #include "discriminator_service/discriminator_network.h"
 #include "env/grid_map.h"
 #include "env/grid_observation.h"
+#include "model/fused_adam.h"
 #include "model/weights.h"
 #include "trajectory_log/trajectory_log.h"
 
@@ -73,6 +74,38 @@ std::vector<Trajectory> LoadExpertDemos(const std::string& path, const env::Grid
   return demos;
 }
 
+namespace {
+
+// Trajectories whose states D embeds together, and their pairs as global row indices (a
+// trajectory's pair indices offset by its first state's row; kZeroState stays -1).
+class PairBatch {
+ public:
+  void Add(const Trajectory* t, const TrajectoryPairs& pairs) {
+    for (const StatePair& p : pairs.pairs) {
+      first_.push_back(p.first == kZeroState ? -1 : rows_ + p.first);
+      second_.push_back(rows_ + p.second);
+    }
+    trajectories_.push_back(t);
+    rows_ += t->positions_size();
+  }
+  bool empty() const { return trajectories_.empty(); }
+  int64_t num_pairs() const { return static_cast<int64_t>(first_.size()); }
+  int64_t rows() const { return rows_; }
+  const std::vector<const Trajectory*>& trajectories() const { return trajectories_; }
+  torch::Tensor first() const { return Indices(first_); }
+  torch::Tensor second() const { return Indices(second_); }
+
+ private:
+  static torch::Tensor Indices(const std::vector<int64_t>& v) {
+    return torch::tensor(torch::ArrayRef<int64_t>(v), torch::kInt64);
+  }
+  std::vector<const Trajectory*> trajectories_;
+  std::vector<int64_t> first_, second_;
+  int64_t rows_ = 0;
+};
+
+}  // namespace
+
 struct Discriminator::Impl {
   Impl(const env::GridConfig& grid, const DiscriminatorConfig& config)
       : env(grid),
@@ -95,43 +128,25 @@ struct Discriminator::Impl {
     }
   }
 
-  // Embeddings of the states of all `trajectories`, in order.
-  torch::Tensor Embed(const std::vector<const Trajectory*>& trajectories) {
-    int64_t n = 0;
-    for (const Trajectory* t : trajectories) n += t->positions_size();
+  // D's logits for the pairs of `batch`, in order (each state embedded once).
+  torch::Tensor Logits(const PairBatch& batch) {
+    const int64_t n = batch.rows();
     torch::Tensor maps = torch::zeros({n, spec.height, spec.width});
     torch::Tensor features = torch::zeros({n, spec.num_features});
     int64_t at = 0;
-    for (const Trajectory* t : trajectories) {
+    for (const Trajectory* t : batch.trajectories()) {
       Write(*t, at, maps.data_ptr<float>(), features.data_ptr<float>());
       at += t->positions_size();
     }
-    return net->Embed(maps, features);
+    return net->PairLogits(net->Embed(maps, features), batch.first(), batch.second());
   }
 
   env::GridConfig env;
   env::GridObservationEncoder encoder;
   env::ObservationSpec spec;
   DiscriminatorNetwork net;
-  torch::optim::Adam optimizer;
+  model::FusedAdam optimizer;
 };
-
-namespace {
-
-// Appends a trajectory's pairs to global index lists, offset by its first state's row.
-void AppendPairs(const TrajectoryPairs& pairs, int64_t offset, std::vector<int64_t>* first,
-                 std::vector<int64_t>* second) {
-  for (const StatePair& p : pairs.pairs) {
-    first->push_back(p.first == kZeroState ? -1 : offset + p.first);
-    second->push_back(offset + p.second);
-  }
-}
-
-torch::Tensor Indices(const std::vector<int64_t>& v) {
-  return torch::tensor(torch::ArrayRef<int64_t>(v), torch::kInt64);
-}
-
-}  // namespace
 
 Discriminator::Discriminator(const env::GridConfig& env, const DiscriminatorConfig& config,
                              std::vector<Trajectory> expert_demos)
@@ -165,41 +180,72 @@ ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch)
   metrics.scored = static_cast<int64_t>(learner.size());
   if (learner.empty()) return metrics;
 
-  // Learner trajectories first, then one sampled expert demo per learner trajectory.
-  std::vector<const Trajectory*> all(learner.begin(), learner.end());
-  for (size_t i = 0; i < learner.size(); ++i) {
-    all.push_back(&demos_[rng_.Uniform(static_cast<uint32_t>(demos_.size()))]);
+  // The learner episodes D trains on: all of them, or a random minibatch of train_episodes.
+  const size_t n = learner.size();
+  std::vector<bool> trains(n, true);
+  size_t train_count = n;
+  const auto minibatch = static_cast<size_t>(config_.train_episodes);
+  if (minibatch > 0 && minibatch < n) {
+    train_count = minibatch;
+    trains.assign(n, false);
+    std::vector<size_t> order(n);
+    for (size_t i = 0; i < n; ++i) order[i] = i;
+    for (size_t i = 0; i < train_count; ++i) {  // the first train_count of a random shuffle
+      std::swap(order[i], order[i + rng_.Uniform(static_cast<uint32_t>(n - i))]);
+      trains[order[i]] = true;
+    }
   }
-  std::vector<TrajectoryPairs> pairs;
-  std::vector<int64_t> first, second;
-  int64_t offset = 0;
-  size_t learner_pairs = 0;
-  for (size_t i = 0; i < all.size(); ++i) {
-    pairs.push_back(BuildPairs(config_.method, all[i]->positions_size(), config_.pairs, rng_));
-    AppendPairs(pairs.back(), offset, &first, &second);
-    offset += all[i]->positions_size();
-    if (i + 1 == learner.size()) learner_pairs = first.size();
+  metrics.trained = static_cast<int64_t>(train_count);
+  // One sampled expert demo per trained learner episode; then every episode's pairs.
+  std::vector<const Trajectory*> experts;
+  for (size_t i = 0; i < train_count; ++i) {
+    experts.push_back(&demos_[rng_.Uniform(static_cast<uint32_t>(demos_.size()))]);
+  }
+  std::vector<TrajectoryPairs> learner_pairs, expert_pairs;
+  for (const Trajectory* t : learner) {
+    learner_pairs.push_back(BuildPairs(config_.method, t->positions_size(), config_.pairs, rng_));
+  }
+  for (const Trajectory* t : experts) {
+    expert_pairs.push_back(BuildPairs(config_.method, t->positions_size(), config_.pairs, rng_));
   }
 
+  // D's logits before its update (Algorithm 1). The trained group (trained learner episodes,
+  // then the expert demos) keeps its graph for the update; the rest is scored without one.
+  PairBatch trained, scored_only;
+  for (size_t i = 0; i < n; ++i)
+    (trains[i] ? trained : scored_only).Add(learner[i], learner_pairs[i]);
+  const int64_t n_learner = trained.num_pairs();
+  for (size_t i = 0; i < experts.size(); ++i) trained.Add(experts[i], expert_pairs[i]);
   impl_->net->train();
-  const torch::Tensor embeddings = impl_->Embed(all);
-  const torch::Tensor logits = impl_->net->PairLogits(embeddings, Indices(first), Indices(second));
-  const auto n_learner = static_cast<int64_t>(learner_pairs);
+  const torch::Tensor logits = impl_->Logits(trained);
+  torch::Tensor other_logits;
+  if (!scored_only.empty()) {
+    torch::NoGradGuard no_grad;
+    other_logits = impl_->Logits(scored_only);
+  }
   const int64_t n_expert = logits.size(0) - n_learner;
   const torch::Tensor learner_logits = logits.slice(0, 0, n_learner);
   const torch::Tensor expert_logits = logits.slice(0, n_learner);
 
-  // Rewards from D before its update (Algorithm 1).
-  const torch::Tensor learner_d = torch::sigmoid(learner_logits.detach()).to(torch::kFloat64);
-  const double* d = learner_d.data_ptr<double>();
+  const torch::Tensor trained_d = torch::sigmoid(learner_logits.detach()).to(torch::kFloat64);
+  const double* d_trained = trained_d.data_ptr<double>();
+  torch::Tensor other_d;
+  const double* d_other = nullptr;
+  int64_t learner_below = (learner_logits.detach() < 0).sum().item<int64_t>();
+  if (other_logits.defined()) {
+    other_d = torch::sigmoid(other_logits).to(torch::kFloat64);
+    d_other = other_d.data_ptr<double>();
+    learner_below += (other_logits < 0).sum().item<int64_t>();
+  }
   std::vector<std::vector<double>> rewards;
   double mu_sum = 0, mu_sq = 0;
-  int64_t steps = 0;
-  size_t at = 0;
-  for (size_t i = 0; i < learner.size(); ++i) {
-    const size_t count = pairs[i].pairs.size();
-    rewards.push_back(StepScores(config_.method, pairs[i], {d + at, count}));
-    at += count;
+  int64_t steps = 0, learner_scored_pairs = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const size_t count = learner_pairs[i].pairs.size();
+    const double*& d = trains[i] ? d_trained : d_other;
+    rewards.push_back(StepScores(config_.method, learner_pairs[i], {d, count}));
+    d += count;
+    learner_scored_pairs += static_cast<int64_t>(count);
     for (double mu : rewards.back()) {
       mu_sum += mu;
       mu_sq += mu * mu;
@@ -208,7 +254,7 @@ ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch)
   }
   metrics.offset = NormalizeRewards(config_.normalization, &rewards);
   double reward_sum = 0;
-  for (size_t i = 0; i < learner.size(); ++i) {
+  for (size_t i = 0; i < n; ++i) {
     for (double r : rewards[i]) {
       learner[i]->add_imitation_rewards(static_cast<float>(r));
       reward_sum += r;
@@ -219,14 +265,16 @@ ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch)
     metrics.stddev_mu = std::sqrt(
         std::max(0.0, mu_sq / static_cast<double>(steps) - metrics.mean_mu * metrics.mean_mu));
   }
-  metrics.imitation_reward = reward_sum / static_cast<double>(learner.size());
+  metrics.imitation_reward = reward_sum / static_cast<double>(n);
+  if (learner_scored_pairs > 0) {
+    metrics.learner_accuracy =
+        static_cast<double>(learner_below) / static_cast<double>(learner_scored_pairs);
+  }
 
   torch::Tensor loss = torch::zeros({});
   if (n_learner > 0) {
     loss = loss + torch::binary_cross_entropy_with_logits(learner_logits,
                                                           torch::zeros_like(learner_logits));
-    metrics.learner_accuracy =
-        (learner_logits.detach() < 0).to(torch::kFloat64).mean().item<double>();
   }
   if (n_expert > 0) {
     loss = loss +
@@ -250,13 +298,9 @@ std::vector<double> Discriminator::PairProbabilities(const Trajectory& trajector
   impl_->net->eval();
   const TrajectoryPairs pairs =
       BuildPairs(config_.method, trajectory.positions_size(), config_.pairs, rng);
-  std::vector<int64_t> first, second;
-  AppendPairs(pairs, 0, &first, &second);
-  const torch::Tensor embeddings = impl_->Embed({&trajectory});
-  const torch::Tensor p =
-      torch::sigmoid(impl_->net->PairLogits(embeddings, Indices(first), Indices(second)))
-          .to(torch::kFloat64)
-          .contiguous();
+  PairBatch one;
+  one.Add(&trajectory, pairs);
+  const torch::Tensor p = torch::sigmoid(impl_->Logits(one)).to(torch::kFloat64).contiguous();
   return {p.data_ptr<double>(), p.data_ptr<double>() + p.numel()};
 }
 

@@ -2,7 +2,9 @@
 // for a batch of learner trajectories scores the tau = 1 ones with D, attaches their
 // normalized imitation rewards, and takes one Adam step of D on expert pairs (label 1) against
 // the same batch's learner pairs (label 0), as the paper's Algorithm 1 does: the rewards come
-// from D before its update. tau = 0 trajectories pass through untouched.
+// from D before its update. With train_episodes set, the step uses a random minibatch of the
+// batch's learner episodes (and as many expert demos) instead. tau = 0 trajectories pass
+// through untouched.
 // Thread safety: one thread at a time.
 #ifndef RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_H_
 #define RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_H_
@@ -25,9 +27,10 @@ namespace rilo::discriminator {
 struct ScoreMetrics {
   int64_t scored = 0;           // tau = 1 trajectories scored
   int64_t passed = 0;           // tau = 0 trajectories passed through
+  int64_t trained = 0;          // scored trajectories D trained on (train_episodes)
   double loss = 0;              // BCE of this update
   double expert_accuracy = 0;   // share of expert pairs with D > 0.5
-  double learner_accuracy = 0;  // share of learner pairs with D < 0.5
+  double learner_accuracy = 0;  // share of scored learner pairs with D < 0.5
   double mean_mu = 0;           // mu_t over the scored steps
   double stddev_mu = 0;
   double imitation_reward = 0;  // mean r_imt summed per scored episode

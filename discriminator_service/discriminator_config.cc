@@ -23,6 +23,11 @@ void ValidateDiscriminatorConfig(const DiscriminatorConfig& config) {
                      ") are invalid; accepted: hidden 1 to 8192, channels 1 to 1024, conv_layers "
                      "1 to 32");
   }
+  if (config.train_episodes < 0 || config.train_episodes > kMaxTrainEpisodes) {
+    throw InputError("discriminator train_episodes = " + std::to_string(config.train_episodes) +
+                     " is invalid; accepted: 0 (every scored episode, the paper's) to " +
+                     std::to_string(kMaxTrainEpisodes));
+  }
   if (config.norm_groups < 0 || (config.norm_groups > 0 && config.channels % config.norm_groups)) {
     throw InputError("discriminator norm_groups = " + std::to_string(config.norm_groups) +
                      " is invalid; accepted: 0 or a divisor of channels (" +

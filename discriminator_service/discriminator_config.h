@@ -25,8 +25,17 @@ struct DiscriminatorConfig {
   int channels = 8;
   int norm_groups = 4;
   model::Precision precision = model::Precision::kFloat32;
+  // Learner episodes D trains on per update, drawn at random from the scored batch, against
+  // as many expert demos; the other episodes are scored by a forward pass without gradients.
+  // 0 trains on every scored episode (the paper's Algorithm 1). Every episode's reward comes
+  // from the same D either way; what a smaller minibatch saves is the backward pass and the
+  // expert encodings (docs/performance.md).
+  int train_episodes = 0;
   uint64_t seed = 1;
 };
+
+// The largest train_episodes accepted (the largest scored batch, runner's discriminator_batch).
+inline constexpr int kMaxTrainEpisodes = 4096;
 
 // Throws InputError naming the field.
 void ValidateDiscriminatorConfig(const DiscriminatorConfig& config);

@@ -172,6 +172,129 @@ TEST(DiscriminatorTest, LearnsToSeparateExpertFromRandomTrajectories) {
   EXPECT_LT(random / static_cast<double>(random_n), 0.4);
 }
 
+// A probe of D's weights: its probabilities on a fixed trajectory's pairs.
+std::vector<double> Probe(Discriminator& d, const Trajectory& t) {
+  Rng rng(3);
+  return d.PairProbabilities(t, rng);
+}
+
+void ExpectNear(const std::vector<double>& a, const std::vector<double>& b, double tolerance,
+                const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], tolerance) << what << " " << i;
+}
+
+double MaxDifference(const std::vector<double>& a, const std::vector<double>& b) {
+  double most = 0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+    most = std::max(most, std::abs(a[i] - b[i]));
+  return most;
+}
+
+// The minibatch changes which episodes D learns from, never the rewards: every episode is
+// scored by the same D as in the full update, whichever group its forward pass ran in.
+TEST(DiscriminatorTest, AMinibatchScoresEveryEpisodeAsTheFullUpdateDoes) {
+  model::UseOneComputeThread();
+  const env::GridConfig env = SmallGridF();
+  const std::vector<Trajectory> demos = PlannerDemos(env, 20, "minibatch_scores.tfrecord");
+  for (ImitationMethod method : {ImitationMethod::kCsd, ImitationMethod::kAtd}) {
+    DiscriminatorConfig full = SmallConfig(method);
+    DiscriminatorConfig minibatch = full;
+    minibatch.train_episodes = 3;
+    Discriminator d_full(env, full, demos);
+    Discriminator d_minibatch(env, minibatch, demos);
+    std::vector<TrajectoryMessage> a = RandomEpisodes(env, 10, true, 21);
+    std::vector<TrajectoryMessage> b = a;
+    const ScoreMetrics m_full = d_full.ScoreAndTrain(&a);
+    const ScoreMetrics m_minibatch = d_minibatch.ScoreAndTrain(&b);
+    const std::string what = ImitationMethodName(method);
+    EXPECT_EQ(m_full.trained, 10) << what;
+    EXPECT_EQ(m_minibatch.trained, 3) << what;
+    EXPECT_EQ(m_minibatch.scored, 10) << what;
+    EXPECT_NEAR(m_minibatch.learner_accuracy, m_full.learner_accuracy, 1e-12) << what;
+    for (size_t i = 0; i < a.size(); ++i) {
+      const auto& ra = a[i].trajectory().imitation_rewards();
+      const auto& rb = b[i].trajectory().imitation_rewards();
+      ASSERT_EQ(ra.size(), rb.size()) << what << " episode " << i;
+      for (int k = 0; k < ra.size(); ++k) {
+        EXPECT_NEAR(ra[k], rb[k], 1e-5) << what << " episode " << i << " step " << k;
+      }
+    }
+    EXPECT_EQ(d_minibatch.updates(), 1) << what;
+  }
+}
+
+// With one expert demo, a minibatch update of 2 of 4 episodes must be exactly the full update
+// on one of the six pairs of them, and not the update on all four.
+TEST(DiscriminatorTest, AMinibatchTrainsOnItsEpisodesOnly) {
+  model::UseOneComputeThread();
+  const env::GridConfig env = SmallGridF();
+  std::vector<Trajectory> demos = PlannerDemos(env, 1, "minibatch_trains.tfrecord");
+  ASSERT_EQ(demos.size(), 1u);
+  const std::vector<TrajectoryMessage> episodes = RandomEpisodes(env, 4, true, 31);
+  const Trajectory probe = RandomEpisodes(env, 1, true, 32)[0].trajectory();
+  const auto trained_on = [&](const std::vector<TrajectoryMessage>& batch, int train_episodes) {
+    DiscriminatorConfig config = SmallConfig(ImitationMethod::kCsd);
+    config.train_episodes = train_episodes;
+    config.learning_rate = 1e-2;  // a step large enough to tell the candidates apart
+    Discriminator d(env, config, demos);
+    std::vector<TrajectoryMessage> copy = batch;
+    d.ScoreAndTrain(&copy);
+    return Probe(d, probe);
+  };
+  const std::vector<double> minibatch = trained_on(episodes, 2);
+  const std::vector<double> all = trained_on(episodes, 0);
+  int matches = 0;
+  for (size_t i = 0; i < episodes.size(); ++i) {
+    for (size_t j = i + 1; j < episodes.size(); ++j) {
+      const std::vector<double> pair = trained_on({episodes[i], episodes[j]}, 0);
+      if (MaxDifference(pair, minibatch) < 1e-6) ++matches;
+    }
+  }
+  EXPECT_EQ(matches, 1);
+  EXPECT_GT(MaxDifference(all, minibatch), 1e-4);
+}
+
+TEST(DiscriminatorTest, AMinibatchAsLargeAsTheBatchIsTheFullUpdate) {
+  model::UseOneComputeThread();
+  const env::GridConfig env = SmallGridF();
+  const std::vector<Trajectory> demos = PlannerDemos(env, 20, "minibatch_all.tfrecord");
+  DiscriminatorConfig full = SmallConfig(ImitationMethod::kRtgd);
+  DiscriminatorConfig same = full;
+  same.train_episodes = 6;
+  Discriminator d_full(env, full, demos);
+  Discriminator d_same(env, same, demos);
+  for (uint64_t seed : {41, 42}) {
+    std::vector<TrajectoryMessage> a = RandomEpisodes(env, 6, true, seed);
+    std::vector<TrajectoryMessage> b = a;
+    d_full.ScoreAndTrain(&a);
+    d_same.ScoreAndTrain(&b);
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].SerializeAsString(), b[i].SerializeAsString()) << "episode " << i;
+    }
+  }
+  ExpectNear(Probe(d_full, demos[0]), Probe(d_same, demos[0]), 0.0, "after two updates");
+}
+
+// A minibatch of 4 of 16 episodes still learns to separate expert from random pairs.
+TEST(DiscriminatorTest, AMinibatchStillLearnsToSeparate) {
+  torch::manual_seed(0);
+  model::UseOneComputeThread();
+  const env::GridConfig env = SmallGridF();
+  const std::vector<Trajectory> demos = PlannerDemos(env, 200, "minibatch_separate.tfrecord");
+  DiscriminatorConfig config = SmallConfig(ImitationMethod::kCsd);
+  config.train_episodes = 4;
+  Discriminator d(env, config, demos);
+  ScoreMetrics last;
+  for (int update = 0; update < 150; ++update) {
+    std::vector<TrajectoryMessage> batch =
+        RandomEpisodes(env, 16, true, 100 + static_cast<uint64_t>(update));
+    last = d.ScoreAndTrain(&batch);
+  }
+  EXPECT_GT(last.expert_accuracy, 0.8);
+  EXPECT_GT(last.learner_accuracy, 0.6);
+}
+
 TEST(DiscriminatorTest, CheckpointRoundTripRestoresScores) {
   torch::manual_seed(0);
   const env::GridConfig env = SmallGridF();
@@ -255,6 +378,23 @@ TEST(DiscriminatorConfigTest, SizesAreBounded) {
   config = DiscriminatorConfig{};
   config.hidden = 100000;
   EXPECT_THROW(ValidateDiscriminatorConfig(config), InputError);
+}
+
+TEST(DiscriminatorConfigTest, TrainEpisodesAreBounded) {
+  DiscriminatorConfig config;
+  config.train_episodes = kMaxTrainEpisodes;
+  EXPECT_NO_THROW(ValidateDiscriminatorConfig(config));
+  for (int bad : {-1, kMaxTrainEpisodes + 1}) {
+    config.train_episodes = bad;
+    try {
+      ValidateDiscriminatorConfig(config);
+      FAIL() << "train_episodes " << bad << " accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("train_episodes = " + std::to_string(bad)), std::string::npos) << what;
+      EXPECT_NE(what.find("accepted: 0"), std::string::npos) << what;
+    }
+  }
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "learner/reward_assembly.h"
 #include "learner/schedule.h"
 #include "learner/shard_pool.h"
+#include "model/fused_adam.h"
 #include "model/policy_network.h"
 #include "model/weights.h"
 
@@ -135,7 +136,7 @@ struct Learner::Impl {
   env::GridObservationEncoder encoder;
   model::PolicyNetwork net;                    // the master: Adam steps it; shard 0 computes on it
   std::vector<model::PolicyNetwork> replicas;  // shards 1 ...: copies taken at each update
-  torch::optim::Adam optimizer;
+  model::FusedAdam optimizer;
   ShardPool pool;
 };
 

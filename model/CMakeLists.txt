@@ -1,13 +1,16 @@
 # rilo_model: the LibTorch networks shared by actors (inference) and the learner (training).
 # Only files that need LibTorch include it; network_config.h does not.
 rilo_library(rilo_model
-  SRCS compute_threads.cc network_config.cc policy_network.cc state_encoder.cc policy_snapshot.cc residual_norm_relu.cc weights.cc
+  SRCS compute_threads.cc network_config.cc policy_network.cc state_encoder.cc policy_snapshot.cc residual_norm_relu.cc fused_adam.cc weights.cc
   DEPS rilo_common rilo_env rilo_proto ${TORCH_LIBRARIES})
 
 rilo_test(model_test
-  SRCS compute_threads_test.cc policy_network_test.cc residual_norm_relu_test.cc weights_test.cc
+  SRCS compute_threads_test.cc policy_network_test.cc residual_norm_relu_test.cc fused_adam_test.cc weights_test.cc
   DEPS rilo_model)
 
 # The hand-written kernels: -O3 lets GCC vectorize their selects and conversions (its -O2 cost
 # model keeps them scalar, 2-3x slower; model/residual_norm_relu.cc).
 set_source_files_properties(residual_norm_relu.cc PROPERTIES COMPILE_OPTIONS "-O3")
+# fused_adam.cc: also -fno-math-errno, without which GCC keeps sqrtf scalar (errno on v < 0,
+# which Adam's second moment never is).
+set_source_files_properties(fused_adam.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")

@@ -92,6 +92,7 @@ TrainConfig DefaultTrainConfig() {
   c.set_discriminator_hidden(disc.hidden);
   c.set_discriminator_channels(disc.channels);
   c.set_discriminator_batch(16);
+  c.set_discriminator_train_episodes(disc.train_episodes);
   c.set_env_steps(5000000);
   c.set_seed(1);
   c.set_checkpoint_every(100);
@@ -221,6 +222,7 @@ discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
   d.conv_layers = c.conv_layers();
   d.precision = PrecisionOf(c);
   d.channels = c.discriminator_channels();
+  d.train_episodes = c.discriminator_train_episodes();
   d.norm_groups = c.norm_groups();
   d.seed = DeriveSeed(c.seed(), 77);
   discriminator::ValidateDiscriminatorConfig(d);
@@ -238,6 +240,11 @@ void ValidateTrainConfig(const TrainConfig& c) {
   DiscriminatorConfigOf(c);
   Require(c.discriminator_batch() >= 1 && c.discriminator_batch() <= 4096, "discriminator_batch",
           std::to_string(c.discriminator_batch()), "1 to 4096");
+  Require(c.discriminator_train_episodes() >= 0 &&
+              c.discriminator_train_episodes() <= c.discriminator_batch(),
+          "discriminator_train_episodes", std::to_string(c.discriminator_train_episodes()),
+          "0 (every scored episode) to discriminator_batch (" +
+              std::to_string(c.discriminator_batch()) + ")");
   Require(!c.self_explore() || !c.demos().empty(), "self_explore", "true",
           "only with demos (self-exploration switches the imitation reward on and off)");
   Require(c.env_reward_weight() > 0 || !c.demos().empty(), "env_reward_weight",
