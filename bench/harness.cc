@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "model/compute_threads.h"
+#include "model/fused_adam.h"
 #include "tests/testing/temp_path.h"
 
 namespace rilo::bench {
@@ -36,7 +37,7 @@ double InferenceStatesPerSecond(const model::PolicyNetworkConfig& config, int64_
 
 double TrainStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t states) {
   model::PolicyNetwork net(config);
-  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
+  model::FusedAdam adam(net->parameters(), torch::optim::AdamOptions(1e-4));  // the learner's
   const torch::Tensor maps = Maps(config, states);
   const torch::Tensor features = torch::rand({states, config.num_features});
   model::RecurrentState none;

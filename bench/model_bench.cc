@@ -6,7 +6,10 @@
 
 #include <torch/torch.h>
 
+#include <memory>
+
 #include "model/compute_threads.h"
+#include "model/fused_adam.h"
 #include "model/policy_network.h"
 
 namespace rilo::bench {
@@ -58,7 +61,7 @@ void TrainStep(benchmark::State& state) {
   const int64_t batch = state.range(0) / steps;
   const model::PolicyNetworkConfig config = GridF(static_cast<int>(state.range(1)), state.range(2));
   model::PolicyNetwork net(config);
-  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
+  model::FusedAdam adam(net->parameters(), torch::optim::AdamOptions(1e-4));  // the learner's
   const torch::Tensor maps = Maps(steps * batch).view({steps, batch, 13, 13});
   const torch::Tensor features = torch::rand({steps, batch, 3});
   for (auto _ : state) {
@@ -72,6 +75,24 @@ void TrainStep(benchmark::State& state) {
   state.counters["GFLOP/s"] = benchmark::Counter(
       6.0 * static_cast<double>(model::MultiplyAddsPerState(config) * steps * batch) * 1e-9,
       benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// One Adam step over the policy network's parameters (16 channels, 256 hidden): LibTorch's
+// (fused 0) against model::FusedAdam (1). The cost does not depend on the gradients' values.
+void AdamStep(benchmark::State& state) {
+  model::UseOneComputeThread();
+  model::PolicyNetwork net(GridF(16));
+  int64_t floats = 0;
+  for (torch::Tensor& p : net->parameters()) {
+    p.mutable_grad() = torch::randn_like(p);
+    floats += p.numel();
+  }
+  const torch::optim::AdamOptions options(1e-4);
+  std::unique_ptr<torch::optim::Adam> adam =
+      state.range(0) != 0 ? std::make_unique<model::FusedAdam>(net->parameters(), options)
+                          : std::make_unique<torch::optim::Adam>(net->parameters(), options);
+  for (auto _ : state) adam->step();
+  state.counters["parameters"] = static_cast<double>(floats);
 }
 
 // {batch states, channels, bf16 convolutions}
@@ -91,6 +112,12 @@ BENCHMARK(TrainStep)
     ->Args({640, 8, 0})
     ->Args({640, 32, 0})
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(AdamStep)
+    ->Name("BM_AdamStep")
+    ->ArgName("fused")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace rilo::bench

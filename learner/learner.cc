@@ -44,8 +44,9 @@ void ValidateLearnerConfig(const LearnerConfig& c) {
           c.success_rate_step, "(0, 1]");
   require(c.env_reward_weight >= 0 && std::isfinite(c.env_reward_weight), "env_reward_weight",
           c.env_reward_weight, ">= 0 (1: the env reward, 0: pure imitation)");
+  const std::string thread_range = "1 to " + std::to_string(kMaxComputeThreads);
   require(c.compute_threads >= 1 && c.compute_threads <= kMaxComputeThreads, "compute_threads",
-          c.compute_threads, "1 to 16");
+          c.compute_threads, thread_range.c_str());
   require(c.imitation_weight >= 0 && std::isfinite(c.imitation_weight), "imitation_weight",
           c.imitation_weight, ">= 0 (the paper's lambda, 1)");
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/check.h"
+#include "common/thread_name.h"
 
 namespace rilo::learner {
 
@@ -23,6 +24,7 @@ ShardPool::~ShardPool() {
 }
 
 void ShardPool::Helper(int shard) {
+  NameThisThread("rilo-shard-" + std::to_string(shard));
   long seen = 0;
   while (true) {
     const std::function<void(int)>* task = nullptr;

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "common/error.h"
+#include "common/thread_name.h"
 #include "runner/checkpoint_files.h"
 #include "runner/train_config.h"
 
@@ -68,6 +69,7 @@ void DiscriminatorStage::Start(const std::atomic<bool>& stop, std::function<void
   auto bound = std::make_shared<std::promise<std::string>>();
   std::future<std::string> endpoint = bound->get_future();
   thread_ = std::thread([this, &stop, bound, on_failure = std::move(on_failure)] {
+    NameThisThread("rilo-disc");
     try {
       service_->Run(stop, [&](const std::string& e) { bound->set_value(e); });
     } catch (...) {

@@ -17,6 +17,7 @@
 #include "common/error.h"
 #include "common/file_util.h"
 #include "common/progress.h"
+#include "common/thread_name.h"
 #include "learner/learner.h"
 #include "learner/learner_service.h"
 #include "model/compute_threads.h"
@@ -247,6 +248,7 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   std::promise<void> bound;
   std::exception_ptr failure;
   std::thread learner_thread([&] {
+    NameThisThread("rilo-learner");
     try {
       service.Run(stop, [&](const std::string&, const std::string&) { bound.set_value(); });
     } catch (...) {
@@ -279,7 +281,8 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   }
   std::vector<std::thread> threads;
   for (auto& svc : actor_services) {
-    threads.emplace_back([&, s = svc.get()] {
+    threads.emplace_back([&, s = svc.get(), id = threads.size()] {
+      NameThisThread("rilo-actor-" + std::to_string(id));
       try {
         s->Run(actors_stop);
       } catch (const std::exception& e) {

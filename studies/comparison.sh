@@ -20,7 +20,7 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                              [--methods "csd ssd rtgd atd dense sparse"] [--se "off on"]
                              [--seeds "1 2 3"]
                              [--demos-f N] [--demos-p N] [--batch-p N] [--episodes N]
-                             [--runs DIR] [--rilo PATH]
+                             [--train-flags "FLAGS"] [--runs DIR] [--rilo PATH]
   --steps N       env steps per learner (default 250000, the quickstart's)
   --size N        map side (default 9; the paper's is 13)
   --maps LIST     maps (default "grid-f grid-p")
@@ -35,6 +35,9 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --batch-p N     episodes per learner update on grid-p (default 64, grid-f's; its episodes
                   are longer, so 16 gives it grid-f's updates per env step: docs/learning.md)
   --episodes N    evaluation episodes per cell (default 1000)
+  --train-flags F more `rilo train` flags for every new cell, e.g. "--disc-channels 16
+                  --disc-train-episodes 4" (stored in each cell's config.pbtxt; give each
+                  set of flags its own --runs)
   --runs DIR      run folders, demos and tables (default runs/comparison); a cell folder
                   made with another --size, demo count or batch is refused: give each its own
   --rilo PATH     the rilo binary (default build/bin/rilo)
@@ -56,6 +59,7 @@ batch_p=64
 episodes=1000
 runs=runs/comparison
 rilo=build/bin/rilo
+train_flags=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps=$2; shift 2 ;;
@@ -71,6 +75,7 @@ while [ $# -gt 0 ]; do
     --episodes) episodes=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --rilo) rilo=$2; shift 2 ;;
+    --train-flags) train_flags=$2; shift 2 ;;
     -h | --help) usage; exit 0 ;;
     *) echo "comparison.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -134,8 +139,9 @@ for map in $maps; do
         done
         "$rilo" train --resume "$out" --steps "$steps" --quiet
       else
+        # shellcheck disable=SC2086 # the extra flags are words to split
         "$rilo" train --env "$map" --size "$size" --moves "$learner" --batch "$batch" "${flags[@]}" \
-          --steps "$steps" --seed "$seed" --out "$out" --quiet
+          $train_flags --steps "$steps" --seed "$seed" --out "$out" --quiet
       fi
       learned=$(last_metric "$out" env_steps)
       if [ "$learned" -lt "$steps" ]; then
@@ -198,5 +204,5 @@ done
   echo "(studies/comparison.sh: 4-way planner expert, ${size}x${size} maps, $steps env steps per"
   echo "cell, sparse env reward + lambda 1 imitation reward, fixed normalization; dense and"
   echo "sparse: no demos, that reward alone; eval on $episodes sampled episodes, seed 12345, a"
-  echo "self-exploring policy with tau = 0)"
+  echo "self-exploring policy with tau = 0${train_flags:+; train flags: $train_flags})"
 } | tee "$runs/results.md"
