@@ -11,10 +11,10 @@
 //
 // BM_EndToEndImitation: the embedded three-role pipeline (actor, discriminator, learner over
 // inproc://, grid-f 4-way learner imitating 4-way planner demos with ATD) against the bound the
-// three tight loops set on two cores: the actor and D are one thread each, so the pipeline can
-// go no faster than either, nor than two cores doing all three roles' work (`split`);
-// ceiling = min(act, disc, split), and also <= learn when the learner has one thread;
-// ratio = end_to_end / ceiling.
+// three tight loops set on two cores: the actor is one thread, so the pipeline can go no
+// faster than its loop, nor than two cores doing all three roles' work (`split`, from the
+// one-thread loops); ceiling = min(act, split), and also <= learn or disc when that role
+// has one thread; ratio = end_to_end / ceiling.
 #include <benchmark/benchmark.h>
 
 #include <torch/torch.h>
@@ -128,6 +128,7 @@ void DiscriminatorThroughput(benchmark::State& state) {
   config.method = MethodOf(state.range(0));
   config.channels = static_cast<int>(state.range(1));
   config.train_episodes = static_cast<int>(state.range(2));
+  config.compute_threads = 1;  // against the learner's one-thread loop
   for (auto _ : state) {
     double trajectories = 0;
     const double states =
@@ -158,6 +159,7 @@ void EndToEndImitation(benchmark::State& state) {
   const int disc_channels = static_cast<int>(state.range(2));
   const int disc_train = static_cast<int>(state.range(3));
   const bool bf16 = state.range(4) != 0;
+  const int disc_threads = static_cast<int>(state.range(5));
   if (bf16 && !model::CpuHasBf16Compute()) {  // before NetworkConfigOf, which refuses bf16 here
     state.SkipWithError("this CPU has no bf16 arithmetic");
     return;
@@ -183,6 +185,7 @@ void EndToEndImitation(benchmark::State& state) {
   config.set_learner_threads(learner_threads);
   config.set_discriminator_channels(disc_channels);
   config.set_discriminator_train_episodes(disc_train);
+  config.set_discriminator_threads(disc_threads);
   config.set_precision(bf16 ? "bf16" : "fp32");
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
@@ -201,13 +204,16 @@ void EndToEndImitation(benchmark::State& state) {
     // D on learner-like episodes: 4-way planner episodes cut to the run's mean length.
     double trajectories = 0;
     const std::vector<Trajectory> demos = discriminator::LoadExpertDemos(demo_log, env);
-    const double disc = DiscriminatorStatesPerSecond(env, runner::DiscriminatorConfigOf(config),
-                                                     demos, demos, mean_states, &trajectories);
+    discriminator::DiscriminatorConfig disc_config = runner::DiscriminatorConfigOf(config);
+    disc_config.compute_threads = 1;  // the one-thread loop: what a core does
+    const double disc =
+        DiscriminatorStatesPerSecond(env, disc_config, demos, demos, mean_states, &trajectories);
     const double end_to_end = static_cast<double>(summary.env_steps) / seconds;
-    // A learner of two threads or more is not bound by one core: only the even split is.
+    // A role of two threads or more is not bound by one core: only the even split is.
     const double split = 2.0 / (1.0 / act + 1.0 / learn + 1.0 / disc);
-    const double ceiling =
-        learner_threads > 1 ? std::min({act, disc, split}) : std::min({act, learn, disc, split});
+    double ceiling = std::min(act, split);
+    if (learner_threads == 1) ceiling = std::min(ceiling, learn);
+    if (disc_threads == 1) ceiling = std::min(ceiling, disc);
     state.counters["end_to_end"] = end_to_end;
     state.counters["act"] = act;
     state.counters["learn"] = learn;
@@ -222,16 +228,20 @@ void EndToEndImitation(benchmark::State& state) {
 }
 
 // {env-step budget, learner threads, discriminator channels, episodes D trains on per step
-// (0: all), bf16 convolutions}
+// (0: all), bf16 convolutions, discriminator threads}
 BENCHMARK(EndToEndImitation)
     ->Name("BM_EndToEndImitation")
-    ->ArgNames({"steps", "learner_threads", "disc_channels", "disc_train", "bf16"})
-    ->Args({100000, 1, 8, 0, 0})
-    ->Args({100000, 2, 8, 0, 0})
-    ->Args({100000, 2, 16, 0, 0})
-    ->Args({100000, 2, 16, 4, 0})
-    ->Args({100000, 2, 16, 2, 0})
-    ->Args({100000, 2, 16, 4, 1})
+    ->ArgNames({"steps", "learner_threads", "disc_channels", "disc_train", "bf16", "disc_threads"})
+    ->Args({100000, 1, 8, 0, 0, 1})
+    ->Args({100000, 2, 8, 0, 0, 1})
+    ->Args({100000, 2, 8, 0, 0, 2})
+    ->Args({100000, 2, 16, 0, 0, 1})
+    ->Args({100000, 2, 16, 0, 0, 2})
+    ->Args({100000, 1, 16, 0, 0, 2})
+    ->Args({100000, 2, 16, 0, 1, 2})
+    ->Args({100000, 2, 16, 4, 0, 2})
+    ->Args({100000, 2, 16, 2, 0, 2})
+    ->Args({100000, 2, 16, 2, 1, 2})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

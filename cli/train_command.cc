@@ -233,6 +233,9 @@ void AddTrainCommand(CLI::App& app) {
                    &TrainConfig::set_discriminator_learning_rate);
   Override<int32_t>(cmd, f.get(), "disc-batch", "episodes per discriminator step",
                     &TrainConfig::discriminator_batch, &TrainConfig::set_discriminator_batch);
+  Override<int32_t>(cmd, f.get(), "disc-threads",
+                    "threads of D's update (0: two on two cores or more)",
+                    &TrainConfig::discriminator_threads, &TrainConfig::set_discriminator_threads);
   Override<int32_t>(cmd, f.get(), "disc-train-episodes",
                     "of those, episodes D trains on per step (0: all, the paper's)",
                     &TrainConfig::discriminator_train_episodes,

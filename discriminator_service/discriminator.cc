@@ -7,10 +7,12 @@
 
 #include "common/check.h"
 #include "common/error.h"
+#include "common/shard_pool.h"
 #include "discriminator_service/discriminator_network.h"
 #include "env/grid_map.h"
 #include "env/grid_observation.h"
 #include "model/fused_adam.h"
+#include "model/replicas.h"
 #include "model/weights.h"
 #include "trajectory_log/trajectory_log.h"
 
@@ -104,6 +106,35 @@ class PairBatch {
   int64_t rows_ = 0;
 };
 
+// One shard's share of an update: its trained learner episodes and expert demos, the learner
+// episodes it only scores, and what its pass returned (detached).
+struct ShardPart {
+  PairBatch trained;  // trained learner episodes first, then expert demos
+  int64_t learner_pairs = 0;
+  PairBatch scored_only;
+  torch::Tensor learner_logits, expert_logits, other_logits, loss;
+};
+
+// `shards` + 1 bounds splitting `trajectories` into runs of about equal state counts (empty
+// runs at the end where there are fewer trajectories than shards).
+std::vector<int64_t> ShardBounds(const std::vector<const Trajectory*>& trajectories, int shards) {
+  std::vector<int64_t> lengths;
+  for (const Trajectory* t : trajectories) lengths.push_back(t->positions_size());
+  std::vector<int64_t> bounds =
+      lengths.empty() ? std::vector<int64_t>{0} : ShardColumns(lengths, shards);
+  bounds.resize(static_cast<size_t>(shards) + 1, bounds.back());
+  return bounds;
+}
+
+// The shards' tensors of `field`, in shard order (an empty float tensor when none has one).
+torch::Tensor Concatenated(const std::vector<ShardPart>& parts, torch::Tensor ShardPart::*field) {
+  std::vector<torch::Tensor> pieces;
+  for (const ShardPart& part : parts) {
+    if ((part.*field).defined()) pieces.push_back(part.*field);
+  }
+  return pieces.empty() ? torch::zeros({0}) : torch::cat(pieces);
+}
+
 }  // namespace
 
 struct Discriminator::Impl {
@@ -112,33 +143,50 @@ struct Discriminator::Impl {
         encoder(grid),
         spec(encoder.spec()),
         net(NetworkConfigOf(encoder.spec(), config)),
-        optimizer(net->parameters(), torch::optim::AdamOptions(config.learning_rate)) {}
+        optimizer(net->parameters(), torch::optim::AdamOptions(config.learning_rate)),
+        pool(config.compute_threads, "rilo-disc") {
+    for (int s = 1; s < config.compute_threads; ++s) {
+      replicas.emplace_back(NetworkConfigOf(encoder.spec(), config));
+      shard_encoders.emplace_back(grid);
+    }
+  }
+
+  // Shard 0 computes on the master, shard s > 0 on replica s - 1, each with its own encoder.
+  DiscriminatorNetworkImpl& NetOf(int shard) {
+    return shard == 0 ? *net : *replicas[static_cast<size_t>(shard - 1)];
+  }
+  env::GridObservationEncoder& EncoderOf(int shard) {
+    return shard == 0 ? encoder : shard_encoders[static_cast<size_t>(shard - 1)];
+  }
 
   // Observations of every state of `t`, written at row `at` of maps [N, H, W] / features [N, F].
-  void Write(const Trajectory& t, int64_t at, float* maps, float* features) {
+  void Write(const Trajectory& t, int64_t at, float* maps, float* features,
+             env::GridObservationEncoder& observations) {
     const env::GridMap map =
         env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
-    encoder.SetMap(map);
+    observations.SetMap(map);
     const auto map_floats = static_cast<int64_t>(spec.map_floats());
     const int64_t f = spec.num_features;
     for (int i = 0; i < t.positions_size(); ++i) {
       const int cell = t.positions(i);
-      encoder.Write(cell / map.width, cell % map.width, maps + (at + i) * map_floats,
-                    features + (at + i) * f);
+      observations.Write(cell / map.width, cell % map.width, maps + (at + i) * map_floats,
+                         features + (at + i) * f);
     }
   }
 
-  // D's logits for the pairs of `batch`, in order (each state embedded once).
-  torch::Tensor Logits(const PairBatch& batch) {
+  // `d`'s logits for the pairs of `batch`, in order (each state embedded once). Each shard
+  // thread encodes with an encoder of its own (the encoder's map is per call).
+  torch::Tensor Logits(DiscriminatorNetworkImpl& d, const PairBatch& batch,
+                       env::GridObservationEncoder& observations) {
     const int64_t n = batch.rows();
     torch::Tensor maps = torch::zeros({n, spec.height, spec.width});
     torch::Tensor features = torch::zeros({n, spec.num_features});
     int64_t at = 0;
     for (const Trajectory* t : batch.trajectories()) {
-      Write(*t, at, maps.data_ptr<float>(), features.data_ptr<float>());
+      Write(*t, at, maps.data_ptr<float>(), features.data_ptr<float>(), observations);
       at += t->positions_size();
     }
-    return net->PairLogits(net->Embed(maps, features), batch.first(), batch.second());
+    return d.PairLogits(d.Embed(maps, features), batch.first(), batch.second());
   }
 
   env::GridConfig env;
@@ -146,6 +194,9 @@ struct Discriminator::Impl {
   env::ObservationSpec spec;
   DiscriminatorNetwork net;
   model::FusedAdam optimizer;
+  std::vector<DiscriminatorNetwork> replicas;  // shards 1 ...: copies taken at each update
+  std::vector<env::GridObservationEncoder> shard_encoders;
+  ShardPool pool;
 };
 
 Discriminator::Discriminator(const env::GridConfig& env, const DiscriminatorConfig& config,
@@ -209,34 +260,83 @@ ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch)
     expert_pairs.push_back(BuildPairs(config_.method, t->positions_size(), config_.pairs, rng_));
   }
 
-  // D's logits before its update (Algorithm 1). The trained group (trained learner episodes,
-  // then the expert demos) keeps its graph for the update; the rest is scored without one.
-  PairBatch trained, scored_only;
-  for (size_t i = 0; i < n; ++i)
-    (trains[i] ? trained : scored_only).Add(learner[i], learner_pairs[i]);
-  const int64_t n_learner = trained.num_pairs();
-  for (size_t i = 0; i < experts.size(); ++i) trained.Add(experts[i], expert_pairs[i]);
+  // D's logits before its update (Algorithm 1), in shards of about equal state counts. The
+  // trained group (trained learner episodes, then the expert demos) keeps its graph for the
+  // update; the other learner episodes are scored without one. Each side's loss is its mean
+  // BCE over the whole batch's pairs, so the shards' gradients sum to the one-thread update's.
+  std::vector<const Trajectory*> trained_learner, other_learner;
+  std::vector<const TrajectoryPairs*> trained_pairs, other_pairs;
+  for (size_t i = 0; i < n; ++i) {
+    (trains[i] ? trained_learner : other_learner).push_back(learner[i]);
+    (trains[i] ? trained_pairs : other_pairs).push_back(&learner_pairs[i]);
+  }
+  int64_t n_learner = 0, n_expert = 0;
+  for (const TrajectoryPairs* p : trained_pairs) n_learner += static_cast<int64_t>(p->pairs.size());
+  for (const TrajectoryPairs& p : expert_pairs) n_expert += static_cast<int64_t>(p.pairs.size());
+  const int shards = impl_->pool.shards();
+  const std::vector<int64_t> learner_bounds = ShardBounds(trained_learner, shards);
+  const std::vector<int64_t> expert_bounds = ShardBounds(experts, shards);
+  const std::vector<int64_t> other_bounds = ShardBounds(other_learner, shards);
+  std::vector<ShardPart> parts(static_cast<size_t>(shards));
+  for (int sh = 0; sh < shards; ++sh) {
+    ShardPart& part = parts[static_cast<size_t>(sh)];
+    const auto range = [sh](const std::vector<int64_t>& bounds) {
+      return std::pair{static_cast<size_t>(bounds[static_cast<size_t>(sh)]),
+                       static_cast<size_t>(bounds[static_cast<size_t>(sh) + 1])};
+    };
+    for (auto [k, end] = range(learner_bounds); k < end; ++k) {
+      part.trained.Add(trained_learner[k], *trained_pairs[k]);
+    }
+    part.learner_pairs = part.trained.num_pairs();
+    for (auto [k, end] = range(expert_bounds); k < end; ++k) {
+      part.trained.Add(experts[k], expert_pairs[k]);
+    }
+    for (auto [k, end] = range(other_bounds); k < end; ++k) {
+      part.scored_only.Add(other_learner[k], *other_pairs[k]);
+    }
+  }
   impl_->net->train();
-  const torch::Tensor logits = impl_->Logits(trained);
-  torch::Tensor other_logits;
-  if (!scored_only.empty()) {
-    torch::NoGradGuard no_grad;
-    other_logits = impl_->Logits(scored_only);
-  }
-  const int64_t n_expert = logits.size(0) - n_learner;
-  const torch::Tensor learner_logits = logits.slice(0, 0, n_learner);
-  const torch::Tensor expert_logits = logits.slice(0, n_learner);
+  impl_->optimizer.zero_grad();
+  for (int r = 1; r < shards; ++r) model::CopyParameters(*impl_->net, impl_->NetOf(r));
+  impl_->pool.Run([&](int sh) {
+    ShardPart& part = parts[static_cast<size_t>(sh)];
+    DiscriminatorNetworkImpl& d = impl_->NetOf(sh);
+    env::GridObservationEncoder& observations = impl_->EncoderOf(sh);
+    d.train();
+    if (!part.scored_only.empty()) {
+      torch::NoGradGuard no_grad;
+      part.other_logits = impl_->Logits(d, part.scored_only, observations);
+    }
+    if (part.trained.empty()) return;
+    const torch::Tensor logits = impl_->Logits(d, part.trained, observations);
+    const torch::Tensor l = logits.slice(0, 0, part.learner_pairs);
+    const torch::Tensor e = logits.slice(0, part.learner_pairs);
+    torch::Tensor loss = torch::zeros({});
+    const auto sum = torch::Reduction::Sum;
+    if (l.numel() > 0) {
+      loss = loss + torch::binary_cross_entropy_with_logits(l, torch::zeros_like(l), {}, {}, sum) /
+                        static_cast<double>(n_learner);
+    }
+    if (e.numel() > 0) {
+      loss = loss + torch::binary_cross_entropy_with_logits(e, torch::ones_like(e), {}, {}, sum) /
+                        static_cast<double>(n_expert);
+    }
+    if (sh > 0) d.zero_grad();
+    if (loss.requires_grad()) loss.backward();
+    part.loss = loss.detach();
+    part.learner_logits = l.detach();
+    part.expert_logits = e.detach();
+  });
+  const torch::Tensor learner_logits = Concatenated(parts, &ShardPart::learner_logits);
+  const torch::Tensor expert_logits = Concatenated(parts, &ShardPart::expert_logits);
+  const torch::Tensor other_logits = Concatenated(parts, &ShardPart::other_logits);
 
-  const torch::Tensor trained_d = torch::sigmoid(learner_logits.detach()).to(torch::kFloat64);
+  const torch::Tensor trained_d = torch::sigmoid(learner_logits).to(torch::kFloat64);
   const double* d_trained = trained_d.data_ptr<double>();
-  torch::Tensor other_d;
-  const double* d_other = nullptr;
-  int64_t learner_below = (learner_logits.detach() < 0).sum().item<int64_t>();
-  if (other_logits.defined()) {
-    other_d = torch::sigmoid(other_logits).to(torch::kFloat64);
-    d_other = other_d.data_ptr<double>();
-    learner_below += (other_logits < 0).sum().item<int64_t>();
-  }
+  const torch::Tensor other_d = torch::sigmoid(other_logits).to(torch::kFloat64);
+  const double* d_other = other_d.data_ptr<double>();
+  const int64_t learner_below =
+      (learner_logits < 0).sum().item<int64_t>() + (other_logits < 0).sum().item<int64_t>();
   std::vector<std::vector<double>> rewards;
   double mu_sum = 0, mu_sq = 0;
   int64_t steps = 0, learner_scored_pairs = 0;
@@ -271,24 +371,21 @@ ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch)
         static_cast<double>(learner_below) / static_cast<double>(learner_scored_pairs);
   }
 
-  torch::Tensor loss = torch::zeros({});
-  if (n_learner > 0) {
-    loss = loss + torch::binary_cross_entropy_with_logits(learner_logits,
-                                                          torch::zeros_like(learner_logits));
-  }
   if (n_expert > 0) {
-    loss = loss +
-           torch::binary_cross_entropy_with_logits(expert_logits, torch::ones_like(expert_logits));
-    metrics.expert_accuracy =
-        (expert_logits.detach() > 0).to(torch::kFloat64).mean().item<double>();
+    metrics.expert_accuracy = (expert_logits > 0).to(torch::kFloat64).mean().item<double>();
+  }
+  double loss = 0;
+  for (int sh = 0; sh < shards; ++sh) {
+    const ShardPart& part = parts[static_cast<size_t>(sh)];
+    if (!part.loss.defined()) continue;
+    loss += part.loss.item<double>();
+    if (sh > 0) model::AddGradients(impl_->NetOf(sh), *impl_->net);
   }
   if (n_learner + n_expert > 0) {
-    impl_->optimizer.zero_grad();
-    loss.backward();
     impl_->optimizer.step();
     ++updates_;
   }
-  metrics.loss = loss.item<double>();
+  metrics.loss = loss;
   return metrics;
 }
 
@@ -300,7 +397,9 @@ std::vector<double> Discriminator::PairProbabilities(const Trajectory& trajector
       BuildPairs(config_.method, trajectory.positions_size(), config_.pairs, rng);
   PairBatch one;
   one.Add(&trajectory, pairs);
-  const torch::Tensor p = torch::sigmoid(impl_->Logits(one)).to(torch::kFloat64).contiguous();
+  const torch::Tensor p = torch::sigmoid(impl_->Logits(*impl_->net, one, impl_->encoder))
+                              .to(torch::kFloat64)
+                              .contiguous();
   return {p.data_ptr<double>(), p.data_ptr<double>() + p.numel()};
 }
 

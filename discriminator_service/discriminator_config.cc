@@ -28,6 +28,10 @@ void ValidateDiscriminatorConfig(const DiscriminatorConfig& config) {
                      " is invalid; accepted: 0 (every scored episode, the paper's) to " +
                      std::to_string(kMaxTrainEpisodes));
   }
+  if (config.compute_threads < 1 || config.compute_threads > kMaxComputeThreads) {
+    throw InputError("discriminator compute_threads = " + std::to_string(config.compute_threads) +
+                     " is invalid; accepted: 1 to " + std::to_string(kMaxComputeThreads));
+  }
   if (config.norm_groups < 0 || (config.norm_groups > 0 && config.channels % config.norm_groups)) {
     throw InputError("discriminator norm_groups = " + std::to_string(config.norm_groups) +
                      " is invalid; accepted: 0 or a divisor of channels (" +

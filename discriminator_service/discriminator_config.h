@@ -31,8 +31,15 @@ struct DiscriminatorConfig {
   // from the same D either way; what a smaller minibatch saves is the backward pass and the
   // expert encodings (docs/performance.md).
   int train_episodes = 0;
+  // Threads of D's update: the batch's episodes split into shards of about equal state
+  // counts, each encoded and back-propagated on its own copy of D, the gradients summed (as
+  // the learner's compute_threads; the same update up to float rounding).
+  int compute_threads = 1;
   uint64_t seed = 1;
 };
+
+// The most compute_threads accepted.
+inline constexpr int kMaxComputeThreads = 16;
 
 // The largest train_episodes accepted (the largest scored batch, runner's discriminator_batch).
 inline constexpr int kMaxTrainEpisodes = 4096;

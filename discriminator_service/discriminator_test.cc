@@ -291,6 +291,49 @@ TEST(DiscriminatorTest, AMinibatchAsLargeAsTheBatchIsTheFullUpdate) {
   ExpectNear(Probe(d_full, demos[0]), Probe(d_same, demos[0]), 0.0, "after two updates");
 }
 
+// D's update split over 2 or 3 threads (each shard on its own copy of D, gradients summed)
+// is the one-thread update up to float rounding: the same rewards, the same D afterwards.
+TEST(DiscriminatorTest, ShardedUpdatesMatchTheOneThreadUpdate) {
+  model::UseOneComputeThread();
+  const env::GridConfig env = SmallGridF();
+  const std::vector<Trajectory> demos = PlannerDemos(env, 20, "sharded.tfrecord");
+  for (int train_episodes : {0, 3}) {
+    const auto run = [&](int threads, std::vector<std::vector<float>>* rewards) {
+      DiscriminatorConfig config = SmallConfig(ImitationMethod::kAtd);
+      config.train_episodes = train_episodes;
+      config.compute_threads = threads;
+      Discriminator d(env, config, demos);
+      double loss = 0;
+      for (uint64_t seed : {51, 52, 53}) {
+        std::vector<TrajectoryMessage> batch = RandomEpisodes(env, 10, true, seed);
+        loss += d.ScoreAndTrain(&batch).loss;
+        for (const TrajectoryMessage& m : batch) {
+          const auto& r = m.trajectory().imitation_rewards();
+          rewards->emplace_back(r.begin(), r.end());
+        }
+      }
+      std::vector<double> probe = Probe(d, demos[1]);
+      probe.push_back(loss);
+      return probe;
+    };
+    std::vector<std::vector<float>> one_rewards;
+    const std::vector<double> one = run(1, &one_rewards);
+    for (int threads : {2, 3}) {
+      const std::string what =
+          std::to_string(threads) + " threads, train_episodes " + std::to_string(train_episodes);
+      std::vector<std::vector<float>> rewards;
+      ExpectNear(run(threads, &rewards), one, 1e-5, what);
+      ASSERT_EQ(rewards.size(), one_rewards.size()) << what;
+      for (size_t i = 0; i < rewards.size(); ++i) {
+        ASSERT_EQ(rewards[i].size(), one_rewards[i].size()) << what;
+        for (size_t k = 0; k < rewards[i].size(); ++k) {
+          EXPECT_NEAR(rewards[i][k], one_rewards[i][k], 1e-4) << what << " episode " << i;
+        }
+      }
+    }
+  }
+}
+
 TEST(DiscriminatorTest, CheckpointRoundTripRestoresScores) {
   torch::manual_seed(0);
   const env::GridConfig env = SmallGridF();
@@ -380,6 +423,11 @@ TEST(DiscriminatorConfigTest, TrainEpisodesAreBounded) {
   DiscriminatorConfig config;
   config.train_episodes = kMaxTrainEpisodes;
   EXPECT_NO_THROW(ValidateDiscriminatorConfig(config));
+  config.compute_threads = kMaxComputeThreads + 1;
+  EXPECT_THROW(ValidateDiscriminatorConfig(config), InputError);
+  config.compute_threads = 0;
+  EXPECT_THROW(ValidateDiscriminatorConfig(config), InputError);
+  config.compute_threads = 1;
   for (int bad : {-1, kMaxTrainEpisodes + 1}) {
     config.train_episodes = bad;
     try {

@@ -7,15 +7,16 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "common/shard_pool.h"
 #include "env/grid_map.h"
 #include "env/grid_observation.h"
 #include "learner/a2c_loss.h"
 #include "learner/returns.h"
 #include "learner/reward_assembly.h"
 #include "learner/schedule.h"
-#include "learner/shard_pool.h"
 #include "model/fused_adam.h"
 #include "model/policy_network.h"
+#include "model/replicas.h"
 #include "model/weights.h"
 
 namespace rilo::learner {
@@ -97,7 +98,7 @@ struct Learner::Impl {
         encoder(env),
         net(network),
         optimizer(net->parameters(), torch::optim::AdamOptions(lr)),
-        pool(shards) {
+        pool(shards, "rilo-learner") {
     for (int s = 1; s < shards; ++s) replicas.emplace_back(network);
   }
 
@@ -107,30 +108,12 @@ struct Learner::Impl {
 
   // The first `count` replicas take the master's weights.
   void SyncReplicas(int count) {
-    torch::NoGradGuard no_grad;
-    const std::vector<torch::Tensor> master = net->parameters();
-    for (int r = 0; r < count; ++r) {
-      const std::vector<torch::Tensor> copy = replicas[static_cast<size_t>(r)]->parameters();
-      for (size_t i = 0; i < master.size(); ++i) copy[i].copy_(master[i]);
-    }
+    for (int r = 0; r < count; ++r) model::CopyParameters(*net, *replicas[static_cast<size_t>(r)]);
   }
 
   // The master's gradients become the sum over itself and the first `count` replicas.
   void AddReplicaGradients(int count) {
-    torch::NoGradGuard no_grad;
-    std::vector<torch::Tensor> master = net->parameters();
-    for (int r = 0; r < count; ++r) {
-      const std::vector<torch::Tensor> copy = replicas[static_cast<size_t>(r)]->parameters();
-      for (size_t i = 0; i < master.size(); ++i) {
-        const torch::Tensor& g = copy[i].grad();
-        if (!g.defined()) continue;
-        if (master[i].grad().defined()) {
-          master[i].mutable_grad().add_(g);
-        } else {
-          master[i].mutable_grad() = g.clone();
-        }
-      }
-    }
+    for (int r = 0; r < count; ++r) model::AddGradients(*replicas[static_cast<size_t>(r)], *net);
   }
 
   env::GridConfig env;

@@ -1,7 +1,8 @@
 # rilo_model: the LibTorch networks shared by actors (inference) and the learner (training).
 # Only files that need LibTorch include it; network_config.h does not.
 rilo_library(rilo_model
-  SRCS compute_threads.cc network_config.cc policy_network.cc state_encoder.cc policy_snapshot.cc residual_norm_relu.cc fused_adam.cc weights.cc
+  SRCS compute_threads.cc network_config.cc policy_network.cc state_encoder.cc policy_snapshot.cc residual_norm_relu.cc fused_adam.cc replicas.cc
+       weights.cc
   DEPS rilo_common rilo_env rilo_proto ${TORCH_LIBRARIES})
 
 rilo_test(model_test

@@ -79,10 +79,19 @@ void RemoveRunFiles(const std::string& dir) {
 }
 
 const std::vector<std::string>& ResumableFields() {
-  static const std::vector<std::string> fields = {
-      "env_steps",           "learning_rate_end", "learning_rate_decay_steps", "entropy_coef_end",
-      "entropy_decay_steps", "checkpoint_every",  "keep_checkpoints",          "actors",
-      "envs_per_actor",      "max_policy_lag",    "learner_threads",           "precision"};
+  static const std::vector<std::string> fields = {"env_steps",
+                                                  "learning_rate_end",
+                                                  "learning_rate_decay_steps",
+                                                  "entropy_coef_end",
+                                                  "entropy_decay_steps",
+                                                  "checkpoint_every",
+                                                  "keep_checkpoints",
+                                                  "actors",
+                                                  "envs_per_actor",
+                                                  "max_policy_lag",
+                                                  "learner_threads",
+                                                  "precision",
+                                                  "discriminator_threads"};
   return fields;
 }
 

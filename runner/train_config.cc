@@ -170,6 +170,11 @@ int LearnerThreadsOf(const TrainConfig& c) {
   return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
 }
 
+int DiscriminatorThreadsOf(const TrainConfig& c) {
+  if (c.discriminator_threads() != 0) return c.discriminator_threads();
+  return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+}
+
 learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
   learner::LearnerConfig l;
   l.gamma = c.gamma();
@@ -223,6 +228,7 @@ discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
   d.precision = PrecisionOf(c);
   d.channels = c.discriminator_channels();
   d.train_episodes = c.discriminator_train_episodes();
+  d.compute_threads = DiscriminatorThreadsOf(c);
   d.norm_groups = c.norm_groups();
   d.seed = DeriveSeed(c.seed(), 77);
   discriminator::ValidateDiscriminatorConfig(d);
@@ -233,6 +239,10 @@ void ValidateTrainConfig(const TrainConfig& c) {
   Require(c.learner_threads() >= 0 && c.learner_threads() <= learner::kMaxComputeThreads,
           "learner_threads", std::to_string(c.learner_threads()),
           "0 (two on two cores or more) to " + std::to_string(learner::kMaxComputeThreads));
+  Require(c.discriminator_threads() >= 0 &&
+              c.discriminator_threads() <= discriminator::kMaxComputeThreads,
+          "discriminator_threads", std::to_string(c.discriminator_threads()),
+          "0 (two on two cores or more) to " + std::to_string(discriminator::kMaxComputeThreads));
   GridConfigOf(c);
   NetworkConfigOf(c);
   LearnerConfigOf(c);

@@ -32,6 +32,8 @@ learner::LearnerConfig LearnerConfigOf(const TrainConfig& config);
 model::Precision PrecisionOf(const TrainConfig& config);
 // learner_threads, with 0 resolved for this machine.
 int LearnerThreadsOf(const TrainConfig& config);
+// discriminator_threads with 0 resolved the same way.
+int DiscriminatorThreadsOf(const TrainConfig& config);
 actor::ActorConfig ActorConfigOf(const TrainConfig& config, int actor_id);
 // The discriminator's settings (used only when config.demos() is set).
 discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& config);

@@ -336,6 +336,8 @@ grep -q "step 3: #0 (s0, s3)" <<<"$("$rilo" reward --method rtgd --states 4)" &&
 expect_fail "need 2" reward --method csd --states 3 --d "0.5"
 expect_fail "'2' is not a D output" reward --method csd --states 3 --d "0.5 2"
 expect_fail "gail" train "${imitation[@]}" --method gail --out "$tmp/never"
+expect_fail "discriminator_threads = 17 is invalid; accepted: 0 (two on two cores or more) to 16" \
+  train "${imitation[@]}" --disc-threads 17 --out "$tmp/never"
 expect_fail "discriminator_train_episodes = 9 is invalid; accepted: 0 (every scored episode) to discriminator_batch (8)" \
   train "${imitation[@]}" --disc-train-episodes 9 --out "$tmp/never"
 # D on a minibatch of the scored episodes trains, is stored in the run config, and resumes.

@@ -1,4 +1,4 @@
-#include "learner/shard_pool.h"
+#include "common/shard_pool.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,12 +6,18 @@
 #include "common/check.h"
 #include "common/thread_name.h"
 
-namespace rilo::learner {
+namespace rilo {
 
-ShardPool::ShardPool(int shards) : shards_(shards), failures_(static_cast<size_t>(shards)) {
+ShardPool::ShardPool(int shards, const std::string& name)
+    : shards_(shards), failures_(static_cast<size_t>(shards)) {
   RILO_CHECK(shards >= 1) << "a shard pool needs at least one shard, got " << shards;
   helpers_.reserve(static_cast<size_t>(shards - 1));
-  for (int s = 1; s < shards; ++s) helpers_.emplace_back([this, s] { Helper(s); });
+  for (int s = 1; s < shards; ++s) {
+    helpers_.emplace_back([this, s, name] {
+      NameThisThread(name + "-" + std::to_string(s));
+      Helper(s);
+    });
+  }
 }
 
 ShardPool::~ShardPool() {
@@ -24,7 +30,6 @@ ShardPool::~ShardPool() {
 }
 
 void ShardPool::Helper(int shard) {
-  NameThisThread("rilo-shard-" + std::to_string(shard));
   long seen = 0;
   while (true) {
     const std::function<void(int)>* task = nullptr;
@@ -104,4 +109,4 @@ std::vector<int64_t> ShardColumns(const std::vector<int64_t>& lengths, int shard
   return bounds;
 }
 
-}  // namespace rilo::learner
+}  // namespace rilo

@@ -1,4 +1,4 @@
-#include "learner/shard_pool.h"
+#include "common/shard_pool.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
-namespace rilo::learner {
+namespace rilo {
 namespace {
 
 TEST(ShardPoolTest, RunsEveryShardOnceEachOnItsOwnThread) {
@@ -76,4 +76,4 @@ TEST(ShardColumnsTest, NeverMakesAnEmptyShard) {
 }
 
 }  // namespace
-}  // namespace rilo::learner
+}  // namespace rilo

@@ -1,26 +1,27 @@
-// A fork-join pool for the learner's data-parallel update: Run(fn) calls fn(0) on the
-// caller's thread and fn(1) ... fn(shards - 1) on helper threads, one each, and returns when
-// all have returned. The helpers live as long as the pool, so an update starts no thread.
-// An exception thrown by any shard is rethrown by Run (the first one, by shard index) after
+// A fork-join pool for data-parallel updates (the learner's and the discriminator's): Run(fn)
+// calls fn(0) on the caller's thread and fn(1) ... fn(shards - 1) on helper threads, one each,
+// and returns when all have returned. The helpers live as long as the pool, so an update starts no
+// thread. An exception thrown by any shard is rethrown by Run (the first one, by shard index) after
 // every shard has finished; the pool stays usable.
-// Thread safety: Run is called by one thread at a time (the learner's).
-#ifndef RILO_LEARNER_SHARD_POOL_H_
-#define RILO_LEARNER_SHARD_POOL_H_
+// Thread safety: Run is called by one thread at a time (the role's).
+#ifndef RILO_COMMON_SHARD_POOL_H_
+#define RILO_COMMON_SHARD_POOL_H_
 
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
-namespace rilo::learner {
+namespace rilo {
 
 class ShardPool {
  public:
-  // shards >= 1; shards - 1 helper threads are started.
-  explicit ShardPool(int shards);
+  // shards >= 1; shards - 1 helper threads are started, named `name`-1, `name`-2, ...
+  explicit ShardPool(int shards, const std::string& name = "rilo-shard");
   ~ShardPool();
   ShardPool(const ShardPool&) = delete;
   ShardPool& operator=(const ShardPool&) = delete;
@@ -48,6 +49,6 @@ class ShardPool {
 // is episodes [b_i, b_i+1)), k = min(shards, n).
 std::vector<int64_t> ShardColumns(const std::vector<int64_t>& lengths, int shards);
 
-}  // namespace rilo::learner
+}  // namespace rilo
 
-#endif  // RILO_LEARNER_SHARD_POOL_H_
+#endif  // RILO_COMMON_SHARD_POOL_H_
