@@ -4,8 +4,9 @@
 // the same batch's learner pairs (label 0), as the paper's Algorithm 1 does: the rewards come
 // from D before its update. With train_episodes set, the step uses a random minibatch of the
 // batch's learner episodes (and as many expert demos) instead. tau = 0 trajectories pass
-// through untouched.
-// Thread safety: one thread at a time.
+// through untouched. The update runs on config.compute_threads threads (the batch in shards,
+// each on its own copy of D, the gradients summed).
+// Thread safety: one calling thread at a time.
 #ifndef RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_H_
 #define RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_H_
 
