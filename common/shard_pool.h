@@ -18,6 +18,10 @@
 
 namespace rilo {
 
+// The most shards a pool is asked for by a role's settings (learner and discriminator threads):
+// beyond the cores of any machine here, and each shard holds a copy of the network.
+inline constexpr int kMaxShards = 16;
+
 class ShardPool {
  public:
   // shards >= 1; shards - 1 helper threads are started, named `name`-1, `name`-2, ...

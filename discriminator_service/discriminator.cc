@@ -295,7 +295,6 @@ ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch)
       part.scored_only.Add(other_learner[k], *other_pairs[k]);
     }
   }
-  impl_->net->train();
   impl_->optimizer.zero_grad();
   for (int r = 1; r < shards; ++r) model::CopyParameters(*impl_->net, impl_->NetOf(r));
   impl_->pool.Run([&](int sh) {

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "common/shard_pool.h"
 #include "discriminator_service/imitation_reward.h"
 #include "model/network_config.h"
 
@@ -38,8 +39,8 @@ struct DiscriminatorConfig {
   uint64_t seed = 1;
 };
 
-// The most compute_threads accepted.
-inline constexpr int kMaxComputeThreads = 16;
+// The most compute_threads accepted (the learner's bound too).
+inline constexpr int kMaxComputeThreads = kMaxShards;
 
 // The largest train_episodes accepted (the largest scored batch, runner's discriminator_batch).
 inline constexpr int kMaxTrainEpisodes = 4096;

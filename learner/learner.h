@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/shard_pool.h"
 #include "env/grid_config.h"
 #include "model/network_config.h"
 #include "rilo/messages.pb.h"
@@ -56,7 +57,7 @@ struct LearnerConfig {
   int compute_threads = 1;
 };
 
-inline constexpr int kMaxComputeThreads = 16;
+inline constexpr int kMaxComputeThreads = kMaxShards;
 
 void ValidateLearnerConfig(const LearnerConfig& config);
 

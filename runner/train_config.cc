@@ -165,15 +165,24 @@ model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& c) {
   return n;
 }
 
-int LearnerThreadsOf(const TrainConfig& c) {
-  if (c.learner_threads() != 0) return c.learner_threads();
+namespace {
+
+// A role's threads setting: 0 is two on a machine of two cores or more, else one.
+int ThreadsOf(int32_t requested) {
+  if (requested != 0) return requested;
   return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
 }
 
-int DiscriminatorThreadsOf(const TrainConfig& c) {
-  if (c.discriminator_threads() != 0) return c.discriminator_threads();
-  return std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+void RequireThreads(int32_t requested, const std::string& field) {
+  Require(requested >= 0 && requested <= kMaxShards, field, std::to_string(requested),
+          "0 (two on two cores or more) to " + std::to_string(kMaxShards));
 }
+
+}  // namespace
+
+int LearnerThreadsOf(const TrainConfig& c) { return ThreadsOf(c.learner_threads()); }
+
+int DiscriminatorThreadsOf(const TrainConfig& c) { return ThreadsOf(c.discriminator_threads()); }
 
 learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
   learner::LearnerConfig l;
@@ -236,13 +245,8 @@ discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
 }
 
 void ValidateTrainConfig(const TrainConfig& c) {
-  Require(c.learner_threads() >= 0 && c.learner_threads() <= learner::kMaxComputeThreads,
-          "learner_threads", std::to_string(c.learner_threads()),
-          "0 (two on two cores or more) to " + std::to_string(learner::kMaxComputeThreads));
-  Require(c.discriminator_threads() >= 0 &&
-              c.discriminator_threads() <= discriminator::kMaxComputeThreads,
-          "discriminator_threads", std::to_string(c.discriminator_threads()),
-          "0 (two on two cores or more) to " + std::to_string(discriminator::kMaxComputeThreads));
+  RequireThreads(c.learner_threads(), "learner_threads");
+  RequireThreads(c.discriminator_threads(), "discriminator_threads");
   GridConfigOf(c);
   NetworkConfigOf(c);
   LearnerConfigOf(c);
