@@ -63,4 +63,17 @@ fs::path LoadNewestCheckpoint(const fs::path& dir, const std::string& prefix,
   return {};
 }
 
+fs::path RestoreNewestCheckpoint(const fs::path& dir, const std::string& prefix,
+                                 const std::string& role,
+                                 const std::function<void(const std::string&)>& load,
+                                 std::FILE* warnings) {
+  const size_t count = CheckpointFiles(dir, prefix).size();
+  fs::path loaded = LoadNewestCheckpoint(dir, prefix, load, warnings);
+  if (loaded.empty() && count > 0) {
+    throw DataError(dir.string() + " has " + std::to_string(count) + " " + role +
+                    " checkpoint(s) (" + prefix + "-*.pt) and none of them loads; cannot resume");
+  }
+  return loaded;
+}
+
 }  // namespace rilo::runner

@@ -34,6 +34,14 @@ std::filesystem::path LoadNewestCheckpoint(const std::filesystem::path& dir,
                                            const std::function<void(const std::string&)>& load,
                                            std::FILE* warnings);
 
+// What a resume does with a role's checkpoints: LoadNewestCheckpoint, and a DataError naming
+// `dir` and `role` when checkpoints with `prefix` exist but none loads. Returns the path
+// loaded, or an empty path when there are none (a role may have written none yet).
+std::filesystem::path RestoreNewestCheckpoint(const std::filesystem::path& dir,
+                                              const std::string& prefix, const std::string& role,
+                                              const std::function<void(const std::string&)>& load,
+                                              std::FILE* warnings);
+
 }  // namespace rilo::runner
 
 #endif  // RILO_RUNNER_CHECKPOINT_FILES_H_

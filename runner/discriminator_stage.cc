@@ -29,15 +29,12 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
   discriminator_ = std::make_unique<discriminator::Discriminator>(
       grid, DiscriminatorConfigOf(config), std::move(demos));
   if (resume) {
-    const bool none = CheckpointFiles(checkpoint_dir_, kDiscriminatorCheckpoint).empty();
-    const std::filesystem::path loaded = LoadNewestCheckpoint(
-        checkpoint_dir_, kDiscriminatorCheckpoint,
+    const std::filesystem::path loaded = RestoreNewestCheckpoint(
+        checkpoint_dir_, kDiscriminatorCheckpoint, "discriminator",
         [&](const std::string& archive) { discriminator_->LoadCheckpoint(archive); }, stderr);
     if (!loaded.empty()) {
       std::fprintf(log, "discriminator resumed from %s: %lld updates\n", loaded.c_str(),
                    static_cast<long long>(discriminator_->updates()));
-    } else if (!none) {
-      throw DataError(checkpoint_dir_.string() + " has no discriminator checkpoint that loads");
     }
   }
   discriminator::DiscriminatorServiceConfig service_config;

@@ -20,6 +20,7 @@
 
 #include "common/error.h"
 #include "common/file_util.h"
+#include "runner/checkpoint_files.h"
 #include "runner/metrics_writer.h"
 #include "runner/run_folder.h"
 #include "runner/train_config.h"
@@ -199,6 +200,53 @@ TEST_F(TrainingRunTest, SessionsInTheSameSecondEachGetAnEventFile) {
     files += entry.path().filename().string().rfind("events.out.tfevents.", 0) == 0;
   }
   EXPECT_EQ(files, 2);
+}
+
+// What a resume does with one role's checkpoints: the newest whole one that the role accepts;
+// none at all is no error (the role may have written none yet); some but none loading is.
+TEST_F(TrainingRunTest, RestoreTakesTheNewestCheckpointThatLoadsAndRefusesWhenNoneDoes) {
+  const fs::path dir = fs::path(dir_) / "checkpoints";
+  fs::create_directories(dir);
+  std::FILE* warnings = log_;
+  std::string loaded;
+  auto accept_good = [&](const std::string& archive) {
+    if (archive != "good") throw InputError("not a checkpoint of this role");
+    loaded = archive;
+  };
+  EXPECT_TRUE(
+      runner::RestoreNewestCheckpoint(dir, "disc", "discriminator", accept_good, warnings).empty());
+  runner::WriteCheckpointFile(dir / runner::CheckpointFileName("disc", 3), "good");
+  runner::WriteCheckpointFile(dir / runner::CheckpointFileName("disc", 7), "refused");
+  WriteFileAtomically((dir / runner::CheckpointFileName("disc", 9)).string(), "torn");
+  EXPECT_EQ(runner::RestoreNewestCheckpoint(dir, "disc", "discriminator", accept_good, warnings),
+            dir / runner::CheckpointFileName("disc", 3));
+  EXPECT_EQ(loaded, "good");
+  fs::remove(dir / runner::CheckpointFileName("disc", 3));
+  try {
+    runner::RestoreNewestCheckpoint(dir, "disc", "discriminator", accept_good, warnings);
+    FAIL() << "restored from checkpoints none of which loads";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 discriminator checkpoint(s)"), std::string::npos)
+        << e.what();
+  }
+  // Another role's checkpoints in the folder are not this role's.
+  EXPECT_TRUE(
+      runner::RestoreNewestCheckpoint(dir, "ckpt", "learner", accept_good, warnings).empty());
+}
+
+// A learner with no checkpoint to resume from is refused before the folder is touched.
+TEST_F(TrainingRunTest, AResumeWithoutALearnerCheckpointIsRefused) {
+  fs::create_directories(fs::path(dir_) / "checkpoints");
+  WriteFileAtomically((fs::path(dir_) / "config.pbtxt").string(),
+                      runner::FormatTrainConfig(SmallConfig()));
+  const std::atomic<bool> stop{false};
+  try {
+    runner::RunTraining(SmallConfig(), Options(true), stop);
+    FAIL() << "resumed without a checkpoint";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("no learner checkpoint"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(fs::path(dir_) / "metrics.csv"));
 }
 
 TEST(RunFolderTest, EveryResumableFieldIsAConfigField) {
