@@ -79,19 +79,15 @@ void RemoveRunFiles(const std::string& dir) {
 }
 
 const std::vector<std::string>& ResumableFields() {
-  static const std::vector<std::string> fields = {"env_steps",
-                                                  "learning_rate_end",
-                                                  "learning_rate_decay_steps",
-                                                  "entropy_coef_end",
-                                                  "entropy_decay_steps",
-                                                  "checkpoint_every",
-                                                  "keep_checkpoints",
-                                                  "actors",
-                                                  "envs_per_actor",
-                                                  "max_policy_lag",
-                                                  "learner_threads",
-                                                  "precision",
-                                                  "discriminator_threads"};
+  static const std::vector<std::string> fields = [] {
+    std::vector<std::string> names;
+    const google::protobuf::Descriptor* descriptor = TrainConfig::descriptor();
+    for (int i = 0; i < descriptor->field_count(); ++i) {
+      const google::protobuf::FieldDescriptor* field = descriptor->field(i);
+      if (field->options().GetExtension(rilo::resumable)) names.push_back(field->name());
+    }
+    return names;
+  }();
   return fields;
 }
 

@@ -38,7 +38,8 @@ std::vector<std::string> RunFiles(const std::string& dir);
 // Removes every run file of `dir` (a start over with --force).
 void RemoveRunFiles(const std::string& dir);
 
-// The TrainConfig fields a resume may change, and the same as one comma-separated line.
+// The TrainConfig fields a resume may change (those marked (resumable) in the proto), and the
+// same as one comma-separated line.
 const std::vector<std::string>& ResumableFields();
 std::string ResumableFieldList();
 
