@@ -6,28 +6,32 @@
 #include "common/error.h"
 #include "common/logging.h"
 #include "rilo/messages.pb.h"
+#include "transport/envelope.h"
 
 namespace rilo::actor {
 
 ActorService::ActorService(zmq::context_t& context, ActorServiceConfig config, Actor* actor)
-    : context_(context), config_(std::move(config)), actor_(actor) {}
+    : context_(context), config_(std::move(config)), actor_(actor), dropped_(RoleLogger("actor")) {}
 
 void ActorService::Apply(const zmq::message_t& frame) {
   Envelope envelope;
-  if (frame.more() || !envelope.ParseFromArray(frame.data(), static_cast<int>(frame.size())) ||
-      envelope.protocol_version() != PROTOCOL_VERSION_1 || !envelope.has_policy_update()) {
-    ++counters_.updates_malformed;
-    return;
-  }
-  try {
-    if (actor_->ApplyUpdate(envelope.policy_update())) {
-      ++counters_.updates_applied;
-    } else {
-      ++counters_.updates_ignored;
+  std::string problem = frame.more()
+                            ? std::string("a multi-frame message")
+                            : transport::ParseEnvelope(frame, Envelope::kPolicyUpdate, &envelope);
+  if (problem.empty()) {
+    try {
+      if (actor_->ApplyUpdate(envelope.policy_update())) {
+        ++counters_.updates_applied;
+      } else {
+        ++counters_.updates_ignored;
+      }
+      return;
+    } catch (const InputError& e) {
+      problem = std::string("weights it cannot use: ") + e.what();
     }
-  } catch (const InputError&) {
-    ++counters_.updates_malformed;
   }
+  ++counters_.updates_malformed;
+  dropped_.Warn("dropped a weights message", problem + ", from " + transport::PeerOf(frame));
 }
 
 void ActorService::TakeNewestWeights(zmq::socket_t& weights) {

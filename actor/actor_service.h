@@ -16,6 +16,7 @@
 #include <zmq.hpp>
 
 #include "actor/actor.h"
+#include "common/logging.h"
 #include "transport/socket.h"
 
 namespace rilo::actor {
@@ -57,6 +58,7 @@ class ActorService {
   ActorServiceConfig config_;
   Actor* actor_;
   ActorServiceCounters counters_;
+  RateLimitedLog dropped_;  // weights messages it could not use
 };
 
 }  // namespace rilo::actor

@@ -11,6 +11,7 @@
 
 #include "cli/commands.h"
 #include "common/error.h"
+#include "common/logging.h"
 
 namespace {
 
@@ -38,6 +39,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("rilo ") + RILO_VERSION + " (" + RILO_BUILD_TYPE +
                                         " build, " + __VERSION__ + ", LibTorch " + TORCH_VERSION +
                                         ")");
+  // An option callback runs while the line is parsed, before the command runs.
+  app.add_option_function<std::string>(
+      "--log-level", [](const std::string& level) { rilo::SetLogLevel(level); },
+      std::string("the role loggers' level (before the command): ") + rilo::LogLevelNames() +
+          " (default info)");
   rilo::cli::AddEnvCommand(app);
   rilo::cli::AddDemosCommand(app);
   rilo::cli::AddLogCommand(app);

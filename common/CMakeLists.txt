@@ -6,7 +6,8 @@ rilo_library(rilo_common
   DEPS Threads::Threads ZLIB::ZLIB spdlog::spdlog)
 
 rilo_test(common_test
-  SRCS checked_file_test.cc crc32c_test.cc progress_test.cc record_io_test.cc rng_test.cc
+  SRCS checked_file_test.cc crc32c_test.cc logging_test.cc progress_test.cc record_io_test.cc
+       rng_test.cc
        shard_pool_test.cc thread_name_test.cc
   DEPS rilo_common)
 # Replaces operator new to watch allocation sizes, so it gets a binary of its own.

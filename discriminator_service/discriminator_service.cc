@@ -1,9 +1,12 @@
 #include "discriminator_service/discriminator_service.h"
 
+#include <string>
 #include <vector>
 
 #include "common/error.h"
+#include "common/logging.h"
 #include "rilo/messages.pb.h"
+#include "transport/envelope.h"
 
 namespace rilo::discriminator {
 
@@ -55,6 +58,7 @@ void DiscriminatorService::Run(const std::atomic<bool>& stop,
   if (on_bound) on_bound(endpoint);
 
   transport::ReceiveCounters receive;
+  RateLimitedLog dropped(RoleLogger("discriminator"));
   std::vector<TrajectoryMessage> batch;
   batch.reserve(static_cast<size_t>(config_.score_batch));
   Envelope envelope;
@@ -65,15 +69,20 @@ void DiscriminatorService::Run(const std::atomic<bool>& stop,
       continue;
     }
     ++counters_.received;
-    if (!envelope.ParseFromArray(frame->data(), static_cast<int>(frame->size())) ||
-        envelope.protocol_version() != PROTOCOL_VERSION_1 || !envelope.has_trajectory()) {
+    if (const std::string problem =
+            transport::ParseEnvelope(*frame, Envelope::kTrajectory, &envelope);
+        !problem.empty()) {
       ++counters_.malformed;
+      dropped.Warn("dropped a malformed message", problem + ", from " + transport::PeerOf(*frame));
       continue;
     }
     try {
       discriminator_->CheckTrajectory(envelope.trajectory().trajectory());
-    } catch (const InputError&) {
+    } catch (const InputError& e) {
       ++counters_.rejected;
+      dropped.Warn("rejected a trajectory",
+                   transport::DescribeStamp(envelope.trajectory().stamp()) + ", from " +
+                       transport::PeerOf(*frame) + ": " + e.what());
       continue;
     }
     batch.push_back(std::move(*envelope.mutable_trajectory()));

@@ -7,6 +7,7 @@
 #include "common/error.h"
 #include "common/logging.h"
 #include "rilo/messages.pb.h"
+#include "transport/envelope.h"
 
 namespace rilo::learner {
 
@@ -44,7 +45,7 @@ bool LearnerService::TakeSubscriptions(zmq::socket_t& weights) {
   return joined;
 }
 
-LearnerService::Verdict LearnerService::Admit(const TrajectoryMessage& m) {
+LearnerService::Verdict LearnerService::Admit(const TrajectoryMessage& m, std::string* why) {
   const auto key = std::make_pair(m.stamp().actor_id(), m.stamp().incarnation());
   auto [it, fresh] = next_sequence_.try_emplace(key, 0);
   // A new incarnation starts at 0; whatever it skipped before its first message is lost.
@@ -52,8 +53,9 @@ LearnerService::Verdict LearnerService::Admit(const TrajectoryMessage& m) {
   if (fresh || m.stamp().sequence() >= it->second) it->second = m.stamp().sequence() + 1;
   try {
     learner_->CheckTrajectory(m);
-  } catch (const InputError&) {
+  } catch (const InputError& e) {
     ++counters_.rejected;
+    *why = e.what();
     return Verdict::kReject;
   }
   if (learner_->version() - m.trajectory().policy_version() > config_.max_policy_lag) {
@@ -78,6 +80,7 @@ void LearnerService::Run(
 
   using Clock = std::chrono::steady_clock;
   transport::ReceiveCounters receive;
+  RateLimitedLog dropped(RoleLogger("learner"));
   std::vector<TrajectoryMessage> batch;
   batch.reserve(static_cast<size_t>(config_.batch_episodes));
   Envelope envelope;
@@ -99,12 +102,21 @@ void LearnerService::Run(
     if (now - last_publish > std::chrono::seconds(1)) publish();
     if (!frame) continue;
     ++counters_.received;
-    if (!envelope.ParseFromArray(frame->data(), static_cast<int>(frame->size())) ||
-        envelope.protocol_version() != PROTOCOL_VERSION_1 || !envelope.has_trajectory()) {
+    if (const std::string problem =
+            transport::ParseEnvelope(*frame, Envelope::kTrajectory, &envelope);
+        !problem.empty()) {
       ++counters_.malformed;
+      dropped.Warn("dropped a malformed message", problem + ", from " + transport::PeerOf(*frame));
       continue;
     }
-    const Verdict verdict = Admit(envelope.trajectory());
+    std::string why;
+    const Verdict verdict = Admit(envelope.trajectory(), &why);
+    if (verdict == Verdict::kReject) {
+      dropped.Warn("rejected a trajectory",
+                   transport::DescribeStamp(envelope.trajectory().stamp()) + ", from " +
+                       transport::PeerOf(*frame) + ": " + why);
+      continue;
+    }
     if (verdict == Verdict::kStale) {
       // An actor is acting on old weights: bring it up to date rather than keep dropping.
       if (now - last_publish > config_.stale_republish_interval) publish();

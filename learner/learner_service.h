@@ -75,8 +75,9 @@ class LearnerService {
 
  private:
   enum class Verdict { kAdmit, kReject, kStale };
-  // Whether the trajectory goes into the batch; counts why not otherwise.
-  Verdict Admit(const TrajectoryMessage& message);
+  // Whether the trajectory goes into the batch; counts why not otherwise, and for a
+  // rejection says why in `why`.
+  Verdict Admit(const TrajectoryMessage& message, std::string* why);
   void Publish(zmq::socket_t& weights);
   // Reads the subscriptions waiting on the XPUB socket; true when a subscriber joined.
   bool TakeSubscriptions(zmq::socket_t& weights);

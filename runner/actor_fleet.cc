@@ -18,7 +18,9 @@ ActorFleet::ActorFleet(const TrainConfig& config, int64_t policy_version, int fi
   }
 }
 
-ActorFleet::~ActorFleet() {
+ActorFleet::~ActorFleet() { Stop(); }
+
+void ActorFleet::Stop() {
   if (stop_ != nullptr) stop_->store(true);
   Join();
 }

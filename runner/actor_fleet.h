@@ -3,7 +3,8 @@
 // trajectory endpoint (the learner's, or the discriminator's when the run imitates) and takes
 // weights from the learner's. Their seeds derive from (seed, the learner's version), so a
 // resumed run's actors draw new episodes, not a replay of the first run's.
-// Thread safety: construct, Start and Join on one thread; the destructor stops and joins.
+// Thread safety: construct, Start, Stop and Join on one thread; the destructor stops and
+// joins. The in-process pipeline tests drive the same class.
 #ifndef RILO_RUNNER_ACTOR_FLEET_H_
 #define RILO_RUNNER_ACTOR_FLEET_H_
 
@@ -37,9 +38,12 @@ class ActorFleet {
   void Start(zmq::context_t& context, const transport::SocketOptions& sockets,
              const std::string& trajectory_endpoint, const std::string& weights_endpoint,
              std::atomic<bool>& stop, std::function<void()> on_failure);
+  // Sets the stop flag given to Start and joins (what the destructor does).
+  void Stop();
   void Join();
 
-  size_t size() const { return actors_.size(); }
+  const std::vector<std::unique_ptr<actor::Actor>>& actors() const { return actors_; }
+  const std::vector<std::unique_ptr<actor::ActorService>>& services() const { return services_; }
 
  private:
   std::vector<std::unique_ptr<actor::Actor>> actors_;

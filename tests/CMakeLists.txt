@@ -16,11 +16,11 @@ rilo_sanitizer_environment(cli_test)
 rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
 
 # Learner and actors over inproc and tcp in one process.
-rilo_test(pipeline_test SRCS pipeline_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
+rilo_test(pipeline_test SRCS pipeline_test.cc DEPS rilo_runner TIMEOUT 600)
 
 # Actors, the discriminator service and the learner over inproc and tcp in one process.
 rilo_test(three_role_pipeline_test SRCS three_role_pipeline_test.cc
-          DEPS rilo_actor rilo_discriminator rilo_learner rilo_expert TIMEOUT 600)
+          DEPS rilo_runner rilo_expert TIMEOUT 600)
 
 # Training runs as a user drives them: resumes, the run folder's rules.
 rilo_test(training_run_test SRCS training_run_test.cc DEPS rilo_runner TIMEOUT 600)

@@ -58,6 +58,8 @@ expect_fail "size = 40" demos --size 40 --out "$tmp/x.tfrecord"
 expect_fail "size = 12" env show --env grid-p --size 12
 expect_fail "nonexistent" log stat "$tmp/nonexistent.tfrecord"
 expect_fail "unknown" frobnicate
+expect_fail "log level 'loud' is unknown; accepted: trace, debug" --log-level loud env show
+expect_ok --log-level warn env show --size 7
 printf 'hello world, not a log at all' >"$tmp/text.tfrecord"
 expect_fail "no readable log header" log stat "$tmp/text.tfrecord"
 if "$rilo" >/dev/null 2>&1; then bad "rilo without a command exited 0"; else ok; fi

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <filesystem>
 #include <future>
 #include <memory>
 #include <mutex>
@@ -15,9 +16,13 @@
 
 #include "actor/actor.h"
 #include "actor/actor_service.h"
+#include "common/file_util.h"
+#include "common/logging.h"
 #include "learner/learner.h"
 #include "learner/learner_service.h"
-#include "tests/testing/actor_fleet.h"
+#include "runner/actor_fleet.h"
+#include "runner/train_config.h"
+#include "tests/testing/temp_path.h"
 #include "transport/socket.h"
 
 namespace rilo {
@@ -25,16 +30,31 @@ namespace {
 
 class PipelineTest : public ::testing::TestWithParam<std::string> {};
 
+// The role loggers' lines, from a log file this binary adds once (AddLogFile cannot be undone).
+std::string LoggedSoFar() {
+  static const std::string& path = *new std::string(testing::TempPath("pipeline_test.log"));
+  static const bool added = [] {
+    std::filesystem::remove(path);
+    AddLogFile(path);
+    return true;
+  }();
+  (void)added;
+  RoleLogger("learner")->flush();
+  return std::filesystem::exists(path) ? ReadFileToString(path) : std::string();
+}
+
 TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
   const bool tcp = GetParam() == "tcp";
-  env::GridConfig grid;
-  grid.size = 7;
-  grid.reward = env::RewardKind::kDense;
-  model::PolicyNetworkConfig sizes;
-  sizes.channels = 4;
-  sizes.norm_groups = 2;
-  sizes.hidden = 16;
-  const model::PolicyNetworkConfig network = actor::NetworkConfigFor(grid, sizes);
+  LoggedSoFar();
+  TrainConfig config = runner::DefaultTrainConfig();
+  config.set_size(7);
+  config.set_reward("dense");
+  config.set_channels(4);
+  config.set_norm_groups(2);
+  config.set_hidden(16);
+  config.set_envs_per_actor(8);
+  const env::GridConfig grid = runner::GridConfigOf(config);
+  const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
   zmq::context_t context;
   learner::Learner learner(grid, network, learner::LearnerConfig{}, 1);
@@ -62,7 +82,10 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
   ASSERT_EQ(future.wait_for(std::chrono::seconds(30)), std::future_status::ready);
   const auto [trajectory_endpoint, weights_endpoint] = future.get();
 
-  testing::ActorFleet fleet(context, grid, network, 2, trajectory_endpoint, weights_endpoint);
+  std::atomic<bool> stop_actors{false};
+  runner::ActorFleet fleet(config, 0, 0, 2);
+  fleet.Start(context, transport::SocketOptions{}, trajectory_endpoint, weights_endpoint,
+              stop_actors, {});
 
   // A stranger sends garbage: counted, and learning goes on. (It stays open until the end:
   // with LINGER 0 a socket closed at once may drop what it has not yet sent over tcp.)
@@ -93,6 +116,13 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
   const learner::LearnerServiceCounters& c = service.counters();
   EXPECT_GE(c.published.load(), 6u);
   EXPECT_EQ(c.malformed.load(), 1u);
+  // ... and logged with what is wrong with it and where it came from.
+  const std::string logged = LoggedSoFar();
+  EXPECT_NE(logged.find(std::string("[learner] [warning] dropped a malformed message: not a "
+                                    "protobuf Envelope (15 bytes), from ") +
+                        (tcp ? "peer 127.0.0.1" : "an inproc peer")),
+            std::string::npos)
+      << logged;
   EXPECT_EQ(c.rejected.load(), 0u);
   EXPECT_EQ(c.lost.load(), 0u);
   EXPECT_GT(c.env_steps.load(), 0u);

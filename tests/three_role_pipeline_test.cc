@@ -22,7 +22,8 @@
 #include "expert/demo_recorder.h"
 #include "learner/learner.h"
 #include "learner/learner_service.h"
-#include "tests/testing/actor_fleet.h"
+#include "runner/actor_fleet.h"
+#include "runner/train_config.h"
 #include "tests/testing/temp_path.h"
 #include "transport/socket.h"
 
@@ -42,16 +43,17 @@ class ThreeRolePipelineTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ThreeRolePipelineTest, ScoredTrajectoriesReachTheLearnerAndVReachesTheActors) {
   const bool tcp = GetParam() == "tcp";
-  env::GridConfig grid;
-  grid.size = 7;
-  grid.trap_probability = 0.0;  // random walks reach the goal now and then: v moves
-  grid.reward = env::RewardKind::kSparse;
-  grid = env::ValidateGridConfig(grid);
-  model::PolicyNetworkConfig sizes;
-  sizes.channels = 4;
-  sizes.norm_groups = 2;
-  sizes.hidden = 16;
-  const model::PolicyNetworkConfig network = actor::NetworkConfigFor(grid, sizes);
+  TrainConfig config = runner::DefaultTrainConfig();
+  config.set_size(7);
+  config.set_trap_probability(0.0);  // random walks reach the goal now and then: v moves
+  config.set_reward("sparse");
+  config.set_channels(4);
+  config.set_norm_groups(2);
+  config.set_hidden(16);
+  config.set_envs_per_actor(8);
+  config.set_self_explore(true);
+  const env::GridConfig grid = runner::GridConfigOf(config);
+  const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
   expert::DemoRecording recording;
   recording.env = grid;
@@ -115,8 +117,10 @@ TEST_P(ThreeRolePipelineTest, ScoredTrajectoriesReachTheLearnerAndVReachesTheAct
   ASSERT_EQ(disc_future.wait_for(std::chrono::seconds(30)), std::future_status::ready);
   const std::string actor_endpoint = disc_future.get();
 
-  testing::ActorFleet fleet(context, grid, network, 2, actor_endpoint, weights_endpoint,
-                            /*self_explore=*/true);
+  std::atomic<bool> stop_actors{false};
+  runner::ActorFleet fleet(config, 0, 0, 2);
+  fleet.Start(context, transport::SocketOptions{}, actor_endpoint, weights_endpoint, stop_actors,
+              {});
   zmq::socket_t stranger = transport::MakeSocket(context, zmq::socket_type::push);
   stranger.connect(actor_endpoint);
   ASSERT_TRUE(transport::SendFrame(stranger, "not an envelope"));
