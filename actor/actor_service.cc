@@ -13,7 +13,7 @@ namespace rilo::actor {
 ActorService::ActorService(zmq::context_t& context, ActorServiceConfig config, Actor* actor)
     : context_(context), config_(std::move(config)), actor_(actor), dropped_(RoleLogger("actor")) {}
 
-void ActorService::Apply(const zmq::message_t& frame) {
+bool ActorService::Apply(const zmq::message_t& frame) {
   Envelope envelope;
   std::string problem = frame.more()
                             ? std::string("a multi-frame message")
@@ -25,39 +25,35 @@ void ActorService::Apply(const zmq::message_t& frame) {
       } else {
         ++counters_.updates_ignored;
       }
-      return;
+      return true;
     } catch (const InputError& e) {
       problem = std::string("weights it cannot use: ") + e.what();
     }
   }
   ++counters_.updates_malformed;
   dropped_.Warn("dropped a weights message", problem + ", from " + transport::PeerOf(frame));
+  return false;
 }
 
-void ActorService::TakeNewestWeights(zmq::socket_t& weights) {
+void ActorService::TakeNewestWeights(zmq::socket_t& weights, PeerWatch* watch) {
   zmq::message_t frame;
   // CONFLATE keeps only the newest message, so at most one is waiting.
-  while (weights.recv(frame, zmq::recv_flags::dontwait)) Apply(frame);
+  while (weights.recv(frame, zmq::recv_flags::dontwait)) {
+    if (Apply(frame)) watch->Heard();
+  }
 }
 
-bool ActorService::WaitForFirstWeights(zmq::socket_t& weights, const std::atomic<bool>& stop) {
-  const auto start = std::chrono::steady_clock::now();
-  auto next_notice = start + config_.waiting_notice;
+bool ActorService::WaitForFirstWeights(zmq::socket_t& weights, const std::atomic<bool>& stop,
+                                       PeerWatch* watch) {
   transport::ReceiveCounters receive;
   while (actor_->policy_version() < 0) {
     if (stop.load()) return false;
     if (std::optional<zmq::message_t> frame = transport::ReceiveFrame(weights, &receive)) {
       Apply(*frame);
     }
-    if (std::chrono::steady_clock::now() >= next_notice) {
-      next_notice += config_.waiting_notice;
-      RoleLogger("actor")->info(
-          "actor {}: still waiting for the learner's weights at {} after {} s", actor_->actor_id(),
-          config_.weights_endpoint,
-          std::chrono::duration_cast<std::chrono::seconds>(std::chrono::steady_clock::now() - start)
-              .count());
-    }
+    watch->Check();
   }
+  watch->Heard();
   return true;
 }
 
@@ -70,23 +66,34 @@ void ActorService::Run(const std::atomic<bool>& stop) {
   trajectories.connect(config_.trajectory_endpoint);
   weights.connect(config_.weights_endpoint);
 
-  if (!WaitForFirstWeights(weights, stop)) return;
+  const std::string who = "actor " + std::to_string(actor_->actor_id());
+  PeerWatch weights_watch(RoleLogger("actor"),
+                          "the learner's weights at " + config_.weights_endpoint + " (" + who + ")",
+                          config_.peer_timeout, config_.waiting_notice);
+  if (!WaitForFirstWeights(weights, stop, &weights_watch)) return;
 
+  PeerWatch queue_watch(
+      RoleLogger("actor"),
+      "room in the trajectory queue to " + config_.trajectory_endpoint + " (" + who + ")",
+      config_.peer_timeout, config_.waiting_notice);
   std::vector<TrajectoryMessage> finished;
   Envelope envelope;
   envelope.set_protocol_version(PROTOCOL_VERSION_1);
   std::string bytes;
   while (!stop.load()) {
-    TakeNewestWeights(weights);
+    TakeNewestWeights(weights, &weights_watch);
+    weights_watch.Check();
     const uint64_t before = actor_->env_steps();
     actor_->Step(&finished);
     counters_.env_steps += actor_->env_steps() - before;
     for (TrajectoryMessage& m : finished) {
       envelope.mutable_trajectory()->Swap(&m);
       envelope.SerializeToString(&bytes);
+      queue_watch.Heard();
       while (!transport::SendFrame(trajectories, bytes)) {
         ++counters_.send_retries;
         if (stop.load()) return;
+        queue_watch.Check();
       }
       ++counters_.episodes_sent;
     }

@@ -3,7 +3,8 @@
 // from a conflating SUB socket (never blocking a step for them). It takes no step before the
 // learner's weights have arrived: acting on its own initial weights would, in a resumed run,
 // produce episodes far older than the learner's lag bound. A full trajectory queue makes it
-// wait and retry, counted, so nothing is dropped on its side.
+// wait and retry, counted, so nothing is dropped on its side. With a peer_timeout it gives
+// up (PeerLost) when the weights stop coming or the queue stays full that long.
 // Thread safety: Run is called on one thread, which creates, uses and closes the sockets;
 // counters() may be read from any thread.
 #ifndef RILO_ACTOR_ACTOR_SERVICE_H_
@@ -17,6 +18,7 @@
 
 #include "actor/actor.h"
 #include "common/logging.h"
+#include "common/peer_watch.h"
 #include "transport/socket.h"
 
 namespace rilo::actor {
@@ -25,8 +27,11 @@ struct ActorServiceConfig {
   std::string trajectory_endpoint = "inproc://rilo-trajectories";
   std::string weights_endpoint = "inproc://rilo-weights";
   transport::SocketOptions sockets;
-  // While waiting for the first weights, a log line this often says so.
+  // While no weights arrive, a log line this often says so; after peer_timeout without any
+  // (the learner re-publishes every second) Run throws PeerLost (0: wait forever). The same
+  // bound holds for a trajectory queue that stays full.
   std::chrono::milliseconds waiting_notice{5000};
+  std::chrono::milliseconds peer_timeout{0};
 };
 
 struct ActorServiceCounters {
@@ -49,10 +54,12 @@ class ActorService {
   const ActorServiceCounters& counters() const { return counters_; }
 
  private:
-  void TakeNewestWeights(zmq::socket_t& weights);
-  void Apply(const zmq::message_t& frame);
+  // Applies the newest waiting weights, if any; tells `watch` when a usable message came.
+  void TakeNewestWeights(zmq::socket_t& weights, PeerWatch* watch);
+  // Whether the frame was a weights message (applied, or not newer than the current ones).
+  bool Apply(const zmq::message_t& frame);
   // Returns false when `stop` was set before any weights arrived.
-  bool WaitForFirstWeights(zmq::socket_t& weights, const std::atomic<bool>& stop);
+  bool WaitForFirstWeights(zmq::socket_t& weights, const std::atomic<bool>& stop, PeerWatch* watch);
 
   zmq::context_t& context_;
   ActorServiceConfig config_;

@@ -18,7 +18,8 @@ namespace {
 constexpr const char* kExitCodes =
     "Exit codes: 0 done; 1 an input file is damaged, foreign or of the wrong kind, or the\n"
     "system failed (cannot read, write or create); 2 the command line or the config is wrong\n"
-    "(the message names it); 130 stopped\n"
+    "(the message names it); 3 a role of a distributed job lost its peer (no weights or\n"
+    "trajectories within the deployment's peer_timeout_s) after saving its state; 130 stopped\n"
     "by Ctrl-C / SIGTERM after saving its work (rilo train: a final checkpoint).";
 
 int Report(const char* what) {
@@ -93,6 +94,9 @@ int main(int argc, char** argv) {
   } catch (const rilo::Interrupted& e) {
     std::fprintf(stderr, "rilo: %s\n", e.what());
     return 130;
+  } catch (const rilo::PeerLost& e) {
+    std::fprintf(stderr, "rilo: error: %s\n", e.what());
+    return 3;
   } catch (const rilo::IoError& e) {
     return Report(e.what());
   } catch (const std::filesystem::filesystem_error& e) {

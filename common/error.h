@@ -37,6 +37,14 @@ class Interrupted : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A role of a distributed job waited longer than its deadline for a peer (the learner's
+// weights, any trajectory, room in a full queue). The message names the peer's endpoint and
+// the wait. A role stops for it after saving its state; commands exit 3 for it.
+class PeerLost : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // "what: path: strerror(errno)", for IoError messages.
 std::string ErrnoMessage(const std::string& what, const std::string& path, int error_number);
 

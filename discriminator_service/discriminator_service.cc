@@ -24,7 +24,8 @@ DiscriminatorService::DiscriminatorService(zmq::context_t& context,
 }
 
 void DiscriminatorService::ScoreAndForward(std::vector<TrajectoryMessage>* batch,
-                                           zmq::socket_t& learner, const std::atomic<bool>& stop) {
+                                           zmq::socket_t& learner, const std::atomic<bool>& stop,
+                                           PeerWatch* learner_watch) {
   const ScoreMetrics metrics = discriminator_->ScoreAndTrain(batch);
   counters_.scored += static_cast<uint64_t>(metrics.scored);
   counters_.passed += static_cast<uint64_t>(metrics.passed);
@@ -36,7 +37,9 @@ void DiscriminatorService::ScoreAndForward(std::vector<TrajectoryMessage>* batch
     const std::string bytes = envelope.SerializeAsString();
     // The learner's queue is short on purpose (it bounds the policy lag): wait for room.
     bool sent = false;
+    learner_watch->Heard();
     while (!(sent = transport::SendFrame(learner, bytes)) && !stop.load()) {
+      learner_watch->Check();
     }
     if (sent) {
       ++counters_.forwarded;
@@ -59,13 +62,19 @@ void DiscriminatorService::Run(const std::atomic<bool>& stop,
 
   transport::ReceiveCounters receive;
   RateLimitedLog dropped(RoleLogger("discriminator"));
+  PeerWatch actors_watch(RoleLogger("discriminator"), "trajectories at " + endpoint,
+                         config_.peer_timeout, config_.waiting_notice);
+  PeerWatch learner_watch(RoleLogger("discriminator"),
+                          "room in the learner's queue at " + config_.learner_endpoint,
+                          config_.peer_timeout, config_.waiting_notice);
   std::vector<TrajectoryMessage> batch;
   batch.reserve(static_cast<size_t>(config_.score_batch));
   Envelope envelope;
   while (!stop.load()) {
     std::optional<zmq::message_t> frame = transport::ReceiveFrame(actors, &receive);
     if (!frame) {
-      if (!batch.empty()) ScoreAndForward(&batch, learner, stop);
+      if (!batch.empty()) ScoreAndForward(&batch, learner, stop, &learner_watch);
+      actors_watch.Check();
       continue;
     }
     ++counters_.received;
@@ -85,9 +94,10 @@ void DiscriminatorService::Run(const std::atomic<bool>& stop,
                        transport::PeerOf(*frame) + ": " + e.what());
       continue;
     }
+    actors_watch.Heard();
     batch.push_back(std::move(*envelope.mutable_trajectory()));
     if (static_cast<int>(batch.size()) >= config_.score_batch) {
-      ScoreAndForward(&batch, learner, stop);
+      ScoreAndForward(&batch, learner, stop, &learner_watch);
     }
   }
   counters_.unsent += batch.size();

@@ -10,12 +10,14 @@
 #define RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_SERVICE_H_
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <string>
 
 #include <zmq.hpp>
 
+#include "common/peer_watch.h"
 #include "discriminator_service/discriminator.h"
 #include "transport/socket.h"
 
@@ -30,6 +32,10 @@ struct DiscriminatorServiceConfig {
   // batch is scored when no episode arrived within the receive timeout.
   int score_batch = 16;
   transport::SocketOptions sockets;
+  // While no trajectory arrives, a log line this often says so; after peer_timeout without
+  // one, or with the learner's queue full that long, Run throws PeerLost (0: wait forever).
+  std::chrono::milliseconds waiting_notice{30000};
+  std::chrono::milliseconds peer_timeout{0};
 };
 
 struct DiscriminatorServiceCounters {
@@ -61,7 +67,7 @@ class DiscriminatorService {
 
  private:
   void ScoreAndForward(std::vector<TrajectoryMessage>* batch, zmq::socket_t& learner,
-                       const std::atomic<bool>& stop);
+                       const std::atomic<bool>& stop, PeerWatch* learner_watch);
 
   zmq::context_t& context_;
   DiscriminatorServiceConfig config_;

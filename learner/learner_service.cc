@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "common/logging.h"
+#include "common/peer_watch.h"
 #include "rilo/messages.pb.h"
 #include "transport/envelope.h"
 
@@ -81,6 +82,8 @@ void LearnerService::Run(
   using Clock = std::chrono::steady_clock;
   transport::ReceiveCounters receive;
   RateLimitedLog dropped(RoleLogger("learner"));
+  PeerWatch actors(RoleLogger("learner"), "trajectories at " + trajectory_endpoint,
+                   config_.peer_timeout, config_.waiting_notice);
   std::vector<TrajectoryMessage> batch;
   batch.reserve(static_cast<size_t>(config_.batch_episodes));
   Envelope envelope;
@@ -100,7 +103,10 @@ void LearnerService::Run(
     const Clock::time_point now = Clock::now();
     // Subscribers that joined late or lost a message get the weights again now and then.
     if (now - last_publish > std::chrono::seconds(1)) publish();
-    if (!frame) continue;
+    if (!frame) {
+      actors.Check();
+      continue;
+    }
     ++counters_.received;
     if (const std::string problem =
             transport::ParseEnvelope(*frame, Envelope::kTrajectory, &envelope);
@@ -109,6 +115,7 @@ void LearnerService::Run(
       dropped.Warn("dropped a malformed message", problem + ", from " + transport::PeerOf(*frame));
       continue;
     }
+    actors.Heard();
     std::string why;
     const Verdict verdict = Admit(envelope.trajectory(), &why);
     if (verdict == Verdict::kReject) {

@@ -40,6 +40,10 @@ struct LearnerServiceConfig {
   std::chrono::milliseconds stale_warning{5000};
   // Stop once this many env steps were learned from (0: run until stopped).
   uint64_t max_env_steps = 0;
+  // While no trajectory arrives, a log line this often says so; after peer_timeout without
+  // one Run throws PeerLost (0: wait forever, as the embedded run does).
+  std::chrono::milliseconds waiting_notice{30000};
+  std::chrono::milliseconds peer_timeout{0};
   transport::SocketOptions sockets;
 };
 

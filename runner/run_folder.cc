@@ -12,12 +12,14 @@
 #include <google/protobuf/text_format.h>
 
 #include "common/error.h"
+#include "common/file_util.h"
+#include "runner/train_config.h"
 
 namespace rilo::runner {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr const char* kLockFile = "run.lock";
+constexpr const char* kLogFolder = "logs";
 
 bool IsRunFile(const std::string& name) {
   return name == "config.pbtxt" || name == "metrics.csv" || name == "policy.pb" ||
@@ -32,14 +34,14 @@ std::string FieldText(const TrainConfig& c, const google::protobuf::FieldDescrip
 
 }  // namespace
 
-RunFolderLock::RunFolderLock(const std::string& dir) {
+RunFolderLock::RunFolderLock(const std::string& dir, const std::string& lock_name) {
   std::error_code error;
   if (fs::exists(dir, error) && !fs::is_directory(dir, error)) {
     throw InputError(dir + " is a file, not a run folder");
   }
   fs::create_directories(dir, error);
   if (error) throw IoError("cannot create the run folder " + dir + ": " + error.message());
-  const std::string path = (fs::path(dir) / kLockFile).string();
+  const std::string path = (fs::path(dir) / lock_name).string();
   fd_ = OpenOrThrow(path, O_RDWR | O_CREAT | O_CLOEXEC);
   if (::flock(fd_.get(), LOCK_EX | LOCK_NB) != 0) {
     if (errno != EWOULDBLOCK) throw IoError(ErrnoMessage("cannot lock", path, errno));
@@ -47,8 +49,10 @@ RunFolderLock::RunFolderLock(const std::string& dir) {
     const ssize_t n = ::pread(fd_.get(), pid, sizeof pid - 1, 0);
     std::string holder = n > 0 ? std::string(pid, static_cast<size_t>(n)) : "unknown";
     holder.erase(std::remove(holder.begin(), holder.end(), '\n'), holder.end());
-    throw InputError(dir + " is in use by another rilo run (pid " + holder +
-                     "); wait for it to end or stop it (one writer per run folder)");
+    throw InputError(
+        dir + " is in use by another rilo " +
+        (lock_name == "run.lock" ? std::string("run") : "process (" + lock_name + ")") + " (pid " +
+        holder + "); wait for it to end or stop it (one writer per run folder)");
   }
   const std::string pid = std::to_string(::getpid()) + "\n";
   if (::ftruncate(fd_.get(), 0) != 0) throw IoError(ErrnoMessage("cannot write", path, errno));
@@ -70,7 +74,9 @@ std::vector<std::string> RunFiles(const std::string& dir) {
 }
 
 void RemoveRunFiles(const std::string& dir) {
-  for (const std::string& name : RunFiles(dir)) {
+  std::vector<std::string> names = RunFiles(dir);
+  names.push_back(kLogFolder);
+  for (const std::string& name : names) {
     std::error_code error;
     fs::remove_all(fs::path(dir) / name, error);
     if (error)
@@ -123,6 +129,52 @@ void CheckResumeChanges(const TrainConfig& stored, const TrainConfig& requested)
 std::string AbsoluteDemosPath(const std::string& demos) {
   if (demos.empty()) return demos;
   return fs::absolute(demos).lexically_normal().string();
+}
+
+TrainConfig StoredTrainConfig(const std::string& out) {
+  const fs::path path = fs::path(out) / "config.pbtxt";
+  if (!fs::exists(path)) throw InputError(out + " holds no run to resume (no config.pbtxt)");
+  TrainConfig config;
+  MergeTrainConfigFile(path.string(), &config);
+  return config;
+}
+
+namespace {
+
+bool Exists(const std::string& path) {
+  std::error_code ignored;
+  return fs::exists(path, ignored);
+}
+
+}  // namespace
+
+RunFolderSession::RunFolderSession(const std::string& out, const TrainConfig& config, bool resume,
+                                   bool overwrite)
+    : out_(out), resume_(resume), made_folder_(!Exists(out)), lock_(out) {
+  if (resume_) {
+    CheckResumeChanges(StoredTrainConfig(out_), config);
+  } else if (const std::vector<std::string> files = RunFiles(out_); !files.empty() && !overwrite) {
+    std::string names;
+    for (const std::string& f : files) names += (names.empty() ? "" : ", ") + f;
+    throw InputError(out_ + " already holds run files (" + names +
+                     "); resume it (--resume) or start over with --force, which deletes them");
+  }
+}
+
+RunFolderSession::~RunFolderSession() {
+  // A folder this session made goes again if the run never started: nothing half-made stays.
+  std::error_code ignored;
+  if (made_folder_ && !committed_) fs::remove_all(out_, ignored);
+}
+
+void RunFolderSession::ClearOldRun() {
+  if (!resume_) RemoveRunFiles(out_);
+}
+
+void RunFolderSession::Commit(const TrainConfig& config) {
+  fs::create_directories(fs::path(out_) / "checkpoints");
+  WriteFileAtomically((fs::path(out_) / "config.pbtxt").string(), FormatTrainConfig(config));
+  committed_ = true;
 }
 
 }  // namespace rilo::runner

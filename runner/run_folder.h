@@ -18,11 +18,16 @@
 
 namespace rilo::runner {
 
+// For a resume: the config stored in the run folder. Throws InputError when there is none.
+TrainConfig StoredTrainConfig(const std::string& out);
+
 class RunFolderLock {
  public:
-  // Creates `dir` if needed and takes its lock. Throws InputError naming the pid of the run
-  // that holds it, IoError when the folder cannot be made or written.
-  explicit RunFolderLock(const std::string& dir);
+  // Creates `dir` if needed and takes its lock, the file `lock_name` in it: run.lock for the
+  // learner (the run's writer), discriminator.lock for a discriminator process (the writer of
+  // its checkpoints). Throws InputError naming the pid of the process that holds it, IoError
+  // when the folder cannot be made or written.
+  explicit RunFolderLock(const std::string& dir, const std::string& lock_name = "run.lock");
   RunFolderLock(RunFolderLock&&) = default;
   RunFolderLock& operator=(RunFolderLock&&) = default;
   // Releases the lock (the lock file stays; a lock dies with its descriptor, also on a crash).
@@ -35,8 +40,34 @@ class RunFolderLock {
 // The run files in `dir` (names relative to it), none when `dir` is empty or missing.
 std::vector<std::string> RunFiles(const std::string& dir);
 
-// Removes every run file of `dir` (a start over with --force).
+// Removes every run file of `dir` and its logs/ (a start over with --force). Logs are not run
+// files otherwise: a role process started before the learner may have opened its log already.
 void RemoveRunFiles(const std::string& dir);
+
+// The learner's hold on its run folder for one session of a run (rilo train, rilo learner):
+// the lock, the checks that a new run finds no old one (unless told to start over) and that a
+// resume changes only resumable fields, and, if the session fails before Commit, the removal
+// of a folder it made. Thread safety: one thread.
+class RunFolderSession {
+ public:
+  // Throws InputError for a folder in use, an old run without `overwrite`, a refused resume.
+  RunFolderSession(const std::string& out, const TrainConfig& config, bool resume, bool overwrite);
+  ~RunFolderSession();
+  RunFolderSession(const RunFolderSession&) = delete;
+  RunFolderSession& operator=(const RunFolderSession&) = delete;
+
+  // A fresh run: removes the old run's files (what --force asked for). Nothing for a resume.
+  void ClearOldRun();
+  // The run exists from here: makes checkpoints/ and writes config.pbtxt (atomically).
+  void Commit(const TrainConfig& config);
+
+ private:
+  std::string out_;
+  bool resume_;
+  bool made_folder_;
+  bool committed_ = false;
+  RunFolderLock lock_;
+};
 
 // The TrainConfig fields a resume may change (those marked (resumable) in the proto), and the
 // same as one comma-separated line.

@@ -97,6 +97,7 @@ TrainConfig DefaultTrainConfig() {
   c.set_seed(1);
   c.set_checkpoint_every(100);
   c.set_keep_checkpoints(3);
+  c.mutable_deployment()->set_peer_timeout_s(300);
   return c;
 }
 

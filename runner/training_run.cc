@@ -16,35 +16,7 @@
 
 namespace rilo::runner {
 namespace fs = std::filesystem;
-namespace {
-
-// Removes a folder on scope exit unless dismissed: a run that fails before its folder holds a
-// run leaves nothing behind.
-class FolderCleanup {
- public:
-  FolderCleanup(fs::path dir, bool armed) : dir_(std::move(dir)), armed_(armed) {}
-  ~FolderCleanup() {
-    std::error_code ignored;
-    if (armed_) fs::remove_all(dir_, ignored);
-  }
-  FolderCleanup(const FolderCleanup&) = delete;
-  FolderCleanup& operator=(const FolderCleanup&) = delete;
-  void Dismiss() { armed_ = false; }
-
- private:
-  fs::path dir_;
-  bool armed_;
-};
-
-}  // namespace
-
-TrainConfig StoredTrainConfig(const std::string& out) {
-  const fs::path path = fs::path(out) / "config.pbtxt";
-  if (!fs::exists(path)) throw InputError(out + " holds no run to resume (no config.pbtxt)");
-  TrainConfig config;
-  MergeTrainConfigFile(path.string(), &config);
-  return config;
-}
+namespace {}  // namespace
 
 TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptions& options,
                             const std::atomic<bool>& stop) {
@@ -54,20 +26,7 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   if (options.out.empty()) throw InputError("a run folder (--out) is required");
   const fs::path out(options.out);
   const fs::path checkpoint_dir = out / "checkpoints";
-  // A folder this call makes is removed again if the run fails before it holds a run.
-  std::error_code exists_error;
-  FolderCleanup cleanup(out, !fs::exists(out, exists_error));
-  const RunFolderLock lock(options.out);
-  if (options.resume) {
-    TrainConfig stored = StoredTrainConfig(options.out);
-    CheckResumeChanges(stored, config);
-  } else if (const std::vector<std::string> files = RunFiles(options.out);
-             !files.empty() && !options.overwrite) {
-    std::string names;
-    for (const std::string& f : files) names += (names.empty() ? "" : ", ") + f;
-    throw InputError(options.out + " already holds run files (" + names +
-                     "); resume it (--resume) or start over with --force, which deletes them");
-  }
+  RunFolderSession session(options.out, config, options.resume, options.overwrite);
   zmq::context_t context;
   // A short trajectory queue keeps the policy lag small: when the learner falls behind, the
   // actors wait instead of acting on ever older weights (inproc capacity is both marks).
@@ -92,13 +51,11 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
                  config.normalize().c_str(), config.self_explore() ? ", self-exploration" : "");
   }
 
-  if (!options.resume) RemoveRunFiles(options.out);  // --force: the old run goes whole
+  session.ClearOldRun();  // --force: the old run goes whole
   TrainingSummary summary;
   summary.resumed_from = learner.resumed_from();
   // Only now, with the checkpoint loaded: a refused resume leaves the stored config as it was.
-  fs::create_directories(checkpoint_dir);
-  WriteFileAtomically((out / "config.pbtxt").string(), FormatTrainConfig(config));
-  cleanup.Dismiss();
+  session.Commit(config);
   if (options.resume && learner.BudgetLearned()) {
     // A finished run stays as it is: no update past its budget.
     std::fprintf(options.log,

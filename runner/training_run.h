@@ -27,6 +27,7 @@
 #include <string>
 
 #include "rilo/train_config.pb.h"
+#include "runner/run_folder.h"  // StoredTrainConfig
 
 namespace rilo::runner {
 
@@ -50,9 +51,6 @@ struct TrainingSummary {
   uint64_t scored = 0, passed = 0, discriminator_malformed = 0, discriminator_rejected = 0,
            discriminator_updates = 0;
 };
-
-// For a resume: the config stored in the run folder. Throws InputError when there is none.
-TrainConfig StoredTrainConfig(const std::string& out);
 
 // Runs until the env-step budget is learned from or `stop` is set. Throws InputError /
 // IoError for a bad config or folder.
