@@ -19,6 +19,7 @@ void AddLogCommand(CLI::App& app);     // rilo log stat | cat
 void AddTrainCommand(CLI::App& app);   // rilo train
 void AddEvalCommand(CLI::App& app);    // rilo eval
 void AddRewardCommand(CLI::App& app);  // rilo reward
+void AddRoleCommands(CLI::App& app);   // rilo learner | discriminator | actor
 
 // The default TrainConfig, built once (flag defaults of rilo train).
 const TrainConfig& DefaultTrainConfigCached();

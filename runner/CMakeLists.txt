@@ -1,6 +1,6 @@
 # rilo_runner: the wiring of the roles into a training run (config, threads, run folder).
 # Binaries and integration tests use it; the roles never include it.
 rilo_library(rilo_runner
-  SRCS actor_fleet.cc checkpoint_files.cc discriminator_stage.cc learner_stage.cc metrics_writer.cc
-       run_folder.cc train_config.cc training_run.cc
+  SRCS actor_fleet.cc checkpoint_files.cc deployment.cc discriminator_stage.cc learner_stage.cc
+       metrics_writer.cc role_processes.cc run_folder.cc train_config.cc training_run.cc
   DEPS rilo_actor rilo_discriminator rilo_learner rilo_model rilo_proto)

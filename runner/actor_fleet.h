@@ -10,8 +10,10 @@
 
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,25 +23,29 @@
 #include "actor/actor.h"
 #include "actor/actor_service.h"
 #include "rilo/train_config.pb.h"
+#include "runner/deployment.h"
 #include "transport/socket.h"
 
 namespace rilo::runner {
 
 class ActorFleet {
  public:
-  // Builds the actors (no sockets yet); `policy_version` is the learner's at the start.
-  ActorFleet(const TrainConfig& config, int64_t policy_version, int first_id, int count);
+  // Builds the actors (no sockets yet). Their seeds derive from (config.seed, seed_salt): the
+  // learner's version in the embedded run, a fresh draw per incarnation in an actor process.
+  ActorFleet(const TrainConfig& config, uint64_t seed_salt, int first_id, int count);
   ~ActorFleet();  // sets the stop flag given to Start and joins
   ActorFleet(const ActorFleet&) = delete;
   ActorFleet& operator=(const ActorFleet&) = delete;
 
-  // Starts one thread per actor. They act until `stop` is set; an actor that fails reports
-  // on stderr and runs `on_failure` (to stop the rest of the run).
+  // Starts one thread per actor, connected to endpoints.trajectories and endpoints.weights.
+  // They act until `stop` is set; an actor that fails logs why, sets `stop` for the others
+  // and runs `on_failure` (to stop the rest of the run); Join rethrows the first failure.
   void Start(zmq::context_t& context, const transport::SocketOptions& sockets,
-             const std::string& trajectory_endpoint, const std::string& weights_endpoint,
-             std::atomic<bool>& stop, std::function<void()> on_failure);
-  // Sets the stop flag given to Start and joins (what the destructor does).
+             const RoleEndpoints& endpoints, std::atomic<bool>& stop,
+             std::function<void()> on_failure);
+  // Sets the stop flag given to Start and joins (what the destructor does; no rethrow).
   void Stop();
+  // Waits for every actor; rethrows the first failure.
   void Join();
 
   const std::vector<std::unique_ptr<actor::Actor>>& actors() const { return actors_; }
@@ -50,6 +56,9 @@ class ActorFleet {
   std::vector<std::unique_ptr<actor::ActorService>> services_;
   std::vector<std::thread> threads_;
   std::atomic<bool>* stop_ = nullptr;
+  std::mutex mutex_;
+  std::exception_ptr failure_;
+  void JoinThreads();
 };
 
 }  // namespace rilo::runner

@@ -1,6 +1,7 @@
 #include "runner/discriminator_stage.h"
 
 #include <future>
+#include <limits>
 #include <memory>
 
 #include "common/error.h"
@@ -17,7 +18,7 @@ constexpr const char* kDiscriminatorCheckpoint = "disc";
 
 DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t& context,
                                        const transport::SocketOptions& sockets,
-                                       std::string learner_endpoint,
+                                       const RoleEndpoints& endpoints,
                                        std::filesystem::path checkpoint_dir, bool resume,
                                        std::FILE* log)
     : checkpoint_every_(config.checkpoint_every()),
@@ -38,7 +39,10 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
     }
   }
   discriminator::DiscriminatorServiceConfig service_config;
-  service_config.learner_endpoint = std::move(learner_endpoint);
+  service_config.trajectory_endpoint = endpoints.trajectories;
+  service_config.learner_endpoint = endpoints.scored_trajectories;
+  service_config.peer_timeout = endpoints.peer_timeout;
+  PrepareToBind(service_config.trajectory_endpoint);
   service_config.score_batch = config.discriminator_batch();
   service_config.sockets = sockets;
   service_ = std::make_unique<discriminator::DiscriminatorService>(
@@ -84,8 +88,43 @@ void DiscriminatorStage::Start(const std::atomic<bool>& stop, std::function<void
 
 void DiscriminatorStage::Join() {
   if (thread_.joinable()) thread_.join();
-  if (failure_) std::rethrow_exception(failure_);
+  if (failure_) {
+    try {
+      std::rethrow_exception(failure_);
+    } catch (const PeerLost&) {
+      Checkpoint();
+      throw;
+    }
+  }
   Checkpoint();
+}
+
+namespace {
+
+std::vector<std::string> MetricsColumns() {
+  return {"d_loss", "d_expert_accuracy", "d_learner_accuracy", "mu_mean", "mu_stddev", "d_updates"};
+}
+
+}  // namespace
+
+ExtraMetrics DiscriminatorStage::Metrics() const {
+  ExtraMetrics m;
+  m.columns = MetricsColumns();
+  m.append = [this](std::vector<double>* row) {
+    const discriminator::ScoreMetrics d = latest();
+    row->insert(row->end(), {d.loss, d.expert_accuracy, d.learner_accuracy, d.mean_mu, d.stddev_mu,
+                             static_cast<double>(counters().updates.load())});
+  };
+  return m;
+}
+
+ExtraMetrics DiscriminatorStage::UnknownMetrics() {
+  ExtraMetrics m;
+  m.columns = MetricsColumns();
+  m.append = [n = m.columns.size()](std::vector<double>* row) {
+    row->insert(row->end(), n, std::numeric_limits<double>::quiet_NaN());
+  };
+  return m;
 }
 
 discriminator::ScoreMetrics DiscriminatorStage::latest() const {

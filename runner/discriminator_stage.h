@@ -23,6 +23,8 @@
 #include "discriminator_service/discriminator.h"
 #include "discriminator_service/discriminator_service.h"
 #include "rilo/train_config.pb.h"
+#include "runner/deployment.h"
+#include "runner/learner_stage.h"
 
 namespace rilo::runner {
 
@@ -30,8 +32,9 @@ class DiscriminatorStage {
  public:
   // Throws InputError for demos of another env, a damaged demo log, or (resume) no usable
   // D checkpoint when D checkpoints exist.
+  // It binds endpoints.trajectories (the actors') and pushes to endpoints.scored_trajectories.
   DiscriminatorStage(const TrainConfig& config, zmq::context_t& context,
-                     const transport::SocketOptions& sockets, std::string learner_endpoint,
+                     const transport::SocketOptions& sockets, const RoleEndpoints& endpoints,
                      std::filesystem::path checkpoint_dir, bool resume, std::FILE* log);
   ~DiscriminatorStage();
   DiscriminatorStage(const DiscriminatorStage&) = delete;
@@ -41,10 +44,18 @@ class DiscriminatorStage {
   // endpoint()). The service stops when `stop` is set; `on_failure` runs on the service
   // thread if it fails (to stop the rest of the run; Join rethrows the failure).
   void Start(const std::atomic<bool>& stop, std::function<void()> on_failure);
-  // Waits for the service thread, writes the final checkpoint, rethrows a failure.
+  // Waits for the service thread, writes the final checkpoint, rethrows a failure (after the
+  // checkpoint when the failure is a lost peer: D is whole then).
   void Join();
 
   const std::string& endpoint() const { return endpoint_; }
+  // The columns this stage adds to the learner's metrics rows in one process: D's latest
+  // scored batch (loss, accuracy on expert and learner pairs, mean and spread of mu_t) and
+  // its update count. `append` reads latest() and counters().
+  ExtraMetrics Metrics() const;
+  // The same columns for a learner whose discriminator is another process: NaN ("not known
+  // here"; that process logs them), so that metrics.csv has one shape in either deployment.
+  static ExtraMetrics UnknownMetrics();
   discriminator::ScoreMetrics latest() const;
   const discriminator::DiscriminatorServiceCounters& counters() const {
     return service_->counters();

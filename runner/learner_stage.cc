@@ -136,8 +136,8 @@ void LearnerStage::OnUpdate(const learner::UpdateMetrics& m) {
 }
 
 void LearnerStage::Start(zmq::context_t& context, const transport::SocketOptions& sockets,
-                         const std::atomic<bool>& stop, bool progress, ExtraMetrics extra,
-                         std::function<void()> on_exit) {
+                         const RoleEndpoints& endpoints, const std::atomic<bool>& stop,
+                         bool progress, ExtraMetrics extra, std::function<void()> on_exit) {
   extra_ = std::move(extra);
   std::vector<std::string> columns = LearnerColumns(!config_.demos().empty());
   columns.insert(columns.end(), extra_.columns.begin(), extra_.columns.end());
@@ -155,6 +155,11 @@ void LearnerStage::Start(zmq::context_t& context, const transport::SocketOptions
   service_config.max_env_steps =
       config_.env_steps() > learned_steps_ ? config_.env_steps() - learned_steps_ : 1;
   service_config.sockets = sockets;
+  service_config.trajectory_endpoint = endpoints.learner_trajectories();
+  service_config.weights_endpoint = endpoints.weights;
+  service_config.peer_timeout = endpoints.peer_timeout;
+  PrepareToBind(service_config.trajectory_endpoint);
+  PrepareToBind(service_config.weights_endpoint);
   service_ = std::make_unique<learner::LearnerService>(
       context, service_config, learner_.get(),
       [this](const learner::UpdateMetrics& m) { OnUpdate(m); });
@@ -188,7 +193,14 @@ void LearnerStage::RequestStop() {
 
 void LearnerStage::Join() {
   if (thread_.joinable()) thread_.join();
-  if (failure_) std::rethrow_exception(failure_);
+  if (failure_) {
+    try {
+      std::rethrow_exception(failure_);
+    } catch (const PeerLost&) {
+      Checkpoint();  // the learner is whole: a lost peer loses no learning
+      throw;
+    }
+  }
   Checkpoint();
   if (progress_) progress_->Finish(learned_steps_);
 }

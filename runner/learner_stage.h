@@ -25,6 +25,7 @@
 #include "learner/learner.h"
 #include "learner/learner_service.h"
 #include "rilo/train_config.pb.h"
+#include "runner/deployment.h"
 #include "transport/socket.h"
 
 namespace rilo {
@@ -61,9 +62,10 @@ class LearnerStage {
   // Opens the metrics files (a resume drops rows past the restored version) and starts the
   // service with `sockets`; returns once its endpoints are bound. The service ends at the
   // budget, when `stop` is set, or on a failure; then it runs `on_exit` on its thread.
+  // It binds endpoints.learner_trajectories() and endpoints.weights.
   void Start(zmq::context_t& context, const transport::SocketOptions& sockets,
-             const std::atomic<bool>& stop, bool progress, ExtraMetrics extra,
-             std::function<void()> on_exit);
+             const RoleEndpoints& endpoints, const std::atomic<bool>& stop, bool progress,
+             ExtraMetrics extra, std::function<void()> on_exit);
   void RequestStop();
   // Waits for the service thread, rethrows its failure, writes the final checkpoint.
   void Join();

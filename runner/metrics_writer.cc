@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -69,6 +70,18 @@ MetricsWriter::MetricsWriter(const std::string& dir, std::vector<std::string> co
   const std::filesystem::path csv_path = std::filesystem::path(dir) / "metrics.csv";
   const bool had_rows = resumed_step >= 0 && std::filesystem::exists(csv_path) &&
                         TrimRows(csv_path.string(), resumed_step);
+  if (had_rows) {
+    // Rows of another shape under the old header would be misread by every reader.
+    std::string header = "step", old;
+    for (const std::string& c : columns_) header += "," + c;
+    std::ifstream in(csv_path);
+    std::getline(in, old);
+    if (old != header) {
+      throw InputError(csv_path.string() + " has the columns \"" + old +
+                       "\"; this session writes \"" + header +
+                       "\" (another kind of run?); resume the run as it was started");
+    }
+  }
   csv_ = std::fopen(csv_path.c_str(), had_rows ? "a" : "w");
   if (csv_ == nullptr) throw IoError("cannot open " + csv_path.string());
   if (!had_rows) {
@@ -112,6 +125,7 @@ void MetricsWriter::Write(int64_t step, const std::vector<double>& values) {
   tensorboard::Summary* summary = event.mutable_summary();
   for (size_t i = 0; i < values.size(); ++i) {
     std::fprintf(csv_, ",%.10g", values[i]);  // counters stay exact to 1e10
+    if (std::isnan(values[i])) continue;      // not known in this row: no point in TensorBoard
     tensorboard::SummaryValue* v = summary->add_value();
     v->set_tag(columns_[i]);
     v->set_simple_value(static_cast<float>(values[i]));

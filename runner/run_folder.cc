@@ -75,7 +75,9 @@ std::vector<std::string> RunFiles(const std::string& dir) {
 
 void RemoveRunFiles(const std::string& dir) {
   std::vector<std::string> names = RunFiles(dir);
-  names.push_back(kLogFolder);
+  // The old run's logs go with it; a folder without a run keeps the logs of role processes
+  // that started before the learner.
+  if (!names.empty()) names.push_back(kLogFolder);
   for (const std::string& name : names) {
     std::error_code error;
     fs::remove_all(fs::path(dir) / name, error);

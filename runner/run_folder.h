@@ -40,8 +40,8 @@ class RunFolderLock {
 // The run files in `dir` (names relative to it), none when `dir` is empty or missing.
 std::vector<std::string> RunFiles(const std::string& dir);
 
-// Removes every run file of `dir` and its logs/ (a start over with --force). Logs are not run
-// files otherwise: a role process started before the learner may have opened its log already.
+// Removes every run file of `dir`, and its logs/ when there was a run (a start over with
+// --force). Logs alone are no run: role processes started before the learner log there.
 void RemoveRunFiles(const std::string& dir);
 
 // The learner's hold on its run folder for one session of a run (rilo train, rilo learner):

@@ -7,8 +7,8 @@
 
 #include "common/error.h"
 #include "common/file_util.h"
-#include "learner/learner_service.h"
 #include "runner/actor_fleet.h"
+#include "runner/deployment.h"
 #include "runner/discriminator_stage.h"
 #include "runner/learner_stage.h"
 #include "runner/run_folder.h"
@@ -37,14 +37,14 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   // before the stages that watch it; the stages go actors first, learner last, so that no
   // role's failure callback outlives the learner it stops.
   std::atomic<bool> roles_stop{false};
+  const RoleEndpoints endpoints = InprocEndpoints(!config.demos().empty());
   LearnerStage learner(config, out, options.resume, options.log);  // reads, writes nothing
   std::unique_ptr<DiscriminatorStage> discriminator;
   if (!config.demos().empty()) {
     // Before anything is written to the run folder: demos that cannot be used (another env, a
     // damaged log) leave no half-made run behind.
     discriminator = std::make_unique<DiscriminatorStage>(
-        config, context, sockets, learner::LearnerServiceConfig().trajectory_endpoint,
-        checkpoint_dir, options.resume, options.log);
+        config, context, sockets, endpoints, checkpoint_dir, options.resume, options.log);
     std::fprintf(options.log,
                  "discriminator: %zu expert demos from %s, method %s, %s normalization%s\n",
                  discriminator->demos(), config.demos().c_str(), config.imitation_method().c_str(),
@@ -70,30 +70,14 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   }
 
   ExtraMetrics discriminator_metrics;
-  if (discriminator) {
-    // The discriminator's latest scored batch: loss, accuracy on expert and learner pairs,
-    // mean and spread of mu_t, and its update count.
-    discriminator_metrics.columns = {"d_loss",  "d_expert_accuracy", "d_learner_accuracy",
-                                     "mu_mean", "mu_stddev",         "d_updates"};
-    discriminator_metrics.append = [&discriminator](std::vector<double>* row) {
-      const discriminator::ScoreMetrics d = discriminator->latest();
-      row->insert(row->end(),
-                  {d.loss, d.expert_accuracy, d.learner_accuracy, d.mean_mu, d.stddev_mu,
-                   static_cast<double>(discriminator->counters().updates.load())});
-    };
-  }
-  ActorFleet actors(config, learner.version(), 0, config.actors());
+  if (discriminator) discriminator_metrics = discriminator->Metrics();
+  ActorFleet actors(config, static_cast<uint64_t>(learner.version()), 0, config.actors());
   // The learner binds before any actor connects; a failing role stops the others.
-  learner.Start(context, sockets, stop, options.progress, std::move(discriminator_metrics),
-                [&roles_stop] { roles_stop.store(true); });
-  std::string trajectory_endpoint = learner.trajectory_endpoint();
-  if (discriminator) {
-    // Actors push to the discriminator, which forwards to the learner.
-    discriminator->Start(roles_stop, [&learner] { learner.RequestStop(); });
-    trajectory_endpoint = discriminator->endpoint();
-  }
-  actors.Start(context, sockets, trajectory_endpoint, learner.weights_endpoint(), roles_stop,
-               [&learner] { learner.RequestStop(); });
+  learner.Start(context, sockets, endpoints, stop, options.progress,
+                std::move(discriminator_metrics), [&roles_stop] { roles_stop.store(true); });
+  // Actors push to the discriminator, which forwards to the learner.
+  if (discriminator) discriminator->Start(roles_stop, [&learner] { learner.RequestStop(); });
+  actors.Start(context, sockets, endpoints, roles_stop, [&learner] { learner.RequestStop(); });
   learner.Join();  // rethrows a failure (the fleet and the discriminator stage stop on unwind)
   actors.Join();
   if (discriminator) discriminator->Join();

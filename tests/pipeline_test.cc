@@ -84,8 +84,10 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
 
   std::atomic<bool> stop_actors{false};
   runner::ActorFleet fleet(config, 0, 0, 2);
-  fleet.Start(context, transport::SocketOptions{}, trajectory_endpoint, weights_endpoint,
-              stop_actors, {});
+  runner::RoleEndpoints links;
+  links.trajectories = trajectory_endpoint;
+  links.weights = weights_endpoint;
+  fleet.Start(context, transport::SocketOptions{}, links, stop_actors, {});
 
   // A stranger sends garbage: counted, and learning goes on. (It stays open until the end:
   // with LINGER 0 a socket closed at once may drop what it has not yet sent over tcp.)

@@ -119,8 +119,10 @@ TEST_P(ThreeRolePipelineTest, ScoredTrajectoriesReachTheLearnerAndVReachesTheAct
 
   std::atomic<bool> stop_actors{false};
   runner::ActorFleet fleet(config, 0, 0, 2);
-  fleet.Start(context, transport::SocketOptions{}, actor_endpoint, weights_endpoint, stop_actors,
-              {});
+  runner::RoleEndpoints links;
+  links.trajectories = actor_endpoint;
+  links.weights = weights_endpoint;
+  fleet.Start(context, transport::SocketOptions{}, links, stop_actors, {});
   zmq::socket_t stranger = transport::MakeSocket(context, zmq::socket_type::push);
   stranger.connect(actor_endpoint);
   ASSERT_TRUE(transport::SendFrame(stranger, "not an envelope"));

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -21,6 +22,7 @@
 #include "common/error.h"
 #include "common/file_util.h"
 #include "runner/checkpoint_files.h"
+#include "runner/deployment.h"
 #include "runner/metrics_writer.h"
 #include "runner/run_folder.h"
 #include "runner/train_config.h"
@@ -184,6 +186,26 @@ TEST_F(TrainingRunTest, ResumeRefusesChangesToWhatTheRunIsAndKeepsItsConfig) {
 
 // Two sessions of a run in one process within one second (a quick resume) each get an event
 // file: the second used to find the first one's name taken and fail.
+// A resumed session that writes other columns would put rows of another shape under the old
+// header: refused, and the rows already there stay as they were.
+TEST_F(TrainingRunTest, AResumeWithOtherMetricsColumnsIsRefused) {
+  fs::create_directories(dir_);
+  {
+    runner::MetricsWriter first(dir_, {"loss", "d_loss"}, -1);
+    first.Write(1, {0.5, std::numeric_limits<double>::quiet_NaN()});
+    first.Flush();
+  }
+  const std::string before = ReadFileToString((fs::path(dir_) / "metrics.csv").string());
+  EXPECT_NE(before.find("1,0.5,nan"), std::string::npos) << before;
+  try {
+    runner::MetricsWriter second(dir_, {"loss"}, 1);
+    FAIL() << "resumed metrics.csv with other columns";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("step,loss,d_loss"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ReadFileToString((fs::path(dir_) / "metrics.csv").string()), before);
+}
+
 TEST_F(TrainingRunTest, SessionsInTheSameSecondEachGetAnEventFile) {
   fs::create_directories(dir_);
   const std::vector<std::string> columns = {"loss"};
@@ -247,6 +269,47 @@ TEST_F(TrainingRunTest, AResumeWithoutALearnerCheckpointIsRefused) {
     EXPECT_NE(std::string(e.what()).find("no learner checkpoint"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(fs::path(dir_) / "metrics.csv"));
+}
+
+TEST(DeploymentTest, EmptyEndpointsAreIpcSocketsInTheRunFolder) {
+  TrainConfig c = SmallConfig();
+  const runner::RoleEndpoints e = runner::ProcessEndpoints(c, "/tmp/run-a");
+  EXPECT_EQ(e.trajectories, "ipc:///tmp/run-a/sockets/trajectories");
+  EXPECT_EQ(e.weights, "ipc:///tmp/run-a/sockets/weights");
+  EXPECT_EQ(e.learner_trajectories(), e.trajectories);  // no demos: no discriminator between
+  EXPECT_EQ(e.peer_timeout, std::chrono::seconds(300));
+  c.set_demos("/tmp/demos.tfrecord");
+  const runner::RoleEndpoints imitation = runner::ProcessEndpoints(c, "/tmp/run-a");
+  EXPECT_EQ(imitation.learner_trajectories(), "ipc:///tmp/run-a/sockets/scored_trajectories");
+}
+
+TEST(DeploymentTest, BadEndpointsAreRefusedNamingTheField) {
+  auto refused = [](const std::function<void(Deployment*)>& set, const std::string& needle) {
+    TrainConfig c = SmallConfig();
+    set(c.mutable_deployment());
+    try {
+      runner::ProcessEndpoints(c, "/tmp/run-b");
+      ADD_FAILURE() << "accepted: " << c.deployment().ShortDebugString();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  refused([](Deployment* d) { d->set_weights("inproc://w"); }, "deployment.weights");
+  refused([](Deployment* d) { d->set_trajectories("tcp://host"); }, "tcp://HOST:PORT");
+  refused([](Deployment* d) { d->set_trajectories("tcp://host:0"); }, "port 1-65535");
+  refused([](Deployment* d) { d->set_weights("ipc://" + std::string(200, 'x')); },
+          "the system allows 107");
+  refused(
+      [](Deployment* d) {
+        d->set_weights("tcp://h:5000");
+        d->set_trajectories("tcp://h:5000");
+      },
+      "three different endpoints");
+  refused([](Deployment* d) { d->set_peer_timeout_s(-1); }, "peer_timeout_s = -1");
+  TrainConfig ok = SmallConfig();
+  ok.mutable_deployment()->set_trajectories("tcp://node1:5001");
+  ok.mutable_deployment()->set_weights("tcp://node1:5002");
+  EXPECT_EQ(runner::ProcessEndpoints(ok, "/tmp/run-b").weights, "tcp://node1:5002");
 }
 
 TEST(RunFolderTest, EveryResumableFieldIsAConfigField) {

@@ -1,0 +1,101 @@
+#include "runner/deployment.h"
+
+#include <sys/un.h>
+
+#include <filesystem>
+
+#include "common/error.h"
+
+namespace rilo::runner {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr std::string_view kIpc = "ipc://";
+constexpr std::string_view kTcp = "tcp://";
+
+bool StartsWith(const std::string& s, std::string_view prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
+
+// `value`, or the default ipc socket `name` in the run folder; checked either way.
+std::string Resolve(const std::string& value, const std::string& field, const std::string& out,
+                    const std::string& name) {
+  const std::string endpoint =
+      value.empty()
+          ? std::string(kIpc) + (fs::absolute(out) / "sockets" / name).lexically_normal().string()
+          : value;
+  const std::string where = "deployment." + field + " = \"" + endpoint + "\"";
+  if (StartsWith(endpoint, kIpc)) {
+    const size_t length = endpoint.size() - kIpc.size();
+    const size_t limit = sizeof(sockaddr_un::sun_path) - 1;
+    if (length == 0)
+      throw InputError(where + " has no path; accepted: ipc://PATH or tcp://HOST:PORT");
+    if (length > limit) {
+      throw InputError(where + ": the path is " + std::to_string(length) +
+                       " bytes, the system allows " + std::to_string(limit) +
+                       "; use a shorter run folder or set deployment." + field);
+    }
+    return endpoint;
+  }
+  if (StartsWith(endpoint, kTcp)) {
+    const std::string rest = endpoint.substr(kTcp.size());
+    const size_t colon = rest.rfind(':');
+    const std::string port = colon == std::string::npos ? "" : rest.substr(colon + 1);
+    bool digits = !port.empty();
+    for (char c : port) digits = digits && c >= '0' && c <= '9';
+    if (colon == 0 || !digits || std::stol(port) < 1 || std::stol(port) > 65535) {
+      throw InputError(where +
+                       " needs a host and a port 1-65535 (the peers must know it); "
+                       "accepted: tcp://HOST:PORT");
+    }
+    return endpoint;
+  }
+  throw InputError(where +
+                   " is invalid; accepted: ipc://PATH or tcp://HOST:PORT (inproc:// "
+                   "joins threads of one process only: rilo train)");
+}
+
+}  // namespace
+
+RoleEndpoints InprocEndpoints(bool imitation) {
+  RoleEndpoints e;
+  e.imitation = imitation;
+  e.trajectories = imitation ? "inproc://rilo-actor-trajectories" : "inproc://rilo-trajectories";
+  e.scored_trajectories = "inproc://rilo-trajectories";
+  e.weights = "inproc://rilo-weights";
+  return e;
+}
+
+RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out) {
+  const Deployment& d = config.deployment();
+  if (d.peer_timeout_s() < 0) {
+    throw InputError("deployment.peer_timeout_s = " + std::to_string(d.peer_timeout_s()) +
+                     " is invalid; accepted: 0 (wait forever) or more seconds");
+  }
+  RoleEndpoints e;
+  e.imitation = !config.demos().empty();
+  e.trajectories = Resolve(d.trajectories(), "trajectories", out, "trajectories");
+  e.scored_trajectories =
+      Resolve(d.scored_trajectories(), "scored_trajectories", out, "scored_trajectories");
+  e.weights = Resolve(d.weights(), "weights", out, "weights");
+  if (e.trajectories == e.weights || (e.imitation && (e.scored_trajectories == e.trajectories ||
+                                                      e.scored_trajectories == e.weights))) {
+    throw InputError(
+        "deployment: trajectories, scored_trajectories and weights must be three "
+        "different endpoints (they are " +
+        e.trajectories + ", " + e.scored_trajectories + ", " + e.weights + ")");
+  }
+  e.peer_timeout = std::chrono::seconds(d.peer_timeout_s());
+  return e;
+}
+
+void PrepareToBind(const std::string& endpoint) {
+  if (!StartsWith(endpoint, kIpc)) return;
+  const fs::path folder = fs::path(endpoint.substr(kIpc.size())).parent_path();
+  std::error_code error;
+  if (!folder.empty()) fs::create_directories(folder, error);
+  if (error)
+    throw IoError("cannot make " + folder.string() + " for " + endpoint + ": " + error.message());
+}
+
+}  // namespace rilo::runner

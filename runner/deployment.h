@@ -1,0 +1,46 @@
+// Where the roles of one job meet (TrainConfig.deployment): the endpoints, resolved and
+// checked, and the peer deadline. The embedded run (rilo train) uses the same struct with
+// inproc:// endpoints; the role processes use ipc:// in the run folder by default, or the
+// ipc:// and tcp:// endpoints the config names.
+//   actors --trajectories--> [discriminator --scored_trajectories-->] learner
+//   learner --weights (and v)--> actors
+// Thread safety: pure functions.
+#ifndef RILO_RUNNER_DEPLOYMENT_H_
+#define RILO_RUNNER_DEPLOYMENT_H_
+
+#include <chrono>
+#include <string>
+
+#include "rilo/train_config.pb.h"
+
+namespace rilo::runner {
+
+struct RoleEndpoints {
+  bool imitation = false;
+  std::string trajectories;         // actors connect; the discriminator binds, else the learner
+  std::string scored_trajectories;  // the discriminator connects; the learner binds (imitation)
+  std::string weights;              // the learner binds; actors connect
+  std::chrono::milliseconds peer_timeout{0};  // 0: wait forever
+
+  // What the learner binds for the episodes it learns from.
+  const std::string& learner_trajectories() const {
+    return imitation ? scored_trajectories : trajectories;
+  }
+};
+
+// The embedded run's endpoints: inproc://, no peer deadline (the roles are threads of one
+// process and stop together).
+RoleEndpoints InprocEndpoints(bool imitation);
+
+// The deployment's endpoints for role processes, with the run folder `out` for the default
+// ipc:// sockets (<out>/sockets/NAME). Throws InputError naming the field for an endpoint that
+// is not ipc://PATH or tcp://HOST:PORT, or an ipc path longer than the system allows.
+RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out);
+
+// Before a role binds `endpoint`: makes the folder of an ipc:// path (nothing for others).
+// Throws IoError.
+void PrepareToBind(const std::string& endpoint);
+
+}  // namespace rilo::runner
+
+#endif  // RILO_RUNNER_DEPLOYMENT_H_

@@ -1,0 +1,158 @@
+#include "runner/role_processes.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <random>
+
+#include <zmq.hpp>
+
+#include "common/error.h"
+#include "common/logging.h"
+#include "runner/actor_fleet.h"
+#include "runner/deployment.h"
+#include "runner/discriminator_stage.h"
+#include "runner/learner_stage.h"
+#include "runner/run_folder.h"
+#include "runner/train_config.h"
+
+namespace rilo::runner {
+namespace fs = std::filesystem;
+namespace {
+
+// The same queue bound as the embedded run: a short queue keeps the policy lag small. Between
+// processes the kernel's socket buffers would hold hundreds of small episodes beyond the
+// marks (an actor far ahead of the learner: stale episodes), so they are kept small too.
+transport::SocketOptions RoleSockets(const TrainConfig& config) {
+  transport::SocketOptions sockets;
+  sockets.send_high_water_mark = std::max(1, config.batch_episodes() / 2);
+  sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
+  sockets.kernel_buffer_bytes = 4 << 10;
+  return sockets;
+}
+
+// Validated, with the demos path absolute; the run folder required.
+TrainConfig Checked(const TrainConfig& requested, const RoleProcessOptions& options) {
+  if (options.out.empty()) throw InputError("a run folder (--out) is required");
+  ValidateTrainConfig(requested);
+  TrainConfig config = requested;
+  config.set_demos(AbsoluteDemosPath(config.demos()));
+  return config;
+}
+
+void LogTo(const RoleProcessOptions& options, const std::string& name) {
+  AddLogFile((fs::path(options.out) / "logs" / (name + ".log")).string());
+}
+
+}  // namespace
+
+TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProcessOptions& options,
+                                  const std::atomic<bool>& stop) {
+  const TrainConfig config = Checked(requested, options);
+  const RoleEndpoints endpoints = ProcessEndpoints(config, options.out);
+  RunFolderSession session(options.out, config, options.resume, options.overwrite);
+  LearnerStage learner(config, options.out, options.resume, options.log);
+  session.ClearOldRun();
+  LogTo(options, "learner");
+  session.Commit(config);
+  TrainingSummary summary;
+  summary.resumed_from = learner.resumed_from();
+  if (options.resume && learner.BudgetLearned()) {
+    std::fprintf(options.log,
+                 "the budget of %llu env steps is learned already; nothing to train (raise "
+                 "--steps to continue)\n",
+                 static_cast<unsigned long long>(config.env_steps()));
+  } else {
+    zmq::context_t context;
+    RoleLogger("learner")->info("pid {}: trajectories at {}, weights at {}{}", ::getpid(),
+                                endpoints.learner_trajectories(), endpoints.weights,
+                                endpoints.imitation ? " (scored by the discriminator)" : "");
+    learner.Start(context, RoleSockets(config), endpoints, stop, options.progress,
+                  endpoints.imitation ? DiscriminatorStage::UnknownMetrics() : ExtraMetrics{}, {});
+    learner.Join();
+    const learner::LearnerServiceCounters& c = learner.counters();
+    summary.received = c.received.load();
+    summary.malformed = c.malformed.load();
+    summary.rejected = c.rejected.load();
+    summary.stale = c.stale.load();
+    summary.lost = c.lost.load();
+    summary.published = c.published.load();
+  }
+  summary.env_steps = learner.learned_steps();
+  summary.version = learner.version();
+  summary.success_rate = learner.success_rate();
+  summary.stopped = stop.load() || learner.learned_steps() < config.env_steps();
+  return summary;
+}
+
+DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested,
+                                                    const RoleProcessOptions& options,
+                                                    const std::atomic<bool>& stop) {
+  const TrainConfig config = Checked(requested, options);
+  if (config.demos().empty()) {
+    throw InputError(
+        "the config has no demos: there is nothing to discriminate (set demos, "
+        "or run without a discriminator)");
+  }
+  const RoleEndpoints endpoints = ProcessEndpoints(config, options.out);
+  // One discriminator per run folder: it writes the disc-*.pt checkpoints.
+  const RunFolderLock lock(options.out, "discriminator.lock");
+  LogTo(options, "discriminator");
+  zmq::context_t context;
+  DiscriminatorStage stage(config, context, RoleSockets(config), endpoints,
+                           fs::path(options.out) / "checkpoints", options.resume, options.log);
+  RoleLogger("discriminator")
+      ->info("pid {}: {} expert demos from {}, method {}; trajectories at {}, scored to {}",
+             ::getpid(), stage.demos(), config.demos(), config.imitation_method(),
+             endpoints.trajectories, endpoints.scored_trajectories);
+  stage.Start(stop, {});
+  stage.Join();
+  const discriminator::DiscriminatorServiceCounters& c = stage.counters();
+  DiscriminatorProcessSummary s;
+  s.received = c.received.load();
+  s.malformed = c.malformed.load();
+  s.rejected = c.rejected.load();
+  s.scored = c.scored.load();
+  s.passed = c.passed.load();
+  s.forwarded = c.forwarded.load();
+  s.unsent = c.unsent.load();
+  s.updates = c.updates.load();
+  return s;
+}
+
+ActorProcessSummary RunActorProcess(const TrainConfig& requested, const RoleProcessOptions& options,
+                                    const std::atomic<bool>& stop) {
+  const TrainConfig config = Checked(requested, options);
+  if (options.actor_id < 0 || options.actor_id > 1000000) {
+    throw InputError("actor id " + std::to_string(options.actor_id) +
+                     " is invalid; accepted: 0 to 1000000");
+  }
+  const RoleEndpoints endpoints = ProcessEndpoints(config, options.out);
+  LogTo(options, "actor-" + std::to_string(options.actor_id));
+  // Every incarnation draws fresh episodes: a restarted actor must not replay its last life.
+  std::random_device entropy;
+  const uint64_t salt = (uint64_t{entropy()} << 32) ^ entropy();
+  ActorFleet fleet(config, salt, options.actor_id, 1);
+  RoleLogger("actor")->info("actor {}, pid {}: trajectories to {}, weights from {}",
+                            options.actor_id, ::getpid(), endpoints.trajectories,
+                            endpoints.weights);
+  zmq::context_t context;
+  // The fleet stops on the caller's flag or on its own failure.
+  std::atomic<bool> fleet_stop{false};
+  fleet.Start(context, RoleSockets(config), endpoints, fleet_stop, {});
+  while (!stop.load() && !fleet_stop.load())
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  fleet_stop.store(true);
+  fleet.Join();  // rethrows the actor's failure (a lost peer)
+  const actor::ActorServiceCounters& c = fleet.services().front()->counters();
+  ActorProcessSummary s;
+  s.episodes_sent = c.episodes_sent.load();
+  s.env_steps = c.env_steps.load();
+  s.updates_applied = c.updates_applied.load();
+  s.updates_malformed = c.updates_malformed.load();
+  s.send_retries = c.send_retries.load();
+  return s;
+}
+
+}  // namespace rilo::runner
