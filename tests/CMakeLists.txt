@@ -12,6 +12,12 @@ add_test(NAME cli_test
 set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
 rilo_sanitizer_environment(cli_test)
 
+# The roles as processes over ipc:// (rilo learner / discriminator / actor).
+add_test(NAME role_processes_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/role_processes_test.sh $<TARGET_FILE:rilo>)
+set_tests_properties(role_processes_test PROPERTIES TIMEOUT 600)
+rilo_sanitizer_environment(role_processes_test)
+
 # Actor and learner wired directly: a seeded A2C run on a small task must learn.
 rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
 

@@ -10,38 +10,8 @@ python=$3
 here=$(cd "$(dirname "$0")" && pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-
-ok() { passed=$((passed + 1)); }
-bad() { failed=$((failed + 1)); echo "FAIL: $*"; }
-
-# flip_byte FILE OFFSET: inverts every bit of one byte, so the file always changes (writing a
-# fixed byte left it as it was whenever the byte there was already that value).
-flip_byte() {
-  local byte
-  byte=$(od -An -tu1 -j "$2" -N 1 "$1" | tr -d ' ')
-  printf "\\$(printf '%03o' $((byte ^ 255)))" | dd of="$1" bs=1 seek="$2" conv=notrunc status=none
-}
-
-# expect_fail NEEDLE ARGS...: the command must exit non-zero and say NEEDLE on stderr/stdout.
-expect_fail() {
-  local needle=$1
-  shift
-  local out
-  if out=$("$rilo" "$@" 2>&1); then
-    bad "rilo $* exited 0"
-  elif ! grep -qF -- "$needle" <<<"$out"; then
-    bad "rilo $*: message lacks '$needle': $out"
-  else
-    ok
-  fi
-}
-
-expect_ok() {
-  local out
-  if ! out=$("$rilo" "$@" 2>&1); then bad "rilo $* failed: $out"; else ok; fi
-}
+# shellcheck source=tests/testing/cli_helpers.sh
+. "$here/testing/cli_helpers.sh"
 
 # Help everywhere.
 for cmd in "" "env" "env show" "demos" "log" "log stat" "log cat" "log repair" "train" "eval" "reward"; do
@@ -350,5 +320,4 @@ grep -q '^discriminator_train_episodes: 2$' "$minibatch/config.pbtxt" && ok \
 expect_ok train --resume "$minibatch" --steps 3000 --quiet
 expect_fail "self_explore" train "${small[@]}" --self-explore --out "$tmp/never"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# The roles as processes of their own (rilo learner, rilo discriminator, rilo actor) over
+# ipc:// sockets in a run folder: they meet in any start order, a run with a discriminator
+# between them reaches its budget, signals stop a role cleanly, a role whose peer is gone
+# gives up with exit code 3, a second learner or discriminator in one folder is refused, and
+# bad endpoints are refused naming the field. Every wait has a deadline.
+# usage: role_processes_test.sh RILO_BINARY
+set -u
+rilo=$1
+here=$(cd "$(dirname "$0")" && pwd)
+tmp=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+# shellcheck source=tests/testing/cli_helpers.sh
+. "$here/testing/cli_helpers.sh"
+
+small=(--env grid-f --moves king --size 7 --channels 4 --hidden 16 --batch 8 --envs 8)
+
+# start NAME ARGS...: runs rilo ARGS in the background, output to $tmp/NAME.log; sets $started.
+start() {
+  local name=$1
+  shift
+  "$rilo" "$@" >"$tmp/$name.log" 2>&1 &
+  started=$!
+  pids+=("$started")
+}
+
+# finishes PID SECONDS: waits for PID to end within SECONDS; its exit code in $code (124 if not).
+finishes() {
+  local pid=$1 deadline=$((SECONDS + $2))
+  while kill -0 "$pid" 2>/dev/null; do
+    if [ "$SECONDS" -ge "$deadline" ]; then
+      kill -KILL "$pid" 2>/dev/null
+      wait "$pid" 2>/dev/null
+      code=124
+      return
+    fi
+    sleep 0.1
+  done
+  wait "$pid"
+  code=$?
+}
+
+# Actor first, learner second: the actor waits for the weights, then both work.
+run="$tmp/rl"
+start actor0 actor --out "$run" --id 0 "${small[@]}"
+actor=$started
+sleep 1
+start learner learner --out "$run" "${small[@]}" --steps 3000 --quiet
+learner=$started
+finishes "$learner" 120
+[ "$code" -eq 0 ] && ok || bad "learner exited $code: $(cat "$tmp/learner.log")"
+grep -q "^learner done after" "$tmp/learner.log" && ok || bad "no summary: $(cat "$tmp/learner.log")"
+grep -q "0 malformed, 0 rejected" "$tmp/learner.log" && ok || bad "learner dropped: $(cat "$tmp/learner.log")"
+kill -TERM "$actor"
+finishes "$actor" 30
+[ "$code" -eq 130 ] && ok || bad "actor after SIGTERM exited $code: $(cat "$tmp/actor0.log")"
+grep -q "^actor 0: [1-9][0-9]* episodes sent" "$tmp/actor0.log" && ok || bad "actor summary: $(cat "$tmp/actor0.log")"
+for f in config.pbtxt metrics.csv policy.pb logs/learner.log logs/actor-0.log; do
+  [ -e "$run/$f" ] && ok || bad "no $f in the run folder"
+done
+# The same run resumed by a learner process: the run's own config, a larger budget.
+start actor0b actor --out "$run" --id 0 "${small[@]}"
+actor=$started
+start learner2 learner --out "$run" --resume --steps 4000 --quiet
+finishes "$started" 120
+[ "$code" -eq 0 ] && ok || bad "resumed learner exited $code: $(cat "$tmp/learner2.log")"
+grep -q "resuming from" "$tmp/learner2.log" && ok || bad "no resume: $(cat "$tmp/learner2.log")"
+kill -TERM "$actor"
+finishes "$actor" 30
+
+# Imitation: actors, then the learner, then the discriminator between them.
+expect_ok demos --env grid-f --moves 4-way --size 7 --episodes 40 --out "$tmp/demos.tfrecord" --quiet
+imit="$tmp/imit"
+imitation=("${small[@]}" --demos "$tmp/demos.tfrecord" --method csd --disc-batch 8)
+start a0 actor --out "$imit" --id 0 "${imitation[@]}"
+a0=$started
+start a1 actor --out "$imit" --id 1 "${imitation[@]}"
+a1=$started
+start ilearner learner --out "$imit" "${imitation[@]}" --steps 3000 --checkpoint-every 5 --quiet
+learner=$started
+sleep 1
+start disc discriminator --out "$imit" "${imitation[@]}"
+disc=$started
+# A second discriminator on the same folder is refused: one writer of its checkpoints.
+sleep 1
+expect_fail "discriminator.lock" discriminator --out "$imit" "${imitation[@]}"
+expect_fail "in use by another rilo run" learner --out "$imit" "${imitation[@]}" --force --quiet
+finishes "$learner" 180
+[ "$code" -eq 0 ] && ok || bad "imitation learner exited $code: $(cat "$tmp/ilearner.log")"
+kill -TERM "$disc" "$a0" "$a1"
+finishes "$disc" 30
+[ "$code" -eq 130 ] && ok || bad "discriminator after SIGTERM exited $code: $(cat "$tmp/disc.log")"
+grep -q "[1-9][0-9]* scored" "$tmp/disc.log" && ok || bad "discriminator scored nothing: $(cat "$tmp/disc.log")"
+ls "$imit/checkpoints" | grep -q "^disc-" && ok || bad "no discriminator checkpoint"
+head -1 "$imit/metrics.csv" | grep -q "tau_rate,imitation_return,d_loss" && ok \
+  || bad "imitation metrics columns: $(head -1 "$imit/metrics.csv")"
+finishes "$a0" 30
+finishes "$a1" 30
+
+# A role whose peer never comes gives up at the deadline with exit code 3, naming it.
+printf 'deployment { peer_timeout_s: 2 }\n' >"$tmp/short.pbtxt"
+start lonely actor --out "$tmp/lonely" --id 4 --config "$tmp/short.pbtxt" "${small[@]}"
+finishes "$started" 30
+[ "$code" -eq 3 ] && ok || bad "a lonely actor exited $code: $(cat "$tmp/lonely.log")"
+grep -q "gave up waiting for the learner's weights at ipc://$tmp/lonely/sockets/weights" \
+  "$tmp/lonely.log" && ok || bad "lonely actor message: $(cat "$tmp/lonely.log")"
+start lonely_learner learner --out "$tmp/lonely-learner" --config "$tmp/short.pbtxt" "${small[@]}" --quiet
+finishes "$started" 30
+[ "$code" -eq 3 ] && ok || bad "a lonely learner exited $code: $(cat "$tmp/lonely_learner.log")"
+ls "$tmp/lonely-learner/checkpoints" | grep -q "^ckpt-" && ok || bad "the lonely learner saved no checkpoint"
+
+# Bad deployments and flags are refused before anything starts.
+printf 'deployment { weights: "inproc://w" }\n' >"$tmp/inproc.pbtxt"
+expect_fail "deployment.weights" learner --out "$tmp/never" --config "$tmp/inproc.pbtxt" --quiet
+[ -e "$tmp/never" ] && bad "a refused learner left $tmp/never" || ok
+printf 'deployment { trajectories: "tcp://127.0.0.1" }\n' >"$tmp/noport.pbtxt"
+expect_fail "tcp://HOST:PORT" actor --out "$tmp/never" --id 0 --config "$tmp/noport.pbtxt"
+expect_fail "--id" actor --out "$tmp/never"
+expect_fail "--out" learner --quiet
+expect_fail "no demos" discriminator --out "$tmp/never"
+for cmd in learner discriminator actor; do
+  "$rilo" $cmd --help | grep -q "peer_timeout_s" && ok || bad "rilo $cmd --help"
+done
+
+finish
