@@ -39,7 +39,7 @@ std::shared_ptr<spdlog::logger> RoleLogger(const std::string& role) {
   auto logger = std::make_shared<spdlog::logger>(role, sinks.begin(), sinks.end());
   logger->set_pattern(kPattern);
   logger->set_level(s.level);
-  logger->flush_on(spdlog::level::warn);
+  logger->flush_on(spdlog::level::trace);  // few lines, and none lost to a crash
   s.loggers.push_back(logger);
   return logger;
 }

@@ -1,0 +1,215 @@
+#!/usr/bin/env bash
+# Runs one training job as processes on this machine: the learner, the discriminator (when the
+# config has demos) and N actors, each `rilo ROLE` over ipc:// sockets in the run folder.
+#
+#   deploy/launch.sh CONFIG --out RUN [--actors N] [--force] [-- FLAGS...]
+#   deploy/launch.sh --resume RUN [--actors N] [-- FLAGS...]
+#
+# CONFIG is a TrainConfig text file (rilo train --print-config shows every field); FLAGS are
+# rilo train's config flags (--steps, --moves, ...), applied over it. The learner starts
+# first and owns RUN; the others start once it has written RUN/config.pbtxt, and take their
+# config from there, so every role runs the same one. An actor that dies is started again as a
+# new incarnation after a back-off (1, 2, 4 ... 30 s; counted); the discriminator or the
+# learner dying stops the job. The job ends when the learner reaches its budget (exit 0), on
+# Ctrl-C / SIGTERM (every role saves its state; exit 130), or when a role fails (its exit
+# code). Progress and what happened go to stdout and RUN/logs/launch.log; each role logs to
+# RUN/logs/ROLE.log.
+#
+# Options: --actors N   actor processes (default 2: the best of 1, 2, 4, 8 on two cores,
+#                       docs/performance.md)
+#          --rilo PATH  the rilo binary (default build/bin/rilo)
+set -uo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+
+usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
+die() {
+  echo "launch: $*" >&2
+  exit 2
+}
+
+config="" out="" resume=0 force=0 actors=2 rilo="$here/build/bin/rilo"
+flags=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -h | --help) usage; exit 0 ;;
+    --out) [ $# -ge 2 ] || die "--out needs a folder"; out=$2; shift 2 ;;
+    --resume) [ $# -ge 2 ] || die "--resume needs a run folder"; out=$2; resume=1; shift 2 ;;
+    --actors) [ $# -ge 2 ] || die "--actors needs a count"; actors=$2; shift 2 ;;
+    --rilo) [ $# -ge 2 ] || die "--rilo needs a path"; rilo=$2; shift 2 ;;
+    --force) force=1; shift ;;
+    --) shift; flags=("$@"); break ;;
+    -*) die "unknown option $1 (see --help)" ;;
+    *) [ -z "$config" ] || die "one CONFIG only (got $config and $1)"; config=$1; shift ;;
+  esac
+done
+if ! [[ "$actors" =~ ^[0-9]+$ ]] || [ "$actors" -lt 1 ] || [ "$actors" -gt 64 ]; then
+  die "--actors $actors is invalid; accepted: 1 to 64"
+fi
+[ -x "$rilo" ] || die "no rilo binary at $rilo (build with ./deploy/build.sh build, or --rilo PATH)"
+[ -n "$out" ] || die "--out RUN is required (or --resume RUN)"
+if [ "$resume" -eq 1 ]; then
+  [ -z "$config" ] || die "--resume uses the run's own config; drop $config"
+  [ -f "$out/config.pbtxt" ] || die "$out holds no run to resume (no config.pbtxt)"
+  [ "$force" -eq 0 ] || die "--force starts over; it does not go with --resume"
+else
+  [ -n "$config" ] || die "a CONFIG file is required (or --resume RUN)"
+  [ -f "$config" ] || die "CONFIG $config is not a file"
+fi
+# The same checks the learner makes, before anything starts; also tells whether it imitates.
+if [ "$resume" -eq 1 ]; then
+  effective=$("$rilo" train --resume "$out" --print-config "${flags[@]}" 2>&1) || die "$effective"
+else
+  effective=$("$rilo" train --config "$config" --print-config "${flags[@]}" 2>&1) || die "$effective"
+fi
+imitates=0
+grep -q '^demos: "..*"' <<<"$effective" && imitates=1
+
+mkdir -p "$out/logs" || die "cannot make $out/logs"
+launch_log="$out/logs/launch.log"
+say() { echo "[$(date '+%F %T')] launch: $*" | tee -a "$launch_log"; }
+
+declare -A pid_of   # role name -> pid
+declare -A restarts # actor id -> restarts so far
+declare -A streak   # actor id -> restarts since it last lived a minute (sets the back-off)
+declare -A due      # actor id -> SECONDS at which to restart it
+declare -A born     # actor id -> SECONDS it was started at
+
+start_role() { # NAME ARGS...
+  local name=$1
+  shift
+  "$rilo" "$@" >>"$out/logs/$name.out" 2>&1 &
+  pid_of[$name]=$!
+}
+
+stop_all() { # SIGNAL: every role, then KILL after 20 s
+  local sig=$1 deadline=$((SECONDS + 20)) alive
+  for p in "${pid_of[@]}"; do kill "-$sig" "$p" 2>/dev/null; done
+  while :; do
+    alive=0
+    for p in "${pid_of[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [ "$alive" -eq 0 ] && break
+    if [ "$SECONDS" -ge "$deadline" ]; then
+      say "roles still running 20 s after SIG$sig: killing them"
+      for p in "${pid_of[@]}"; do kill -KILL "$p" 2>/dev/null; done
+      break
+    fi
+    sleep 0.2
+  done
+  for p in "${pid_of[@]}"; do wait "$p" 2>/dev/null; done
+}
+
+on_signal() {
+  say "stopping on a signal: every role saves its state"
+  stop_all TERM
+  report
+  say "stopped; continue with: deploy/launch.sh --resume $out --actors $actors"
+  exit 130
+}
+trap on_signal INT TERM
+
+report() {
+  local total=0
+  for id in "${!restarts[@]}"; do total=$((total + restarts[$id])); done
+  say "actor restarts: $total"
+  say "logs: $out/logs/; metrics: $out/metrics.csv (TensorBoard: $out/events.out.tfevents.*);" \
+    "checkpoints: $out/checkpoints/; policy: $out/policy.pb"
+}
+
+# 1. The learner, alone until it has made the run its own.
+learner_args=(learner --out "$out" --quiet)
+if [ "$resume" -eq 1 ]; then
+  learner_args+=(--resume)
+else
+  learner_args+=(--config "$config")
+  [ "$force" -eq 1 ] && learner_args+=(--force)
+fi
+start_role learner "${learner_args[@]}" "${flags[@]}"
+learner=${pid_of[learner]}
+say "learner pid $learner (log $out/logs/learner.log)"
+deadline=$((SECONDS + 120))
+until grep -qs "pid $learner: trajectories at" "$out/logs/learner.log"; do
+  if ! kill -0 "$learner" 2>/dev/null; then
+    wait "$learner"
+    code=$?
+    say "the learner stopped before it started (exit $code):"
+    tail -5 "$out/logs/learner.out" | tee -a "$launch_log"
+    exit "$code"
+  fi
+  if [ "$SECONDS" -ge "$deadline" ]; then
+    say "the learner did not start within 120 s; stopping it"
+    stop_all TERM
+    exit 1
+  fi
+  sleep 0.2
+done
+run_config="$out/config.pbtxt"
+
+# 2. The discriminator, when the run imitates.
+if [ "$imitates" -eq 1 ]; then
+  disc_args=(discriminator --out "$out" --config "$run_config")
+  [ "$resume" -eq 1 ] && disc_args+=(--resume)
+  start_role discriminator "${disc_args[@]}"
+  say "discriminator pid ${pid_of[discriminator]} (log $out/logs/discriminator.log)"
+fi
+
+# 3. The actors.
+start_actor() { # ID
+  start_role "actor-$1" actor --out "$out" --config "$run_config" --id "$1"
+  born[$1]=$SECONDS
+}
+for ((i = 0; i < actors; i++)); do
+  restarts[$i]=0
+  streak[$i]=0
+  start_actor "$i"
+done
+say "$actors actors started (logs $out/logs/actor-*.log)"
+
+# 4. Watch: the learner's end ends the job; a dead actor comes back after a back-off.
+while :; do
+  if ! kill -0 "$learner" 2>/dev/null; then
+    wait "$learner"
+    code=$?
+    unset 'pid_of[learner]'
+    if [ "$code" -eq 0 ]; then
+      say "the learner reached its budget"
+    else
+      say "the learner stopped (exit $code)"
+    fi
+    stop_all TERM
+    tail -2 "$out/logs/learner.out" | tee -a "$launch_log"
+    report
+    exit "$code"
+  fi
+  if [ "$imitates" -eq 1 ] && ! kill -0 "${pid_of[discriminator]}" 2>/dev/null; then
+    wait "${pid_of[discriminator]}"
+    code=$?
+    unset 'pid_of[discriminator]'
+    say "the discriminator stopped (exit $code): $(tail -2 "$out/logs/discriminator.out" | tr '\n' ' ')"
+    say "stopping the job (its state is saved: deploy/launch.sh --resume $out)"
+    stop_all TERM
+    report
+    exit "$([ "$code" -eq 0 ] && echo 1 || echo "$code")"
+  fi
+  for ((i = 0; i < actors; i++)); do
+    name="actor-$i"
+    if [ -n "${pid_of[$name]:-}" ] && ! kill -0 "${pid_of[$name]}" 2>/dev/null; then
+      wait "${pid_of[$name]}"
+      code=$?
+      unset "pid_of[$name]"
+      # A life of a minute or more resets the back-off.
+      [ $((SECONDS - born[$i])) -ge 60 ] && streak[$i]=0
+      backoff=$((1 << (streak[$i] < 5 ? streak[$i] : 5)))
+      [ "$backoff" -gt 30 ] && backoff=30
+      streak[$i]=$((streak[$i] + 1))
+      restarts[$i]=$((restarts[$i] + 1))
+      due[$i]=$((SECONDS + backoff))
+      say "actor $i died (exit $code); restart ${restarts[$i]} in ${backoff} s"
+    fi
+    if [ -z "${pid_of[$name]:-}" ] && [ -n "${due[$i]:-}" ] && [ "$SECONDS" -ge "${due[$i]}" ]; then
+      unset "due[$i]"
+      start_actor "$i"
+      say "actor $i started again (pid ${pid_of[$name]})"
+    fi
+  done
+  sleep 0.5
+done
