@@ -59,6 +59,10 @@ class Actor {
   // -1 until the first update is applied.
   int64_t policy_version() const { return version_; }
   int actor_id() const { return config_.actor_id; }
+  // This life's random id and the sequence number of the next episode it finishes (= the
+  // episodes it has finished so far).
+  uint64_t incarnation() const { return incarnation_; }
+  uint64_t next_sequence() const { return sequence_; }
   // The success-rate moving average v the learner sent last.
   float success_rate() const { return success_rate_; }
   uint64_t env_steps() const { return env_steps_; }

@@ -1,5 +1,6 @@
 #include "actor/actor_service.h"
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -19,6 +20,16 @@ bool ActorService::Apply(const zmq::message_t& frame) {
                             ? std::string("a multi-frame message")
                             : transport::ParseEnvelope(frame, Envelope::kPolicyUpdate, &envelope);
   if (problem.empty()) {
+    bool known = false;
+    for (const Receipt& r : envelope.policy_update().receipts()) {
+      if (r.actor_id() == actor_->actor_id() && r.incarnation() == actor_->incarnation()) {
+        received_by_learner_ = std::max(received_by_learner_, r.next_sequence());
+        known = true;
+      }
+    }
+    // A learner that has not heard from this incarnation (it just started, or restarted and
+    // lost its queue) cannot be waited on for receipts: what was in flight is gone.
+    if (!known) received_by_learner_ = actor_->next_sequence();
     try {
       if (actor_->ApplyUpdate(envelope.policy_update())) {
         ++counters_.updates_applied;
@@ -57,6 +68,37 @@ bool ActorService::WaitForFirstWeights(zmq::socket_t& weights, const std::atomic
   return true;
 }
 
+bool ActorService::InFlightFull() const {
+  return config_.max_episodes_in_flight > 0 &&
+         actor_->next_sequence() - received_by_learner_ >=
+             static_cast<uint64_t>(config_.max_episodes_in_flight);
+}
+
+void ActorService::WaitForReceipts(zmq::socket_t& weights, const std::atomic<bool>& stop,
+                                   PeerWatch* watch) {
+  transport::ReceiveCounters receive;
+  const auto since = std::chrono::steady_clock::now();
+  const uint64_t received_before = received_by_learner_;
+  while (InFlightFull() && !stop.load()) {
+    if (std::optional<zmq::message_t> frame = transport::ReceiveFrame(weights, &receive)) {
+      if (Apply(*frame)) watch->Heard();
+    }
+    watch->Check();
+    // Receipts that stop moving while the learner still publishes: the episodes in flight
+    // were lost on the way (a discriminator restarted with them queued). Waiting longer would
+    // wait forever.
+    if (received_by_learner_ == received_before &&
+        std::chrono::steady_clock::now() - since > config_.lost_in_flight_after) {
+      RoleLogger("actor")->warn(
+          "actor {}: the learner has not received {} episodes sent over {} ms ago; taking them "
+          "as lost and acting on",
+          actor_->actor_id(), actor_->next_sequence() - received_by_learner_,
+          config_.lost_in_flight_after.count());
+      received_by_learner_ = actor_->next_sequence();
+    }
+  }
+}
+
 void ActorService::Run(const std::atomic<bool>& stop) {
   zmq::socket_t trajectories =
       transport::MakeSocket(context_, zmq::socket_type::push, config_.sockets);
@@ -83,6 +125,11 @@ void ActorService::Run(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     TakeNewestWeights(weights, &weights_watch);
     weights_watch.Check();
+    if (InFlightFull()) {
+      ++counters_.paced;
+      WaitForReceipts(weights, stop, &weights_watch);
+      continue;
+    }
     const uint64_t before = actor_->env_steps();
     actor_->Step(&finished);
     counters_.env_steps += actor_->env_steps() - before;

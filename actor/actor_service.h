@@ -32,6 +32,15 @@ struct ActorServiceConfig {
   // bound holds for a trajectory queue that stays full.
   std::chrono::milliseconds waiting_notice{5000};
   std::chrono::milliseconds peer_timeout{0};
+  // Episodes sent that the learner has not yet said it received (the receipts in its weights
+  // messages) before the actor waits (0: no bound). Between processes the queue to the
+  // learner holds many more small episodes than its high-water marks say (ZeroMQ's batching
+  // and the kernel's buffers count bytes, not messages): without this credit an actor runs
+  // far ahead of the learner, which then drops its episodes as stale.
+  int max_episodes_in_flight = 0;
+  // Receipts that do not move for this long while the actor waits on them: the episodes in
+  // flight are taken as lost (logged) and the actor acts on.
+  std::chrono::milliseconds lost_in_flight_after{10000};
 };
 
 struct ActorServiceCounters {
@@ -41,6 +50,7 @@ struct ActorServiceCounters {
   std::atomic<uint64_t> updates_ignored{0};  // not newer than the current weights
   std::atomic<uint64_t> updates_malformed{0};
   std::atomic<uint64_t> env_steps{0};
+  std::atomic<uint64_t> paced{0};  // waits for the learner's receipts (max_episodes_in_flight)
 };
 
 class ActorService {
@@ -60,12 +70,16 @@ class ActorService {
   bool Apply(const zmq::message_t& frame);
   // Returns false when `stop` was set before any weights arrived.
   bool WaitForFirstWeights(zmq::socket_t& weights, const std::atomic<bool>& stop, PeerWatch* watch);
+  // Waits until the learner's receipts leave room for another episode, or `stop` is set.
+  void WaitForReceipts(zmq::socket_t& weights, const std::atomic<bool>& stop, PeerWatch* watch);
+  bool InFlightFull() const;
 
   zmq::context_t& context_;
   ActorServiceConfig config_;
   Actor* actor_;
   ActorServiceCounters counters_;
-  RateLimitedLog dropped_;  // weights messages it could not use
+  RateLimitedLog dropped_;            // weights messages it could not use
+  uint64_t received_by_learner_ = 0;  // this incarnation's episodes, per the newest receipt
 };
 
 }  // namespace rilo::actor

@@ -28,6 +28,12 @@ void LearnerService::Publish(zmq::socket_t& weights) {
   Envelope envelope;
   envelope.set_protocol_version(PROTOCOL_VERSION_1);
   learner_->MakePolicyUpdate(envelope.mutable_policy_update());
+  for (const auto& [key, next] : next_sequence_) {
+    Receipt* r = envelope.mutable_policy_update()->add_receipts();
+    r->set_actor_id(key.first);
+    r->set_incarnation(key.second);
+    r->set_next_sequence(next);
+  }
   // PUB never blocks: a subscriber too slow to take it simply gets a later version.
   if (transport::SendFrame(weights, envelope.SerializeAsString())) ++counters_.published;
 }
@@ -61,6 +67,9 @@ LearnerService::Verdict LearnerService::Admit(const TrajectoryMessage& m, std::s
   }
   if (learner_->version() - m.trajectory().policy_version() > config_.max_policy_lag) {
     ++counters_.stale;
+    RoleLogger("learner")->debug("stale: {} acted by version {} at version {}",
+                                 transport::DescribeStamp(m.stamp()),
+                                 m.trajectory().policy_version(), learner_->version());
     return Verdict::kStale;
   }
   return Verdict::kAdmit;

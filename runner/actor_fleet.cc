@@ -35,6 +35,7 @@ void ActorFleet::Start(zmq::context_t& context, const transport::SocketOptions& 
   service_config.trajectory_endpoint = endpoints.trajectories;
   service_config.weights_endpoint = endpoints.weights;
   service_config.peer_timeout = endpoints.peer_timeout;
+  service_config.max_episodes_in_flight = endpoints.max_episodes_in_flight;
   for (auto& a : actors_) {
     services_.push_back(std::make_unique<actor::ActorService>(context, service_config, a.get()));
   }

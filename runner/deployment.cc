@@ -86,6 +86,7 @@ RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out
         e.trajectories + ", " + e.scored_trajectories + ", " + e.weights + ")");
   }
   e.peer_timeout = std::chrono::seconds(d.peer_timeout_s());
+  e.max_episodes_in_flight = 2 * config.batch_episodes();
   return e;
 }
 

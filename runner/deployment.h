@@ -21,6 +21,9 @@ struct RoleEndpoints {
   std::string scored_trajectories;  // the discriminator connects; the learner binds (imitation)
   std::string weights;              // the learner binds; actors connect
   std::chrono::milliseconds peer_timeout{0};  // 0: wait forever
+  // Actors: episodes sent and not yet received by the learner before an actor waits
+  // (actor_service.h; 0: no bound, as inproc's queue bounds itself).
+  int max_episodes_in_flight = 0;
 
   // What the learner binds for the episodes it learns from.
   const std::string& learner_trajectories() const {
@@ -33,8 +36,10 @@ struct RoleEndpoints {
 RoleEndpoints InprocEndpoints(bool imitation);
 
 // The deployment's endpoints for role processes, with the run folder `out` for the default
-// ipc:// sockets (<out>/sockets/NAME). Throws InputError naming the field for an endpoint that
-// is not ipc://PATH or tcp://HOST:PORT, or an ipc path longer than the system allows.
+// ipc:// sockets (<out>/sockets/NAME). Each actor keeps at most two batches in flight: one
+// fills the learner's next batch while it trains on the one before. Throws InputError
+// naming the field for an endpoint that is not ipc://PATH or tcp://HOST:PORT, or an ipc path longer
+// than the system allows.
 RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out);
 
 // Before a role binds `endpoint`: makes the folder of an ipc:// path (nothing for others).

@@ -18,6 +18,11 @@ add_test(NAME role_processes_test
 set_tests_properties(role_processes_test PROPERTIES TIMEOUT 600)
 rilo_sanitizer_environment(role_processes_test)
 
+# deploy/launch.sh: a job of processes, actor kills, Ctrl-C and resume.
+add_test(NAME launch_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launch_test.sh $<TARGET_FILE:rilo>)
+set_tests_properties(launch_test PROPERTIES TIMEOUT 900)
+rilo_sanitizer_environment(launch_test)
+
 # Actor and learner wired directly: a seeded A2C run on a small task must learn.
 rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
 

@@ -4,6 +4,7 @@
 // deadlines.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -132,6 +133,89 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
     EXPECT_GE(s->counters().updates_applied.load(), 1u);
     EXPECT_EQ(s->counters().updates_malformed.load(), 0u);
   }
+}
+
+// An actor with a bound on episodes in flight stops sending when the learner's receipts fall
+// behind by that many, however fast its episodes are taken off the socket, and goes on once a
+// receipt catches up. (Without the bound it would send as fast as it acts.)
+TEST(ActorPacingTest, AnActorWaitsForTheLearnersReceipts) {
+  TrainConfig config = runner::DefaultTrainConfig();
+  config.set_size(7);
+  config.set_reward("dense");
+  config.set_channels(4);
+  config.set_norm_groups(2);
+  config.set_hidden(16);
+  config.set_envs_per_actor(8);
+  const env::GridConfig grid = runner::GridConfigOf(config);
+  const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
+  learner::Learner learner(grid, network, learner::LearnerConfig{}, 1);
+
+  zmq::context_t context;
+  zmq::socket_t trajectories = transport::MakeSocket(context, zmq::socket_type::pull);
+  zmq::socket_t weights = transport::MakeSocket(context, zmq::socket_type::pub);
+  const std::string trajectory_endpoint = transport::Bind(trajectories, "inproc://pacing-traj");
+  const std::string weights_endpoint = transport::Bind(weights, "inproc://pacing-weights");
+  constexpr int kInFlight = 8;
+  actor::ActorConfig actor_config = runner::ActorConfigOf(config, 5);
+  actor::Actor actor(actor_config, network);
+  actor::ActorServiceConfig service_config;
+  service_config.trajectory_endpoint = trajectory_endpoint;
+  service_config.weights_endpoint = weights_endpoint;
+  service_config.max_episodes_in_flight = kInFlight;
+  service_config.lost_in_flight_after = std::chrono::minutes(5);
+  actor::ActorService service(context, service_config, &actor);
+  std::atomic<bool> stop{false};
+  std::thread actor_thread([&] { service.Run(stop); });
+
+  // Publishes the weights with a receipt for the actor's incarnation (none before it is known).
+  auto publish = [&](const Stamp* receipt_for, uint64_t next_sequence) {
+    Envelope envelope;
+    envelope.set_protocol_version(PROTOCOL_VERSION_1);
+    learner.MakePolicyUpdate(envelope.mutable_policy_update());
+    if (receipt_for != nullptr) {
+      Receipt* r = envelope.mutable_policy_update()->add_receipts();
+      r->set_actor_id(receipt_for->actor_id());
+      r->set_incarnation(receipt_for->incarnation());
+      r->set_next_sequence(next_sequence);
+    }
+    transport::SendFrame(weights, envelope.SerializeAsString());
+  };
+  transport::ReceiveCounters receive;
+  Envelope got;
+  Stamp stamp;
+  uint64_t taken = 0;
+  // Drains the trajectory socket for `seconds`, publishing the receipt every 20 ms.
+  auto drain = [&](double seconds, uint64_t receipt) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < until) {
+      publish(taken > 0 ? &stamp : nullptr, receipt);
+      zmq::message_t frame;
+      while (trajectories.recv(frame, zmq::recv_flags::dontwait)) {
+        ASSERT_TRUE(got.ParseFromArray(frame.data(), static_cast<int>(frame.size())));
+        stamp = got.trajectory().stamp();
+        ++taken;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  };
+  drain(1.0, 0);
+  ASSERT_GT(taken, 0u) << "the actor sent nothing";
+  // From here a receipt for its first episode only: it may send at most kInFlight beyond it,
+  // plus the episodes of the step in progress when it noticed (one per environment), beyond
+  // what it had sent while the learner did not know it. Unpaced, it sends hundreds a second.
+  const uint64_t before = service.counters().episodes_sent.load();
+  drain(1.5, 1);
+  const uint64_t held = service.counters().episodes_sent.load();
+  EXPECT_LE(held, std::max<uint64_t>(before, 1u + kInFlight) + 8u)
+      << "sent past the bound while the receipts stood still";
+  EXPECT_GT(service.counters().paced.load(), 0u);
+  drain(0.5, 1);
+  EXPECT_EQ(service.counters().episodes_sent.load(), held) << "sent more without a receipt";
+  // Receipts catch up: it acts on.
+  drain(1.0, held);
+  EXPECT_GT(service.counters().episodes_sent.load(), held);
+  stop = true;
+  actor_thread.join();
 }
 
 INSTANTIATE_TEST_SUITE_P(Transports, PipelineTest, ::testing::Values("inproc", "tcp"),

@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# deploy/launch.sh as a user drives it: a job of processes reaches its budget; an actor killed
+# with SIGKILL comes back as a new incarnation (counted) and the job still finishes; Ctrl-C
+# stops every role with exit 130 and --resume continues; a second launch on the same folder
+# and bad arguments are refused. Every wait has a deadline.
+# usage: launch_test.sh RILO_BINARY
+set -u
+rilo=$1
+here=$(cd "$(dirname "$0")" && pwd)
+launch="$here/../deploy/launch.sh"
+tmp=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
+  pkill -KILL -f "rilo .*--out $tmp/" 2>/dev/null
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+# shellcheck source=tests/testing/cli_helpers.sh
+. "$here/testing/cli_helpers.sh"
+
+# finishes PID SECONDS: waits for PID to end within SECONDS; its exit code in $code (124 if not).
+finishes() {
+  local pid=$1 deadline=$((SECONDS + $2))
+  while kill -0 "$pid" 2>/dev/null; do
+    if [ "$SECONDS" -ge "$deadline" ]; then
+      kill -KILL "$pid" 2>/dev/null
+      wait "$pid" 2>/dev/null
+      code=124
+      return
+    fi
+    sleep 0.1
+  done
+  wait "$pid"
+  code=$?
+}
+
+cat >"$tmp/small.pbtxt" <<'CONFIG'
+env: "grid-f"
+moves: "king"
+size: 7
+channels: 4
+hidden: 16
+batch_episodes: 8
+envs_per_actor: 8
+CONFIG
+
+# A short job: budget reached, exit 0, where things are said.
+"$launch" "$tmp/small.pbtxt" --out "$tmp/job" --actors 2 --rilo "$rilo" -- --steps 3000 >"$tmp/job.log" 2>&1 &
+pid=$!
+pids+=("$pid")
+finishes "$pid" 120
+[ "$code" -eq 0 ] && ok || bad "launch exited $code: $(cat "$tmp/job.log")"
+grep -q "the learner reached its budget" "$tmp/job.log" && ok || bad "no budget line: $(cat "$tmp/job.log")"
+grep -q "checkpoints: $tmp/job/checkpoints/" "$tmp/job.log" && ok || bad "no folder summary"
+[ -s "$tmp/job/logs/actor-1.log" ] && ok || bad "no log of actor 1"
+[ -s "$tmp/job/logs/launch.log" ] && ok || bad "no launch.log"
+pgrep -f "rilo .*--out $tmp/job" >/dev/null && bad "roles still running after the job" || ok
+
+# A longer job: SIGKILL an actor twice; it is started again (counted) and the job finishes.
+"$launch" "$tmp/small.pbtxt" --out "$tmp/kill" --actors 2 --rilo "$rilo" -- --steps 60000 >"$tmp/kill.log" 2>&1 &
+pid=$!
+pids+=("$pid")
+for round in 1 2; do
+  victim=""
+  for _ in $(seq 1 100); do
+    victim=$(pgrep -f "rilo actor --out $tmp/kill .*--id 0" | head -1)
+    [ -n "$victim" ] && break
+    sleep 0.1
+  done
+  [ -n "$victim" ] && ok || bad "no actor 0 to kill (round $round)"
+  sleep 1
+  [ -n "$victim" ] && kill -KILL "$victim"
+  for _ in $(seq 1 100); do
+    grep -q "actor 0 started again" "$tmp/kill/logs/launch.log" 2>/dev/null \
+      && [ "$(grep -c "actor 0 started again" "$tmp/kill/logs/launch.log")" -ge "$round" ] && break
+    sleep 0.1
+  done
+done
+finishes "$pid" 300
+[ "$code" -eq 0 ] && ok || bad "launch after actor kills exited $code: $(tail -5 "$tmp/kill.log")"
+grep -q "actor 0 died (exit 137); restart 2" "$tmp/kill.log" && ok || bad "restarts not counted: $(cat "$tmp/kill.log")"
+grep -q "actor restarts: 2" "$tmp/kill.log" && ok || bad "no restart total: $(tail -3 "$tmp/kill.log")"
+
+# Ctrl-C: every role stops and saves (exit 130); a second launch on the folder meanwhile is
+# refused; --resume then finishes the job. With job control the launcher gets a process group
+# of its own, and SIGINT to the group is what a terminal's Ctrl-C sends (a background job of a
+# script would ignore SIGINT instead).
+set -m
+"$launch" "$tmp/small.pbtxt" --out "$tmp/int" --actors 1 --rilo "$rilo" -- --steps 100000000 >"$tmp/int.log" 2>&1 &
+pid=$!
+set +m
+pids+=("$pid")
+for _ in $(seq 1 200); do grep -q "actors started" "$tmp/int.log" 2>/dev/null && break; sleep 0.1; done
+"$launch" "$tmp/small.pbtxt" --out "$tmp/int" --actors 1 --rilo "$rilo" --force >"$tmp/second.log" 2>&1
+second=$?
+[ "$second" -ne 0 ] && grep -q "in use by another rilo run" "$tmp/second.log" && ok \
+  || bad "a second launch on a running folder: exit $second, $(cat "$tmp/second.log")"
+sleep 2
+kill -INT -- "-$pid"
+finishes "$pid" 60
+[ "$code" -eq 130 ] && ok || bad "launch after SIGINT exited $code: $(tail -5 "$tmp/int.log")"
+grep -q "continue with: deploy/launch.sh --resume $tmp/int" "$tmp/int.log" && ok || bad "no resume hint"
+pgrep -f "rilo .*--out $tmp/int" >/dev/null && bad "roles still running after SIGINT" || ok
+steps=$(tail -1 "$tmp/int/metrics.csv" | cut -d, -f2)
+"$launch" --resume "$tmp/int" --actors 1 --rilo "$rilo" -- --steps $((steps + 2000)) >"$tmp/resume.log" 2>&1 &
+pid=$!
+pids+=("$pid")
+finishes "$pid" 120
+[ "$code" -eq 0 ] && ok || bad "launch --resume exited $code: $(tail -5 "$tmp/resume.log")"
+grep -q "resuming from" "$tmp/int/logs/learner.out" && ok || bad "the learner did not resume"
+
+# Bad arguments.
+expect_launch_fail() { # NEEDLE ARGS...
+  local needle=$1 out
+  shift
+  if out=$("$launch" --rilo "$rilo" "$@" 2>&1); then
+    bad "launch.sh $* exited 0"
+  elif grep -qF -- "$needle" <<<"$out"; then ok; else bad "launch.sh $*: lacks '$needle': $out"; fi
+}
+expect_launch_fail "--actors 0 is invalid; accepted: 1 to 64" "$tmp/small.pbtxt" --out "$tmp/x" --actors 0
+expect_launch_fail "a CONFIG file is required" --out "$tmp/x"
+expect_launch_fail "is not a file" "$tmp/missing.pbtxt" --out "$tmp/x"
+expect_launch_fail "holds no run to resume" --resume "$tmp/x"
+expect_launch_fail "unknown option --bogus" "$tmp/small.pbtxt" --out "$tmp/x" --bogus
+expect_launch_fail "bishop" "$tmp/small.pbtxt" --out "$tmp/x" -- --moves bishop
+[ -e "$tmp/x" ] && bad "a refused launch left $tmp/x" || ok
+"$launch" --help | grep -q "deploy/launch.sh CONFIG --out RUN" && ok || bad "launch.sh --help"
+
+finish
