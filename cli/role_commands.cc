@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/config_flags.h"
+#include "cli/run_summary.h"
 #include "common/error.h"
 #include "runner/role_processes.h"
 
@@ -57,15 +58,7 @@ void RunLearner(const RoleFlags& f) {
   const TrainConfig config = LoadConfig(f.config, f.resume ? f.out : std::string());
   const std::atomic<bool>& stop = StopOnSignals();
   const runner::TrainingSummary s = runner::RunLearnerProcess(config, OptionsOf(f), stop);
-  std::printf("learner %s after %llu env steps, %lld updates; v %.3f\n",
-              s.stopped ? "stopped" : "done", static_cast<unsigned long long>(s.env_steps),
-              static_cast<long long>(s.version), s.success_rate);
-  std::printf(
-      "messages: %llu received, %llu malformed, %llu rejected, %llu stale, %llu lost; "
-      "%llu weight updates published\n",
-      static_cast<unsigned long long>(s.received), static_cast<unsigned long long>(s.malformed),
-      static_cast<unsigned long long>(s.rejected), static_cast<unsigned long long>(s.stale),
-      static_cast<unsigned long long>(s.lost), static_cast<unsigned long long>(s.published));
+  PrintLearnerSummary(s, "learner ");
   ThrowIfInterrupted(stop, "learner");
 }
 

@@ -7,6 +7,7 @@
 
 #include "cli/commands.h"
 #include "cli/config_flags.h"
+#include "cli/run_summary.h"
 #include "common/error.h"
 #include "rilo/train_config.pb.h"
 #include "runner/run_folder.h"
@@ -39,15 +40,7 @@ void RunTrain(const TrainFlags& f) {
   if (options.out.empty()) throw InputError("--out is required (the run folder), or --resume DIR");
   const std::atomic<bool>& stop = StopOnSignals();
   const runner::TrainingSummary s = runner::RunTraining(config, options, stop);
-  std::printf("%s after %llu env steps, %lld updates; v %.3f\n", s.stopped ? "stopped" : "done",
-              static_cast<unsigned long long>(s.env_steps), static_cast<long long>(s.version),
-              s.success_rate);
-  std::printf(
-      "messages: %llu received, %llu malformed, %llu rejected, %llu stale, %llu lost; "
-      "%llu weight updates published\n",
-      static_cast<unsigned long long>(s.received), static_cast<unsigned long long>(s.malformed),
-      static_cast<unsigned long long>(s.rejected), static_cast<unsigned long long>(s.stale),
-      static_cast<unsigned long long>(s.lost), static_cast<unsigned long long>(s.published));
+  PrintLearnerSummary(s, "");
   if (s.discriminator) {
     std::printf(
         "discriminator: %llu episodes scored, %llu passed (tau = 0), %llu malformed, %llu "

@@ -15,8 +15,8 @@
 # code). Progress and what happened go to stdout and RUN/logs/launch.log; each role logs to
 # RUN/logs/ROLE.log.
 #
-# Options: --actors N   actor processes (default 2: the best of 1, 2, 4, 8 on two cores,
-#                       docs/performance.md)
+# Options: --actors N   actor processes (default 1: the best of 1, 2, 4, 8 on two cores,
+#                       docs/deployment.md)
 #          --rilo PATH  the rilo binary (default build/bin/rilo)
 set -uo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,7 +27,7 @@ die() {
   exit 2
 }
 
-config="" out="" resume=0 force=0 actors=2 rilo="$here/build/bin/rilo"
+config="" out="" resume=0 force=0 actors=1 rilo="$here/build/bin/rilo"
 flags=()
 while [ $# -gt 0 ]; do
   case "$1" in

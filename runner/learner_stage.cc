@@ -187,6 +187,31 @@ void LearnerStage::Start(zmq::context_t& context, const transport::SocketOptions
   if (!bound_future.get()) Join();  // failed before binding: rethrows
 }
 
+bool LearnerStage::SayIfBudgetLearned(std::FILE* log) const {
+  if (!resume_ || !BudgetLearned()) return false;
+  std::fprintf(log,
+               "the budget of %llu env steps is learned already; nothing to train (raise "
+               "--steps to continue)\n",
+               static_cast<unsigned long long>(config_.env_steps()));
+  return true;
+}
+
+void LearnerStage::Summarize(const std::atomic<bool>& stop, TrainingSummary* summary) const {
+  summary->env_steps = learned_steps_;
+  summary->version = learner_->version();
+  summary->success_rate = learner_->success_rate();
+  summary->stopped = stop.load() || learned_steps_ < config_.env_steps();
+  summary->resumed_from = resumed_from_;
+  if (!service_) return;
+  const learner::LearnerServiceCounters& c = service_->counters();
+  summary->received = c.received.load();
+  summary->malformed = c.malformed.load();
+  summary->rejected = c.rejected.load();
+  summary->stale = c.stale.load();
+  summary->lost = c.lost.load();
+  summary->published = c.published.load();
+}
+
 void LearnerStage::RequestStop() {
   if (service_) service_->RequestStop();
 }

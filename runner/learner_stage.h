@@ -26,6 +26,7 @@
 #include "learner/learner_service.h"
 #include "rilo/train_config.pb.h"
 #include "runner/deployment.h"
+#include "runner/training_run.h"
 #include "transport/socket.h"
 
 namespace rilo {
@@ -58,6 +59,12 @@ class LearnerStage {
   int64_t version() const { return learner_->version(); }
   double success_rate() const { return learner_->success_rate(); }
   const std::string& resumed_from() const { return resumed_from_; }
+  // A resumed run whose budget is learned trains nothing: says so on `log`; true then.
+  bool SayIfBudgetLearned(std::FILE* log) const;
+  // What this session did: steps, version, v, whether it stopped before the budget (`stop`
+  // set, or a lost peer), where it resumed from, and the service's message counters (zero if
+  // it never started). The discriminator's fields are left as they are.
+  void Summarize(const std::atomic<bool>& stop, TrainingSummary* summary) const;
 
   // Opens the metrics files (a resume drops rows past the restored version) and starts the
   // service with `sockets`; returns once its endpoints are bound. The service ends at the

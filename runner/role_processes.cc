@@ -21,14 +21,12 @@ namespace rilo::runner {
 namespace fs = std::filesystem;
 namespace {
 
-// The same queue bound as the embedded run: a short queue keeps the policy lag small. Between
-// processes the kernel's socket buffers would hold hundreds of small episodes beyond the
-// marks (an actor far ahead of the learner: stale episodes), so they are kept small too.
+// The same marks as the embedded run. Between processes they do not bound the queue (it
+// holds bytes, not messages): the actors' receipts do (RoleEndpoints::max_episodes_in_flight).
 transport::SocketOptions RoleSockets(const TrainConfig& config) {
   transport::SocketOptions sockets;
   sockets.send_high_water_mark = std::max(1, config.batch_episodes() / 2);
   sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
-  sockets.kernel_buffer_bytes = 4 << 10;
   return sockets;
 }
 
@@ -56,14 +54,7 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
   session.ClearOldRun();
   LogTo(options, "learner");
   session.Commit(config);
-  TrainingSummary summary;
-  summary.resumed_from = learner.resumed_from();
-  if (options.resume && learner.BudgetLearned()) {
-    std::fprintf(options.log,
-                 "the budget of %llu env steps is learned already; nothing to train (raise "
-                 "--steps to continue)\n",
-                 static_cast<unsigned long long>(config.env_steps()));
-  } else {
+  if (!learner.SayIfBudgetLearned(options.log)) {
     zmq::context_t context;
     RoleLogger("learner")->info("pid {}: trajectories at {}, weights at {}{}", ::getpid(),
                                 endpoints.learner_trajectories(), endpoints.weights,
@@ -71,18 +62,9 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
     learner.Start(context, RoleSockets(config), endpoints, stop, options.progress,
                   endpoints.imitation ? DiscriminatorStage::UnknownMetrics() : ExtraMetrics{}, {});
     learner.Join();
-    const learner::LearnerServiceCounters& c = learner.counters();
-    summary.received = c.received.load();
-    summary.malformed = c.malformed.load();
-    summary.rejected = c.rejected.load();
-    summary.stale = c.stale.load();
-    summary.lost = c.lost.load();
-    summary.published = c.published.load();
   }
-  summary.env_steps = learner.learned_steps();
-  summary.version = learner.version();
-  summary.success_rate = learner.success_rate();
-  summary.stopped = stop.load() || learner.learned_steps() < config.env_steps();
+  TrainingSummary summary;
+  learner.Summarize(stop, &summary);
   return summary;
 }
 

@@ -53,19 +53,11 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
 
   session.ClearOldRun();  // --force: the old run goes whole
   TrainingSummary summary;
-  summary.resumed_from = learner.resumed_from();
+  summary.discriminator = discriminator != nullptr;
   // Only now, with the checkpoint loaded: a refused resume leaves the stored config as it was.
   session.Commit(config);
-  if (options.resume && learner.BudgetLearned()) {
-    // A finished run stays as it is: no update past its budget.
-    std::fprintf(options.log,
-                 "the budget of %llu env steps is learned already; nothing to train (raise "
-                 "--steps to continue)\n",
-                 static_cast<unsigned long long>(config.env_steps()));
-    summary.env_steps = learner.learned_steps();
-    summary.version = learner.version();
-    summary.success_rate = learner.success_rate();
-    summary.discriminator = discriminator != nullptr;
+  if (learner.SayIfBudgetLearned(options.log)) {  // a finished run stays as it is
+    learner.Summarize(stop, &summary);
     return summary;
   }
 
@@ -82,20 +74,9 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   actors.Join();
   if (discriminator) discriminator->Join();
 
-  const learner::LearnerServiceCounters& c = learner.counters();
-  summary.env_steps = learner.learned_steps();
-  summary.version = learner.version();
-  summary.success_rate = learner.success_rate();
-  summary.stopped = stop.load() || learner.learned_steps() < config.env_steps();
-  summary.received = c.received.load();
-  summary.malformed = c.malformed.load();
-  summary.rejected = c.rejected.load();
-  summary.stale = c.stale.load();
-  summary.lost = c.lost.load();
-  summary.published = c.published.load();
+  learner.Summarize(stop, &summary);
   if (discriminator) {
     const discriminator::DiscriminatorServiceCounters& d = discriminator->counters();
-    summary.discriminator = true;
     summary.scored = d.scored.load();
     summary.passed = d.passed.load();
     summary.discriminator_malformed = d.malformed.load();

@@ -19,22 +19,6 @@ trap cleanup EXIT
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
 
-# finishes PID SECONDS: waits for PID to end within SECONDS; its exit code in $code (124 if not).
-finishes() {
-  local pid=$1 deadline=$((SECONDS + $2))
-  while kill -0 "$pid" 2>/dev/null; do
-    if [ "$SECONDS" -ge "$deadline" ]; then
-      kill -KILL "$pid" 2>/dev/null
-      wait "$pid" 2>/dev/null
-      code=124
-      return
-    fi
-    sleep 0.1
-  done
-  wait "$pid"
-  code=$?
-}
-
 cat >"$tmp/small.pbtxt" <<'CONFIG'
 env: "grid-f"
 moves: "king"

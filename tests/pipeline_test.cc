@@ -31,6 +31,18 @@ namespace {
 
 class PipelineTest : public ::testing::TestWithParam<std::string> {};
 
+// A 7x7 grid-f 4-way world with a tiny network: fast to act and to learn.
+TrainConfig SmallConfig() {
+  TrainConfig config = runner::DefaultTrainConfig();
+  config.set_size(7);
+  config.set_reward("dense");
+  config.set_channels(4);
+  config.set_norm_groups(2);
+  config.set_hidden(16);
+  config.set_envs_per_actor(8);
+  return config;
+}
+
 // The role loggers' lines, from a log file this binary adds once (AddLogFile cannot be undone).
 std::string LoggedSoFar() {
   static const std::string& path = *new std::string(testing::TempPath("pipeline_test.log"));
@@ -47,13 +59,7 @@ std::string LoggedSoFar() {
 TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
   const bool tcp = GetParam() == "tcp";
   LoggedSoFar();
-  TrainConfig config = runner::DefaultTrainConfig();
-  config.set_size(7);
-  config.set_reward("dense");
-  config.set_channels(4);
-  config.set_norm_groups(2);
-  config.set_hidden(16);
-  config.set_envs_per_actor(8);
+  const TrainConfig config = SmallConfig();
   const env::GridConfig grid = runner::GridConfigOf(config);
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
@@ -139,13 +145,7 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
 // behind by that many, however fast its episodes are taken off the socket, and goes on once a
 // receipt catches up. (Without the bound it would send as fast as it acts.)
 TEST(ActorPacingTest, AnActorWaitsForTheLearnersReceipts) {
-  TrainConfig config = runner::DefaultTrainConfig();
-  config.set_size(7);
-  config.set_reward("dense");
-  config.set_channels(4);
-  config.set_norm_groups(2);
-  config.set_hidden(16);
-  config.set_envs_per_actor(8);
+  const TrainConfig config = SmallConfig();
   const env::GridConfig grid = runner::GridConfigOf(config);
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
   learner::Learner learner(grid, network, learner::LearnerConfig{}, 1);

@@ -29,22 +29,6 @@ start() {
   pids+=("$started")
 }
 
-# finishes PID SECONDS: waits for PID to end within SECONDS; its exit code in $code (124 if not).
-finishes() {
-  local pid=$1 deadline=$((SECONDS + $2))
-  while kill -0 "$pid" 2>/dev/null; do
-    if [ "$SECONDS" -ge "$deadline" ]; then
-      kill -KILL "$pid" 2>/dev/null
-      wait "$pid" 2>/dev/null
-      code=124
-      return
-    fi
-    sleep 0.1
-  done
-  wait "$pid"
-  code=$?
-}
-
 # Actor first, learner second: the actor waits for the weights, then both work.
 run="$tmp/rl"
 start actor0 actor --out "$run" --id 0 "${small[@]}"

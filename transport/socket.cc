@@ -13,10 +13,6 @@ zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type,
   socket.set(zmq::sockopt::maxmsgsize, options.max_message_bytes);
   socket.set(zmq::sockopt::rcvtimeo, static_cast<int>(options.receive_timeout.count()));
   socket.set(zmq::sockopt::sndtimeo, static_cast<int>(options.send_timeout.count()));
-  if (options.kernel_buffer_bytes > 0) {
-    socket.set(zmq::sockopt::sndbuf, options.kernel_buffer_bytes);
-    socket.set(zmq::sockopt::rcvbuf, options.kernel_buffer_bytes);
-  }
   return socket;
 }
 

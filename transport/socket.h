@@ -26,10 +26,6 @@ struct SocketOptions {
   std::chrono::milliseconds receive_timeout{100};
   // How long a send may wait for room in the queue before it reports failure.
   std::chrono::milliseconds send_timeout{1000};
-  // The kernel's socket buffers over ipc and tcp (SO_SNDBUF / SO_RCVBUF; 0: the system's
-  // default). They queue messages beyond the high-water marks, so a small value keeps the
-  // queue as short as the marks say.
-  int kernel_buffer_bytes = 0;
 };
 
 // What a socket's receiver saw; every message that did not become data is counted here.

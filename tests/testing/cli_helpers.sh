@@ -1,5 +1,5 @@
 # Shared by the shell tests: counters, ok / bad, expect_ok / expect_fail against "$rilo", and
-# flip_byte. Source it after setting rilo=PATH; end with `finish`.
+# flip_byte, finishes. Source it after setting rilo=PATH; end with `finish`.
 passed=0
 failed=0
 
@@ -31,6 +31,22 @@ expect_fail() {
 expect_ok() {
   local out
   if ! out=$("$rilo" "$@" 2>&1); then bad "rilo $* failed: $out"; else ok; fi
+}
+
+# finishes PID SECONDS: waits for PID to end within SECONDS; its exit code in $code (124 if not).
+finishes() {
+  local pid=$1 deadline=$((SECONDS + $2))
+  while kill -0 "$pid" 2>/dev/null; do
+    if [ "$SECONDS" -ge "$deadline" ]; then
+      kill -KILL "$pid" 2>/dev/null
+      wait "$pid" 2>/dev/null
+      code=124
+      return
+    fi
+    sleep 0.1
+  done
+  wait "$pid"
+  code=$?
 }
 
 # Prints the tally and fails the script when anything failed.
