@@ -57,6 +57,29 @@ grep -q "resuming from" "$tmp/learner2.log" && ok || bad "no resume: $(cat "$tmp
 kill -TERM "$actor"
 finishes "$actor" 30
 
+# The learner killed with SIGKILL mid-run and started again with --resume: the same actor
+# process (no restart) reconnects, and the run reaches its budget from a whole checkpoint.
+run="$tmp/relearn"
+start actor_r actor --out "$run" --id 0 "${small[@]}"
+actor=$started
+start lk learner --out "$run" "${small[@]}" --steps 200000 --checkpoint-every 5 --quiet
+learner=$started
+for _ in $(seq 1 300); do
+  [ "$(ls "$run/checkpoints" 2>/dev/null | grep -c '^ckpt-')" -ge 2 ] && break
+  sleep 0.1
+done
+kill -KILL "$learner"
+wait "$learner" 2>/dev/null
+killed_at=$(tail -1 "$run/metrics.csv" | cut -d, -f2)
+start lr learner --out "$run" --resume --steps $((killed_at + 3000)) --quiet
+finishes "$started" 120
+[ "$code" -eq 0 ] && ok || bad "the learner resumed after SIGKILL exited $code: $(cat "$tmp/lr.log")"
+grep -q "resuming from" "$tmp/lr.log" && ok || bad "no resume after SIGKILL: $(cat "$tmp/lr.log")"
+kill -0 "$actor" 2>/dev/null && ok || bad "the actor did not outlive the learner: $(cat "$tmp/actor_r.log")"
+kill -TERM "$actor"
+finishes "$actor" 30
+[ "$code" -eq 130 ] && ok || bad "actor after the learner's restart exited $code"
+
 # Imitation: actors, then the learner, then the discriminator between them.
 expect_ok demos --env grid-f --moves 4-way --size 7 --episodes 40 --out "$tmp/demos.tfrecord" --quiet
 imit="$tmp/imit"
