@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs one training job as processes on this machine: the learner, the discriminator (when the
-# config has demos) and N actors, each `rilo ROLE` over ipc:// sockets in the run folder.
+# config has demos) and N actors, each `rilo ROLE`, over ipc:// sockets in the run folder (or
+# the endpoints of the config's deployment section).
 #
 #   deploy/launch.sh CONFIG --out RUN [--actors N] [--force] [-- FLAGS...]
 #   deploy/launch.sh --resume RUN [--actors N] [-- FLAGS...]
@@ -21,7 +22,7 @@
 set -uo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 
-usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; }
 die() {
   echo "launch: $*" >&2
   exit 2

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# deploy/launch.sh as a user drives it: a job of processes reaches its budget; an actor killed
+# deploy/launch.sh as a user drives it: a job of processes reaches its budget, with a
+# discriminator when it imitates; an actor killed
 # with SIGKILL comes back as a new incarnation (counted) and the job still finishes; Ctrl-C
 # stops every role with exit 130 and --resume continues; a second launch on the same folder
 # and bad arguments are refused. Every wait has a deadline.
@@ -40,6 +41,19 @@ grep -q "checkpoints: $tmp/job/checkpoints/" "$tmp/job.log" && ok || bad "no fol
 [ -s "$tmp/job/logs/actor-1.log" ] && ok || bad "no log of actor 1"
 [ -s "$tmp/job/logs/launch.log" ] && ok || bad "no launch.log"
 pgrep -f "rilo .*--out $tmp/job" >/dev/null && bad "roles still running after the job" || ok
+
+# A job that imitates: the launcher starts the discriminator between actors and learner.
+expect_ok demos --env grid-f --moves 4-way --size 7 --episodes 40 --out "$tmp/demos.tfrecord" --quiet
+"$launch" "$tmp/small.pbtxt" --out "$tmp/imit" --rilo "$rilo" -- --steps 3000 --demos "$tmp/demos.tfrecord" \
+  --method atd --self-explore --disc-batch 8 >"$tmp/imit.log" 2>&1 &
+pid=$!
+pids+=("$pid")
+finishes "$pid" 180
+[ "$code" -eq 0 ] && ok || bad "an imitating launch exited $code: $(cat "$tmp/imit.log")"
+grep -q "discriminator pid" "$tmp/imit.log" && ok || bad "no discriminator started: $(cat "$tmp/imit.log")"
+grep -q "[1-9][0-9]* scored" "$tmp/imit/logs/discriminator.out" && ok \
+  || bad "the discriminator scored nothing: $(cat "$tmp/imit/logs/discriminator.out")"
+ls "$tmp/imit/checkpoints" | grep -q "^disc-" && ok || bad "no discriminator checkpoint"
 
 # A longer job: SIGKILL an actor twice; it is started again (counted) and the job finishes.
 "$launch" "$tmp/small.pbtxt" --out "$tmp/kill" --actors 2 --rilo "$rilo" -- --steps 60000 >"$tmp/kill.log" 2>&1 &
