@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # deploy/launch.sh as a user drives it: a job of processes reaches its budget, with a
-# discriminator when it imitates; an actor killed
-# with SIGKILL comes back as a new incarnation (counted) and the job still finishes; Ctrl-C
-# stops every role with exit 130 and --resume continues; a second launch on the same folder
-# and bad arguments are refused. Every wait has a deadline.
+# discriminator when it imitates; an actor killed with SIGKILL comes back as a new
+# incarnation (counted) and the job still finishes; Ctrl-C stops every role with exit 130 and
+# --resume continues; a second launch on the same folder and bad arguments are refused. Every
+# wait has a deadline.
 # usage: launch_test.sh RILO_BINARY
 set -u
 rilo=$1
