@@ -7,6 +7,7 @@
 #include "common/error.h"
 #include "common/thread_name.h"
 #include "runner/checkpoint_files.h"
+#include "runner/metrics_writer.h"
 #include "runner/train_config.h"
 
 namespace rilo::runner {
@@ -14,13 +15,25 @@ namespace {
 
 constexpr const char* kDiscriminatorCheckpoint = "disc";
 
+// A discriminator process's own rows, one per D update.
+std::vector<std::string> ProcessMetricsColumns() {
+  return {"d_loss",
+          "d_expert_accuracy",
+          "d_learner_accuracy",
+          "mu_mean",
+          "mu_stddev",
+          "imitation_reward",
+          "scored",
+          "passed"};
+}
+
 }  // namespace
 
 DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t& context,
                                        const transport::SocketOptions& sockets,
                                        const RoleEndpoints& endpoints,
                                        std::filesystem::path checkpoint_dir, bool resume,
-                                       std::FILE* log)
+                                       std::FILE* log, std::filesystem::path metrics_dir)
     : checkpoint_every_(config.checkpoint_every()),
       keep_checkpoints_(config.keep_checkpoints()),
       checkpoint_dir_(std::move(checkpoint_dir)) {
@@ -38,6 +51,13 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
                    static_cast<long long>(discriminator_->updates()));
     }
   }
+  if (!metrics_dir.empty()) {
+    std::filesystem::create_directories(metrics_dir);
+    // A resume drops rows past the restored D (written after its last checkpoint).
+    metrics_ = std::make_unique<MetricsWriter>(
+        metrics_dir.string(), ProcessMetricsColumns(),
+        resume ? static_cast<int64_t>(discriminator_->updates()) : -1);
+  }
   discriminator::DiscriminatorServiceConfig service_config;
   service_config.trajectory_endpoint = endpoints.trajectories;
   service_config.learner_endpoint = endpoints.scored_trajectories;
@@ -51,6 +71,12 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
           std::lock_guard<std::mutex> lock(mutex_);
           latest_ = m;
         }
+        if (metrics_) {
+          metrics_->Write(
+              discriminator_->updates(),
+              {m.loss, m.expert_accuracy, m.learner_accuracy, m.mean_mu, m.stddev_mu,
+               m.imitation_reward, static_cast<double>(m.scored), static_cast<double>(m.passed)});
+        }
         if (discriminator_->updates() % checkpoint_every_ == 0) Checkpoint();
       });
 }
@@ -60,6 +86,7 @@ DiscriminatorStage::~DiscriminatorStage() {
 }
 
 void DiscriminatorStage::Checkpoint() {
+  if (metrics_) metrics_->Flush();
   WriteCheckpointFile(
       checkpoint_dir_ / CheckpointFileName(kDiscriminatorCheckpoint, discriminator_->updates()),
       discriminator_->SaveCheckpoint());

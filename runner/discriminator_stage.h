@@ -28,14 +28,20 @@
 
 namespace rilo::runner {
 
+class MetricsWriter;
+
 class DiscriminatorStage {
  public:
   // Throws InputError for demos of another env, a damaged demo log, or (resume) no usable
   // D checkpoint when D checkpoints exist.
   // It binds endpoints.trajectories (the actors') and pushes to endpoints.scored_trajectories.
+  // With a `metrics_dir` (a discriminator process: RUN/discriminator) it writes a row per D
+  // update there (metrics.csv and TensorBoard events; see MetricsColumns in the .cc), since
+  // the learner's rows cannot hold its figures then.
   DiscriminatorStage(const TrainConfig& config, zmq::context_t& context,
                      const transport::SocketOptions& sockets, const RoleEndpoints& endpoints,
-                     std::filesystem::path checkpoint_dir, bool resume, std::FILE* log);
+                     std::filesystem::path checkpoint_dir, bool resume, std::FILE* log,
+                     std::filesystem::path metrics_dir = {});
   ~DiscriminatorStage();
   DiscriminatorStage(const DiscriminatorStage&) = delete;
   DiscriminatorStage& operator=(const DiscriminatorStage&) = delete;
@@ -76,6 +82,7 @@ class DiscriminatorStage {
   std::exception_ptr failure_;
   mutable std::mutex mutex_;
   discriminator::ScoreMetrics latest_;
+  std::unique_ptr<MetricsWriter> metrics_;  // a discriminator process's own rows
 };
 
 }  // namespace rilo::runner

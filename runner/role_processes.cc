@@ -83,7 +83,8 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
   LogTo(options, "discriminator");
   zmq::context_t context;
   DiscriminatorStage stage(config, context, RoleSockets(config), endpoints,
-                           fs::path(options.out) / "checkpoints", options.resume, options.log);
+                           fs::path(options.out) / "checkpoints", options.resume, options.log,
+                           fs::path(options.out) / "discriminator");
   RoleLogger("discriminator")
       ->info("pid {}: {} expert demos from {}, method {}; trajectories at {}, scored to {}",
              ::getpid(), stage.demos(), config.demos(), config.imitation_method(),

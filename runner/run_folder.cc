@@ -19,7 +19,9 @@ namespace rilo::runner {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr const char* kLogFolder = "logs";
+// Folders that role processes other than the learner write from their start: not a run by
+// themselves (they may start before the learner), but part of one.
+constexpr const char* kRoleFolders[] = {"logs", "discriminator"};
 
 bool IsRunFile(const std::string& name) {
   return name == "config.pbtxt" || name == "metrics.csv" || name == "policy.pb" ||
@@ -77,7 +79,7 @@ void RemoveRunFiles(const std::string& dir) {
   std::vector<std::string> names = RunFiles(dir);
   // The old run's logs go with it; a folder without a run keeps the logs of role processes
   // that started before the learner.
-  if (!names.empty()) names.push_back(kLogFolder);
+  if (!names.empty()) names.insert(names.end(), std::begin(kRoleFolders), std::end(kRoleFolders));
   for (const std::string& name : names) {
     std::error_code error;
     fs::remove_all(fs::path(dir) / name, error);

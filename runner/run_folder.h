@@ -40,8 +40,9 @@ class RunFolderLock {
 // The run files in `dir` (names relative to it), none when `dir` is empty or missing.
 std::vector<std::string> RunFiles(const std::string& dir);
 
-// Removes every run file of `dir`, and its logs/ when there was a run (a start over with
-// --force). Logs alone are no run: role processes started before the learner log there.
+// Removes every run file of `dir`, and its logs/ and discriminator/ when there was a run (a
+// start over with --force). Those alone are no run: role processes started before the learner
+// write there.
 void RemoveRunFiles(const std::string& dir);
 
 // The learner's hold on its run folder for one session of a run (rilo train, rilo learner):

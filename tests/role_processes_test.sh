@@ -80,19 +80,20 @@ kill -TERM "$actor"
 finishes "$actor" 30
 [ "$code" -eq 130 ] && ok || bad "actor after the learner's restart exited $code"
 
-# Imitation: actors, then the learner, then the discriminator between them.
+# Imitation: the discriminator first (on a folder without a run yet), then the actors, then the
+# learner.
 expect_ok demos --env grid-f --moves 4-way --size 7 --episodes 40 --out "$tmp/demos.tfrecord" --quiet
 imit="$tmp/imit"
 imitation=("${small[@]}" --demos "$tmp/demos.tfrecord" --method csd --disc-batch 8)
+start disc discriminator --out "$imit" "${imitation[@]}"
+disc=$started
+sleep 1
 start a0 actor --out "$imit" --id 0 "${imitation[@]}"
 a0=$started
 start a1 actor --out "$imit" --id 1 "${imitation[@]}"
 a1=$started
 start ilearner learner --out "$imit" "${imitation[@]}" --steps 3000 --checkpoint-every 5 --quiet
 learner=$started
-sleep 1
-start disc discriminator --out "$imit" "${imitation[@]}"
-disc=$started
 # A second discriminator on the same folder is refused: one writer of its checkpoints.
 sleep 1
 expect_fail "discriminator.lock" discriminator --out "$imit" "${imitation[@]}"
@@ -106,6 +107,10 @@ grep -q "[1-9][0-9]* scored" "$tmp/disc.log" && ok || bad "discriminator scored 
 ls "$imit/checkpoints" | grep -q "^disc-" && ok || bad "no discriminator checkpoint"
 head -1 "$imit/metrics.csv" | grep -q "tau_rate,imitation_return,d_loss" && ok \
   || bad "imitation metrics columns: $(head -1 "$imit/metrics.csv")"
+# The discriminator process keeps its own rows, one per D update.
+head -1 "$imit/discriminator/metrics.csv" | grep -q "^step,d_loss,d_expert_accuracy" && ok \
+  || bad "no discriminator metrics: $(head -2 "$imit/discriminator/metrics.csv" 2>&1)"
+[ "$(wc -l <"$imit/discriminator/metrics.csv")" -gt 2 ] && ok || bad "discriminator metrics rows"
 finishes "$a0" 30
 finishes "$a1" 30
 
