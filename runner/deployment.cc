@@ -2,6 +2,7 @@
 
 #include <sys/un.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "common/error.h"
@@ -88,6 +89,13 @@ RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out
   e.peer_timeout = std::chrono::seconds(d.peer_timeout_s());
   e.max_episodes_in_flight = 2 * config.batch_episodes();
   return e;
+}
+
+transport::SocketOptions RoleSocketOptions(const TrainConfig& config) {
+  transport::SocketOptions sockets;
+  sockets.send_high_water_mark = std::max(1, config.batch_episodes() / 2);
+  sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
+  return sockets;
 }
 
 void PrepareToBind(const std::string& endpoint) {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "rilo/train_config.pb.h"
+#include "transport/socket.h"
 
 namespace rilo::runner {
 
@@ -41,6 +42,12 @@ RoleEndpoints InprocEndpoints(bool imitation);
 // naming the field for an endpoint that is not ipc://PATH or tcp://HOST:PORT, or an ipc path longer
 // than the system allows.
 RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out);
+
+// The roles' socket options: a trajectory queue of half a batch at each end keeps the policy
+// lag small (the actors wait when the learner falls behind). Over inproc:// that is the whole
+// queue; between processes it holds bytes, not messages, and the actors' receipts bound it
+// (RoleEndpoints::max_episodes_in_flight).
+transport::SocketOptions RoleSocketOptions(const TrainConfig& config);
 
 // Before a role binds `endpoint`: makes the folder of an ipc:// path (nothing for others).
 // Throws IoError.

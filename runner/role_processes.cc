@@ -21,15 +21,6 @@ namespace rilo::runner {
 namespace fs = std::filesystem;
 namespace {
 
-// The same marks as the embedded run. Between processes they do not bound the queue (it
-// holds bytes, not messages): the actors' receipts do (RoleEndpoints::max_episodes_in_flight).
-transport::SocketOptions RoleSockets(const TrainConfig& config) {
-  transport::SocketOptions sockets;
-  sockets.send_high_water_mark = std::max(1, config.batch_episodes() / 2);
-  sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
-  return sockets;
-}
-
 // Validated, with the demos path absolute; the run folder required.
 TrainConfig Checked(const TrainConfig& requested, const RoleProcessOptions& options) {
   if (options.out.empty()) throw InputError("a run folder (--out) is required");
@@ -59,7 +50,7 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
     RoleLogger("learner")->info("pid {}: trajectories at {}, weights at {}{}", ::getpid(),
                                 endpoints.learner_trajectories(), endpoints.weights,
                                 endpoints.imitation ? " (scored by the discriminator)" : "");
-    learner.Start(context, RoleSockets(config), endpoints, stop, options.progress,
+    learner.Start(context, RoleSocketOptions(config), endpoints, stop, options.progress,
                   endpoints.imitation ? DiscriminatorStage::UnknownMetrics() : ExtraMetrics{}, {});
     learner.Join();
   }
@@ -82,7 +73,7 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
   const RunFolderLock lock(options.out, "discriminator.lock");
   LogTo(options, "discriminator");
   zmq::context_t context;
-  DiscriminatorStage stage(config, context, RoleSockets(config), endpoints,
+  DiscriminatorStage stage(config, context, RoleSocketOptions(config), endpoints,
                            fs::path(options.out) / "checkpoints", options.resume, options.log,
                            fs::path(options.out) / "discriminator");
   RoleLogger("discriminator")
@@ -123,7 +114,7 @@ ActorProcessSummary RunActorProcess(const TrainConfig& requested, const RoleProc
   zmq::context_t context;
   // The fleet stops on the caller's flag or on its own failure.
   std::atomic<bool> fleet_stop{false};
-  fleet.Start(context, RoleSockets(config), endpoints, fleet_stop, {});
+  fleet.Start(context, RoleSocketOptions(config), endpoints, fleet_stop, {});
   while (!stop.load() && !fleet_stop.load())
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   fleet_stop.store(true);

@@ -28,11 +28,7 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   const fs::path checkpoint_dir = out / "checkpoints";
   RunFolderSession session(options.out, config, options.resume, options.overwrite);
   zmq::context_t context;
-  // A short trajectory queue keeps the policy lag small: when the learner falls behind, the
-  // actors wait instead of acting on ever older weights (inproc capacity is both marks).
-  transport::SocketOptions sockets;
-  sockets.send_high_water_mark = std::max(1, config.batch_episodes() / 2);
-  sockets.receive_high_water_mark = std::max(1, config.batch_episodes() / 2);
+  const transport::SocketOptions sockets = RoleSocketOptions(config);
   // Every role stops when the learner's service ends (budget, stop or failure). Declared
   // before the stages that watch it; the stages go actors first, learner last, so that no
   // role's failure callback outlives the learner it stops.
