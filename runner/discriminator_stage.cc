@@ -15,16 +15,17 @@ namespace {
 
 constexpr const char* kDiscriminatorCheckpoint = "disc";
 
+// What D's latest scored batch says: loss, accuracy on expert and learner pairs, the mean and
+// spread of mu_t. Both the learner's rows (embedded) and a discriminator process's own start so.
+std::vector<std::string> ScoreColumns() {
+  return {"d_loss", "d_expert_accuracy", "d_learner_accuracy", "mu_mean", "mu_stddev"};
+}
+
 // A discriminator process's own rows, one per D update.
 std::vector<std::string> ProcessMetricsColumns() {
-  return {"d_loss",
-          "d_expert_accuracy",
-          "d_learner_accuracy",
-          "mu_mean",
-          "mu_stddev",
-          "imitation_reward",
-          "scored",
-          "passed"};
+  std::vector<std::string> columns = ScoreColumns();
+  columns.insert(columns.end(), {"imitation_reward", "scored", "passed"});
+  return columns;
 }
 
 }  // namespace
@@ -129,7 +130,9 @@ void DiscriminatorStage::Join() {
 namespace {
 
 std::vector<std::string> MetricsColumns() {
-  return {"d_loss", "d_expert_accuracy", "d_learner_accuracy", "mu_mean", "mu_stddev", "d_updates"};
+  std::vector<std::string> columns = ScoreColumns();
+  columns.push_back("d_updates");
+  return columns;
 }
 
 }  // namespace

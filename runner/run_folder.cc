@@ -77,8 +77,8 @@ std::vector<std::string> RunFiles(const std::string& dir) {
 
 void RemoveRunFiles(const std::string& dir) {
   std::vector<std::string> names = RunFiles(dir);
-  // The old run's logs go with it; a folder without a run keeps the logs of role processes
-  // that started before the learner.
+  // The old run's role folders go with it; a folder without a run keeps those of role
+  // processes that started before the learner.
   if (!names.empty()) names.insert(names.end(), std::begin(kRoleFolders), std::end(kRoleFolders));
   for (const std::string& name : names) {
     std::error_code error;
