@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 #include <type_traits>
+#include <vector>
 
 #include <google/protobuf/descriptor.h>
 
@@ -39,6 +40,30 @@ CLI::Option* AddValueFlag(CLI::App* cmd, ConfigFlags* flags, const std::string& 
   return option;
 }
 
+// --NAME A,B for a repeated string field: when given (once, or again for more values), it
+// replaces the file's list.
+void AddListFlag(CLI::App* cmd, ConfigFlags* flags, const google::protobuf::FieldDescriptor* field,
+                 const rilo::Flag& flag, const std::string& help) {
+  if (field->cpp_type() != google::protobuf::FieldDescriptor::CPPTYPE_STRING) {
+    throw std::logic_error("TrainConfig." + field->name() + ": no flag for a list of its type");
+  }
+  auto values = std::make_shared<std::vector<std::string>>();
+  CLI::Option* option = cmd->add_option("--" + flag.name(), *values, help)
+                            ->delimiter(',')
+                            ->expected(1)
+                            ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  if (flag.accepted_size() > 0) {
+    option->check(
+        CLI::IsMember(std::vector<std::string>(flag.accepted().begin(), flag.accepted().end())));
+  }
+  flags->overrides.push_back([option, values, field](TrainConfig* c) {
+    if (option->count() == 0) return;
+    const google::protobuf::Reflection* reflection = c->GetReflection();
+    reflection->ClearField(c, field);
+    for (const std::string& value : *values) reflection->AddString(c, field, value);
+  });
+}
+
 // One flag per TrainConfig field that carries the (flag) option, in the proto's order, with
 // the proto's name, help and accepted values: the proto is the one table of flags.
 void AddFieldFlags(CLI::App* cmd, ConfigFlags* flags) {
@@ -50,6 +75,10 @@ void AddFieldFlags(CLI::App* cmd, ConfigFlags* flags) {
     if (!field->options().HasExtension(rilo::flag)) continue;
     const rilo::Flag& flag = field->options().GetExtension(rilo::flag);
     const std::string help = flag.help() + " [" + field->name() + "]";
+    if (field->is_repeated()) {
+      AddListFlag(cmd, flags, field, flag, help);
+      continue;
+    }
     switch (field->cpp_type()) {
       case pb::FieldDescriptor::CPPTYPE_INT32:
         AddValueFlag<int32_t>(

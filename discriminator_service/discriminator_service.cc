@@ -95,6 +95,7 @@ void DiscriminatorService::Run(const std::atomic<bool>& stop,
       continue;
     }
     actors_watch.Heard();
+    if (config_.record) config_.record(envelope.trajectory());
     batch.push_back(std::move(*envelope.mutable_trajectory()));
     if (static_cast<int>(batch.size()) >= config_.score_batch) {
       ScoreAndForward(&batch, learner, stop, &learner_watch);

@@ -36,6 +36,9 @@ struct DiscriminatorServiceConfig {
   // one, or with the learner's queue full that long, Run throws PeerLost (0: wait forever).
   std::chrono::milliseconds waiting_notice{30000};
   std::chrono::milliseconds peer_timeout{0};
+  // Given each usable trajectory as it arrives, before it is scored (may be empty): the place
+  // to record the stream (runner/stream_recorder.h). Runs on the service thread.
+  std::function<void(const TrajectoryMessage&)> record;
 };
 
 struct DiscriminatorServiceCounters {

@@ -153,6 +153,7 @@ void LearnerService::Run(
     if (verdict != Verdict::kAdmit) continue;
     stale_streak = false;
     stale_warned = false;
+    if (config_.record) config_.record(envelope.trajectory());
     batch.push_back(std::move(*envelope.mutable_trajectory()));
     if (static_cast<int>(batch.size()) < config_.batch_episodes) continue;
     const UpdateMetrics metrics = learner_->Update(batch);

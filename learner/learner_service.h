@@ -45,6 +45,9 @@ struct LearnerServiceConfig {
   std::chrono::milliseconds waiting_notice{30000};
   std::chrono::milliseconds peer_timeout{0};
   transport::SocketOptions sockets;
+  // Given each trajectory admitted to a batch (may be empty): the place to record the stream
+  // the learner learns from (runner/stream_recorder.h). Runs on the service thread.
+  std::function<void(const TrajectoryMessage&)> record;
 };
 
 struct LearnerServiceCounters {

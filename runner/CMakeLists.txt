@@ -2,5 +2,6 @@
 # Binaries and integration tests use it; the roles never include it.
 rilo_library(rilo_runner
   SRCS actor_fleet.cc checkpoint_files.cc deployment.cc discriminator_stage.cc learner_stage.cc
-       metrics_writer.cc role_processes.cc run_folder.cc train_config.cc training_run.cc
-  DEPS rilo_actor rilo_discriminator rilo_learner rilo_model rilo_proto)
+       metrics_writer.cc role_processes.cc run_folder.cc stream_recorder.cc train_config.cc
+       training_run.cc
+  DEPS rilo_actor rilo_discriminator rilo_learner rilo_model rilo_proto rilo_trajectory_log)

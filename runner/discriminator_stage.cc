@@ -33,11 +33,13 @@ std::vector<std::string> ProcessMetricsColumns() {
 DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t& context,
                                        const transport::SocketOptions& sockets,
                                        const RoleEndpoints& endpoints,
-                                       std::filesystem::path checkpoint_dir, bool resume,
+                                       const std::filesystem::path& out, bool resume,
                                        std::FILE* log, std::filesystem::path metrics_dir)
     : checkpoint_every_(config.checkpoint_every()),
       keep_checkpoints_(config.keep_checkpoints()),
-      checkpoint_dir_(std::move(checkpoint_dir)) {
+      checkpoint_dir_(out / "checkpoints"),
+      config_(config),
+      out_(out) {
   const env::GridConfig grid = GridConfigOf(config);
   std::vector<Trajectory> demos = discriminator::LoadExpertDemos(config.demos(), grid);
   demos_ = demos.size();
@@ -66,6 +68,9 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
   PrepareToBind(service_config.trajectory_endpoint);
   service_config.score_batch = config.discriminator_batch();
   service_config.sockets = sockets;
+  service_config.record = [this](const TrajectoryMessage& m) {
+    if (recorder_) recorder_->Record(m);
+  };
   service_ = std::make_unique<discriminator::DiscriminatorService>(
       context, service_config, discriminator_.get(), [this](const discriminator::ScoreMetrics& m) {
         {
@@ -95,6 +100,7 @@ void DiscriminatorStage::Checkpoint() {
 }
 
 void DiscriminatorStage::Start(const std::atomic<bool>& stop, std::function<void()> on_failure) {
+  recorder_ = StreamRecorder::For(config_, out_, kRecordLearnerTrajectories, "discriminator");
   auto bound = std::make_shared<std::promise<std::string>>();
   std::future<std::string> endpoint = bound->get_future();
   thread_ = std::thread([this, &stop, bound, on_failure = std::move(on_failure)] {
@@ -116,6 +122,7 @@ void DiscriminatorStage::Start(const std::atomic<bool>& stop, std::function<void
 
 void DiscriminatorStage::Join() {
   if (thread_.joinable()) thread_.join();
+  if (recorder_) recorder_->Close();
   if (failure_) {
     try {
       std::rethrow_exception(failure_);

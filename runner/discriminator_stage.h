@@ -25,6 +25,7 @@
 #include "rilo/train_config.pb.h"
 #include "runner/deployment.h"
 #include "runner/learner_stage.h"
+#include "runner/stream_recorder.h"
 
 namespace rilo::runner {
 
@@ -38,9 +39,11 @@ class DiscriminatorStage {
   // With a `metrics_dir` (a discriminator process: RUN/discriminator) it writes a row per D
   // update there (metrics.csv and TensorBoard events; see MetricsColumns in the .cc), since
   // the learner's rows cannot hold its figures then.
+  // Checkpoints go to <out>/checkpoints; a run that records learner_trajectories records them
+  // here, to <out>/records, from Start on.
   DiscriminatorStage(const TrainConfig& config, zmq::context_t& context,
                      const transport::SocketOptions& sockets, const RoleEndpoints& endpoints,
-                     std::filesystem::path checkpoint_dir, bool resume, std::FILE* log,
+                     const std::filesystem::path& out, bool resume, std::FILE* log,
                      std::filesystem::path metrics_dir = {});
   ~DiscriminatorStage();
   DiscriminatorStage(const DiscriminatorStage&) = delete;
@@ -50,8 +53,8 @@ class DiscriminatorStage {
   // endpoint()). The service stops when `stop` is set; `on_failure` runs on the service
   // thread if it fails (to stop the rest of the run; Join rethrows the failure).
   void Start(const std::atomic<bool>& stop, std::function<void()> on_failure);
-  // Waits for the service thread, writes the final checkpoint, rethrows a failure (after the
-  // checkpoint when the failure is a lost peer: D is whole then).
+  // Waits for the service thread, writes the final checkpoint, closes the recording, rethrows
+  // a failure (after the checkpoint when the failure is a lost peer: D is whole then).
   void Join();
 
   const std::string& endpoint() const { return endpoint_; }
@@ -67,6 +70,8 @@ class DiscriminatorStage {
     return service_->counters();
   }
   size_t demos() const { return demos_; }
+  // The learner_trajectories recording (null when the run does not record them).
+  const StreamRecorder* recorder() const { return recorder_.get(); }
 
  private:
   void Checkpoint();
@@ -83,6 +88,9 @@ class DiscriminatorStage {
   mutable std::mutex mutex_;
   discriminator::ScoreMetrics latest_;
   std::unique_ptr<MetricsWriter> metrics_;  // a discriminator process's own rows
+  TrainConfig config_;
+  std::filesystem::path out_;
+  std::unique_ptr<StreamRecorder> recorder_;  // made by Start
 };
 
 }  // namespace rilo::runner

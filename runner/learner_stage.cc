@@ -14,6 +14,7 @@
 #include "model/policy_snapshot.h"
 #include "runner/checkpoint_files.h"
 #include "runner/metrics_writer.h"
+#include "runner/stream_recorder.h"
 #include "runner/train_config.h"
 
 namespace rilo::runner {
@@ -158,6 +159,11 @@ void LearnerStage::Start(zmq::context_t& context, const transport::SocketOptions
   service_config.trajectory_endpoint = endpoints.learner_trajectories();
   service_config.weights_endpoint = endpoints.weights;
   service_config.peer_timeout = endpoints.peer_timeout;
+  // What the learner learns from: the actors' episodes, or the discriminator's scored ones.
+  recorder_ = StreamRecorder::For(
+      config_, out_, endpoints.imitation ? kRecordScoredTrajectories : kRecordLearnerTrajectories,
+      "learner");
+  service_config.record = StreamRecorder::Callback(recorder_.get());
   PrepareToBind(service_config.trajectory_endpoint);
   PrepareToBind(service_config.weights_endpoint);
   service_ = std::make_unique<learner::LearnerService>(
@@ -218,6 +224,7 @@ void LearnerStage::RequestStop() {
 
 void LearnerStage::Join() {
   if (thread_.joinable()) thread_.join();
+  if (recorder_) recorder_->Close();
   if (failure_) {
     try {
       std::rethrow_exception(failure_);

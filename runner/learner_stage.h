@@ -36,6 +36,7 @@ class ProgressReporter;
 namespace rilo::runner {
 
 class MetricsWriter;
+class StreamRecorder;
 
 // Columns another role adds to each metrics row (the discriminator's, in the embedded run):
 // `append` is called on the learner's thread once per row and appends one value per name.
@@ -80,6 +81,8 @@ class LearnerStage {
   const std::string& trajectory_endpoint() const { return trajectory_endpoint_; }
   const std::string& weights_endpoint() const { return weights_endpoint_; }
   const learner::LearnerServiceCounters& counters() const { return service_->counters(); }
+  // The recording of the stream the learner learns from (null when not recorded).
+  const StreamRecorder* recorder() const { return recorder_.get(); }
 
  private:
   void OnUpdate(const learner::UpdateMetrics& m);
@@ -99,6 +102,7 @@ class LearnerStage {
   ExtraMetrics extra_;
   std::unique_ptr<MetricsWriter> metrics_;
   std::unique_ptr<ProgressReporter> progress_;
+  std::unique_ptr<StreamRecorder> recorder_;  // what the learner learns from, when recorded
   std::unique_ptr<learner::LearnerService> service_;
   std::string trajectory_endpoint_;
   std::string weights_endpoint_;

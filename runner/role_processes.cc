@@ -74,7 +74,7 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
   LogTo(options, "discriminator");
   zmq::context_t context;
   DiscriminatorStage stage(config, context, RoleSocketOptions(config), endpoints,
-                           fs::path(options.out) / "checkpoints", options.resume, options.log,
+                           fs::path(options.out), options.resume, options.log,
                            fs::path(options.out) / "discriminator");
   RoleLogger("discriminator")
       ->info("pid {}: {} expert demos from {}, method {}; trajectories at {}, scored to {}",

@@ -1,5 +1,6 @@
 #include "runner/train_config.h"
 
+#include <set>
 #include <thread>
 
 #include <google/protobuf/io/tokenizer.h>
@@ -97,6 +98,7 @@ TrainConfig DefaultTrainConfig() {
   c.set_seed(1);
   c.set_checkpoint_every(100);
   c.set_keep_checkpoints(3);
+  c.set_record_file_mib(256);
   c.mutable_deployment()->set_peer_timeout_s(300);
   return c;
 }
@@ -278,6 +280,19 @@ void ValidateTrainConfig(const TrainConfig& c) {
           ">= 1");
   Require(c.keep_checkpoints() >= 1 && c.keep_checkpoints() <= 1000, "keep_checkpoints",
           std::to_string(c.keep_checkpoints()), "1 to 1000");
+  std::set<std::string> recorded;
+  for (const std::string& stream : c.record()) {
+    Require(stream == kRecordLearnerTrajectories || stream == kRecordScoredTrajectories, "record",
+            "\"" + stream + "\"",
+            std::string(kRecordLearnerTrajectories) + " or " + kRecordScoredTrajectories);
+    Require(recorded.insert(stream).second, "record", "\"" + stream + "\" twice",
+            "each stream once");
+    Require(stream != kRecordScoredTrajectories || !c.demos().empty(), "record",
+            "\"" + stream + "\" without demos",
+            "scored_trajectories only when the run imitates (no discriminator scores otherwise)");
+  }
+  Require(c.record_file_mib() >= 1 && c.record_file_mib() <= 65536, "record_file_mib",
+          std::to_string(c.record_file_mib()), "1 to 65536");
 }
 
 }  // namespace rilo::runner

@@ -38,6 +38,10 @@ actor::ActorConfig ActorConfigOf(const TrainConfig& config, int actor_id);
 // The discriminator's settings (used only when config.demos() is set).
 discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& config);
 
+// The streams TrainConfig.record names.
+inline constexpr const char* kRecordLearnerTrajectories = "learner_trajectories";
+inline constexpr const char* kRecordScoredTrajectories = "scored_trajectories";
+
 // Checks every field (through each component's validation); throws InputError.
 void ValidateTrainConfig(const TrainConfig& config);
 

@@ -25,7 +25,6 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   config.set_demos(AbsoluteDemosPath(config.demos()));
   if (options.out.empty()) throw InputError("a run folder (--out) is required");
   const fs::path out(options.out);
-  const fs::path checkpoint_dir = out / "checkpoints";
   RunFolderSession session(options.out, config, options.resume, options.overwrite);
   zmq::context_t context;
   const transport::SocketOptions sockets = RoleSocketOptions(config);
@@ -40,7 +39,7 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
     // Before anything is written to the run folder: demos that cannot be used (another env, a
     // damaged log) leave no half-made run behind.
     discriminator = std::make_unique<DiscriminatorStage>(
-        config, context, sockets, endpoints, checkpoint_dir, options.resume, options.log);
+        config, context, sockets, endpoints, out, options.resume, options.log);
     std::fprintf(options.log,
                  "discriminator: %zu expert demos from %s, method %s, %s normalization%s\n",
                  discriminator->demos(), config.demos().c_str(), config.imitation_method().c_str(),

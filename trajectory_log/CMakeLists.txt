@@ -1,8 +1,9 @@
-# rilo_trajectory_log: LogRecord files (headers + trajectories) over the record framing.
+# rilo_trajectory_log: LogRecord files (headers + trajectories) over the record framing, and
+# the rotating logs the roles record their streams to.
 rilo_library(rilo_trajectory_log
-  SRCS trajectory_log.cc
+  SRCS trajectory_log.cc rotating_log.cc
   DEPS rilo_common rilo_env rilo_proto)
 
 rilo_test(trajectory_log_test
-  SRCS trajectory_log_test.cc
+  SRCS trajectory_log_test.cc rotating_log_test.cc
   DEPS rilo_trajectory_log)

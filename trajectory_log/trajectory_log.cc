@@ -280,14 +280,18 @@ void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
       throw DataError("state " + std::to_string(i) + " is on the goal but is not the last");
     }
   }
-  // Consecutive states are one move of the header's style apart; a trap ends the episode with
-  // the agent where it was, so the last state may repeat the one before.
+  // Consecutive states are one move of the header's style apart. A trap ends the episode with
+  // the agent where it was, and so does the action past the limit (a timeout, which is not
+  // carried out: env/environment.h), so the last state may repeat the one before.
   const std::span<const env::Move> moves = env::Moves(env::ParseMoveStyle(header.move_style()));
   const int width = layout.width();
   for (int i = 1; i < n; ++i) {
     const int from = t.positions(i - 1), to = t.positions(i);
     const env::Move delta{to / width - from / width, to % width - from % width};
-    if (delta == env::Move{0, 0} && i == n - 1 && t.outcome() == OUTCOME_TRAP) continue;
+    if (delta == env::Move{0, 0} && i == n - 1 &&
+        (t.outcome() == OUTCOME_TRAP || t.outcome() == OUTCOME_TIMEOUT)) {
+      continue;
+    }
     if (std::find(moves.begin(), moves.end(), delta) == moves.end()) {
       throw DataError("state " + std::to_string(i) + ": a move of (" + std::to_string(delta.drow) +
                       ", " + std::to_string(delta.dcol) + ") rows/columns is not a " +
@@ -297,14 +301,17 @@ void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
   if (t.outcome() == OUTCOME_GOAL && cells[t.positions(n - 1)] != kGoal) {
     throw DataError("outcome is goal but the last state is not on the goal");
   }
-  if (t.actions_size() != 0 && t.actions_size() != n - 1) {
-    throw DataError(std::to_string(t.actions_size()) + " actions for " + std::to_string(n) +
-                    " states; expected " + std::to_string(n - 1) + " or none");
-  }
-  if (t.rewards_size() != 0 && t.rewards_size() != n - 1) {
-    throw DataError(std::to_string(t.rewards_size()) + " rewards for " + std::to_string(n) +
-                    " states; expected " + std::to_string(n - 1) + " or none");
-  }
+  // Each per-action field is empty or has one value per action.
+  const auto require_per_action = [n](int size, const char* what) {
+    if (size != 0 && size != n - 1) {
+      throw DataError(std::to_string(size) + " " + what + " for " + std::to_string(n) +
+                      " states; expected " + std::to_string(n - 1) + " or none");
+    }
+  };
+  require_per_action(t.actions_size(), "actions");
+  require_per_action(t.rewards_size(), "rewards");
+  require_per_action(t.imitation_rewards_size(), "imitation rewards");
+  require_per_action(t.behaviour_log_probs_size(), "behaviour log-probabilities");
 }
 
 }  // namespace rilo::trajlog

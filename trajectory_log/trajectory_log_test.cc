@@ -112,9 +112,17 @@ TEST_F(TrajectoryLogTest, IntactFramingAroundBadContentIsRejectedNotReturned) {
   bad_cells.mutable_layout()->set_cells("short");
   Trajectory bad_actions = good;
   bad_actions.add_actions(1);
+  // One value more than there are actions.
+  Trajectory bad_imitation = good;
+  Trajectory bad_log_probs = good;
+  for (int i = 0; i <= good.actions_size(); ++i) {
+    bad_imitation.add_imitation_rewards(0.5f);
+    bad_log_probs.add_behaviour_log_probs(-0.1f);
+  }
   {
     TrajectoryLogWriter writer(path_, TestHeader());
-    for (const Trajectory* t : {&good, &off_grid, &on_trap, &bad_cells, &bad_actions, &good}) {
+    for (const Trajectory* t : {&good, &off_grid, &on_trap, &bad_cells, &bad_actions,
+                                &bad_imitation, &bad_log_probs, &good}) {
       writer.Append(*t);
     }
   }
@@ -133,7 +141,7 @@ TEST_F(TrajectoryLogTest, IntactFramingAroundBadContentIsRejectedNotReturned) {
     ++returned;
   }
   EXPECT_EQ(returned, 2);
-  EXPECT_EQ(reader.rejected_records(), 5u);
+  EXPECT_EQ(reader.rejected_records(), 7u);
   EXPECT_TRUE(reader.framing_report().clean());
   EXPECT_FALSE(reader.clean());
 
@@ -255,6 +263,46 @@ TEST(LogStatsTest, CountsOutcomesAndLengths) {
 
 namespace rilo::trajlog {
 namespace {
+
+// A learner's timeout: 25 moves, then the action past the limit, which is not carried out, so
+// the last state repeats the one before. Such episodes were rejected (only a trap could end
+// with a repeat), so every recorded learner stream lost its timeouts.
+TEST(ValidateGridTrajectoryTest, ATimeoutEndsWhereTheAgentStood) {
+  env::GridConfig config;
+  config.trap_probability = 0;
+  env::GridWorld world(config, 3);
+  world.Reset();
+  Trajectory t;
+  BeginGridTrajectory(world.map(), &t);
+  // Pace between the start and a free neighbour until the limit ends the episode.
+  int action = -1;
+  for (int a = 0; a < world.num_actions() && action < 0; ++a) {
+    env::GridWorld probe(config, 3);
+    probe.Reset();
+    if (!probe.Step(a).done()) action = a;
+  }
+  ASSERT_GE(action, 0);
+  const int back = (action + 2) % 4;  // the 4-way move opposite
+  env::StepResult r;
+  int steps = 0;
+  do {
+    const int a = steps % 2 == 0 ? action : back;
+    r = world.Step(a);
+    t.add_positions(world.agent());
+    t.add_actions(a);
+    t.add_rewards(r.reward);
+    ++steps;
+  } while (!r.done());
+  t.set_outcome(ToProtoOutcome(r.outcome));
+  ASSERT_EQ(t.outcome(), OUTCOME_TIMEOUT);
+  ASSERT_EQ(t.positions(t.positions_size() - 1), t.positions(t.positions_size() - 2));
+  const LogHeader header = MakeHeader("grid-f", "4-way", "test", 13, 25, 3);
+  EXPECT_NO_THROW(ValidateGridTrajectory(t, header));
+  // A repeat anywhere else, or at the end of a goal, is still no move.
+  Trajectory inside = t;
+  inside.set_positions(2, inside.positions(1));
+  EXPECT_THROW(ValidateGridTrajectory(inside, header), DataError);
+}
 
 // Consecutive states must be one move of the header's style apart: a 4-way log with a jump
 // in it is refused record by record (it used to read fine and give an optimum ratio of 0.33).
