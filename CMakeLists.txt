@@ -68,6 +68,7 @@ add_subdirectory(actor)           # actors: batched environments and inference
 add_subdirectory(expert)          # experts that record state-only demos
 add_subdirectory(discriminator_service)  # imitation rewards: pairs, scores, the discriminator
 add_subdirectory(learner)         # A2C learner
+add_subdirectory(replay)          # recorded trajectory logs streamed into a running job
 add_subdirectory(runner)          # wiring: a training run of learner + actors in one process
 add_subdirectory(cli)             # the `rilo` command
 if(RILO_BUILD_BENCHMARKS)

@@ -20,6 +20,7 @@ void AddTrainCommand(CLI::App& app);   // rilo train
 void AddEvalCommand(CLI::App& app);    // rilo eval
 void AddRewardCommand(CLI::App& app);  // rilo reward
 void AddRoleCommands(CLI::App& app);   // rilo learner | discriminator | actor
+void AddReplayCommand(CLI::App& app);  // rilo replay
 
 // The default TrainConfig, built once (flag defaults of rilo train).
 const TrainConfig& DefaultTrainConfigCached();

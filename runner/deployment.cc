@@ -1,59 +1,27 @@
 #include "runner/deployment.h"
 
-#include <sys/un.h>
-
 #include <algorithm>
 #include <filesystem>
 
 #include "common/error.h"
+#include "transport/endpoint.h"
 
 namespace rilo::runner {
 namespace fs = std::filesystem;
 namespace {
 
 constexpr std::string_view kIpc = "ipc://";
-constexpr std::string_view kTcp = "tcp://";
-
-bool StartsWith(const std::string& s, std::string_view prefix) {
-  return s.compare(0, prefix.size(), prefix) == 0;
-}
 
 // `value`, or the default ipc socket `name` in the run folder; checked either way.
 std::string Resolve(const std::string& value, const std::string& field, const std::string& out,
                     const std::string& name) {
   const std::string endpoint =
-      value.empty()
-          ? std::string(kIpc) + (fs::absolute(out) / "sockets" / name).lexically_normal().string()
-          : value;
-  const std::string where = "deployment." + field + " = \"" + endpoint + "\"";
-  if (StartsWith(endpoint, kIpc)) {
-    const size_t length = endpoint.size() - kIpc.size();
-    const size_t limit = sizeof(sockaddr_un::sun_path) - 1;
-    if (length == 0)
-      throw InputError(where + " has no path; accepted: ipc://PATH or tcp://HOST:PORT");
-    if (length > limit) {
-      throw InputError(where + ": the path is " + std::to_string(length) +
-                       " bytes, the system allows " + std::to_string(limit) +
-                       "; use a shorter run folder or set deployment." + field);
-    }
-    return endpoint;
-  }
-  if (StartsWith(endpoint, kTcp)) {
-    const std::string rest = endpoint.substr(kTcp.size());
-    const size_t colon = rest.rfind(':');
-    const std::string port = colon == std::string::npos ? "" : rest.substr(colon + 1);
-    bool digits = !port.empty();
-    for (char c : port) digits = digits && c >= '0' && c <= '9';
-    if (colon == 0 || !digits || std::stol(port) < 1 || std::stol(port) > 65535) {
-      throw InputError(where +
-                       " needs a host and a port 1-65535 (the peers must know it); "
-                       "accepted: tcp://HOST:PORT");
-    }
-    return endpoint;
-  }
-  throw InputError(where +
-                   " is invalid; accepted: ipc://PATH or tcp://HOST:PORT (inproc:// "
-                   "joins threads of one process only: rilo train)");
+      value.empty() ? "ipc://" + (fs::absolute(out) / "sockets" / name).lexically_normal().string()
+                    : value;
+  const std::string problem = transport::EndpointProblem(endpoint);
+  if (problem.empty()) return endpoint;
+  throw InputError("deployment." + field + " = \"" + endpoint + "\" " + problem +
+                   (value.empty() ? "; it is the run folder's: set deployment." + field : ""));
 }
 
 }  // namespace
@@ -99,7 +67,7 @@ transport::SocketOptions RoleSocketOptions(const TrainConfig& config) {
 }
 
 void PrepareToBind(const std::string& endpoint) {
-  if (!StartsWith(endpoint, kIpc)) return;
+  if (endpoint.compare(0, kIpc.size(), kIpc) != 0) return;
   const fs::path folder = fs::path(endpoint.substr(kIpc.size())).parent_path();
   std::error_code error;
   if (!folder.empty()) fs::create_directories(folder, error);

@@ -23,6 +23,11 @@ add_test(NAME launch_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launch_test.sh $<T
 set_tests_properties(launch_test PROPERTIES TIMEOUT 900)
 rilo_sanitizer_environment(launch_test)
 
+# Recorded streams (--record) and rilo replay into a job of role processes.
+add_test(NAME replay_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh $<TARGET_FILE:rilo>)
+set_tests_properties(replay_test PROPERTIES TIMEOUT 600)
+rilo_sanitizer_environment(replay_test)
+
 # Actor and learner wired directly: a seeded A2C run on a small task must learn.
 rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
 

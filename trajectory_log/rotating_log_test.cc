@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/file_util.h"
+#include "tests/testing/pacing_trajectory.h"
 #include "tests/testing/temp_path.h"
 
 namespace rilo::trajlog {
@@ -17,33 +18,7 @@ namespace fs = std::filesystem;
 
 LogHeader Header() { return MakeHeader("grid-f", "4-way", "rotating_log_test", 7, 25, 1); }
 
-// A trajectory of `length` actions on an empty 7x7 map: the agent paces row 1 back and forth.
-// The tests tell trajectories apart by their length.
-Trajectory Walk(int length) {
-  Trajectory t;
-  t.mutable_layout()->set_width(7);
-  t.mutable_layout()->set_height(7);
-  std::string cells(49, '\0');
-  for (int i = 0; i < 7; ++i) {
-    for (int j = 0; j < 7; ++j) {
-      if (i == 0 || j == 0 || i == 6 || j == 6) cells[static_cast<size_t>(i * 7 + j)] = 1;
-    }
-  }
-  cells[5 * 7 + 5] = 2;
-  t.mutable_layout()->set_cells(cells);
-  int position = 8;
-  t.add_positions(position);
-  for (int s = 0; s < length; ++s) {
-    const int col = position % 7;
-    position = col < 4 ? position + 1 : position - 1;  // back and forth on row 1
-    t.add_positions(position);
-    t.add_actions(col < 4 ? 1 : 3);
-    t.add_rewards(0.0f);
-    t.add_behaviour_log_probs(-1.25f);
-  }
-  t.set_outcome(OUTCOME_TIMEOUT);
-  return t;
-}
+Trajectory Walk(int length) { return testing::PacingTrajectory(length); }
 
 // Every trajectory of the files in name order, with a check that each file reads clean.
 std::vector<int> ReadLengths(const fs::path& dir, std::vector<std::string>* names) {

@@ -1,9 +1,9 @@
 # rilo_transport: ZeroMQ sockets with deadlines, caps and single-frame messages; shared by
 # every role like common/.
 rilo_library(rilo_transport
-  SRCS envelope.cc socket.cc
-  DEPS cppzmq rilo_proto)
+  SRCS endpoint.cc envelope.cc socket.cc
+  DEPS cppzmq rilo_common rilo_proto)
 
 rilo_test(transport_test
-  SRCS envelope_test.cc socket_test.cc
+  SRCS endpoint_test.cc envelope_test.cc socket_test.cc
   DEPS rilo_transport)
