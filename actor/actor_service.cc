@@ -33,6 +33,7 @@ bool ActorService::Apply(const zmq::message_t& frame) {
     try {
       if (actor_->ApplyUpdate(envelope.policy_update())) {
         ++counters_.updates_applied;
+        counters_.policy_version.store(actor_->policy_version());
       } else {
         ++counters_.updates_ignored;
       }

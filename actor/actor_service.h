@@ -51,6 +51,7 @@ struct ActorServiceCounters {
   std::atomic<uint64_t> updates_malformed{0};
   std::atomic<uint64_t> env_steps{0};
   std::atomic<uint64_t> paced{0};  // waits for the learner's receipts (max_episodes_in_flight)
+  std::atomic<int64_t> policy_version{-1};  // of the weights it acts with (-1: none yet)
 };
 
 class ActorService {

@@ -21,6 +21,7 @@ void AddEvalCommand(CLI::App& app);    // rilo eval
 void AddRewardCommand(CLI::App& app);  // rilo reward
 void AddRoleCommands(CLI::App& app);   // rilo learner | discriminator | actor
 void AddReplayCommand(CLI::App& app);  // rilo replay
+void AddStatusCommand(CLI::App& app);  // rilo status
 
 // The default TrainConfig, built once (flag defaults of rilo train).
 const TrainConfig& DefaultTrainConfigCached();

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   rilo::cli::AddRewardCommand(app);
   rilo::cli::AddRoleCommands(app);
   rilo::cli::AddReplayCommand(app);
+  rilo::cli::AddStatusCommand(app);
   app.add_subcommand("help", "list the commands (rilo COMMAND --help for one)");
   // The top-level help, made before parsing (afterwards CLI11 shows the chosen command's).
   const std::string help = app.help();

@@ -36,6 +36,8 @@ void LearnerService::Publish(zmq::socket_t& weights) {
   }
   // PUB never blocks: a subscriber too slow to take it simply gets a later version.
   if (transport::SendFrame(weights, envelope.SerializeAsString())) ++counters_.published;
+  counters_.version.store(learner_->version());
+  counters_.success_rate.store(learner_->success_rate());
 }
 
 bool LearnerService::TakeSubscriptions(zmq::socket_t& weights) {

@@ -59,6 +59,8 @@ struct LearnerServiceCounters {
   std::atomic<uint64_t> published{0};    // weight updates sent
   std::atomic<uint64_t> subscribers{0};  // subscriptions seen (each answered with weights)
   std::atomic<uint64_t> env_steps{0};    // steps learned from
+  std::atomic<int64_t> version{0};       // of the weights last published
+  std::atomic<double> success_rate{0};   // v, as last published
 };
 
 class LearnerService {

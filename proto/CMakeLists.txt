@@ -2,6 +2,7 @@
 set(RILO_PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/rilo/trajectory.proto
                      ${CMAKE_CURRENT_SOURCE_DIR}/rilo/messages.proto
                      ${CMAKE_CURRENT_SOURCE_DIR}/rilo/policy.proto
+                     ${CMAKE_CURRENT_SOURCE_DIR}/rilo/status.proto
                      ${CMAKE_CURRENT_SOURCE_DIR}/rilo/train_config.proto
                      ${CMAKE_CURRENT_SOURCE_DIR}/tensorboard/event.proto)
 set(RILO_PROTO_OUT ${PROJECT_BINARY_DIR}/proto)

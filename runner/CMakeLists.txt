@@ -2,6 +2,11 @@
 # Binaries and integration tests use it; the roles never include it.
 rilo_library(rilo_runner
   SRCS actor_fleet.cc checkpoint_files.cc deployment.cc discriminator_stage.cc learner_stage.cc
-       metrics_writer.cc role_processes.cc run_folder.cc stream_recorder.cc train_config.cc
+       heartbeat.cc metrics_writer.cc role_processes.cc run_folder.cc stream_recorder.cc
+       train_config.cc
        training_run.cc
   DEPS rilo_actor rilo_discriminator rilo_learner rilo_model rilo_proto rilo_trajectory_log)
+
+rilo_test(heartbeat_test
+  SRCS heartbeat_test.cc
+  DEPS rilo_runner)

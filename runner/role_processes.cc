@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <initializer_list>
 #include <random>
 
 #include <zmq.hpp>
@@ -13,6 +14,7 @@
 #include "runner/actor_fleet.h"
 #include "runner/deployment.h"
 #include "runner/discriminator_stage.h"
+#include "runner/heartbeat.h"
 #include "runner/learner_stage.h"
 #include "runner/run_folder.h"
 #include "runner/train_config.h"
@@ -34,6 +36,24 @@ void LogTo(const RoleProcessOptions& options, const std::string& name) {
   AddLogFile((fs::path(options.out) / "logs" / (name + ".log")).string());
 }
 
+RoleStatus Identity(const std::string& role) {
+  RoleStatus identity;
+  identity.set_role(role);
+  return identity;
+}
+
+// Copies named atomic counters into a status.
+void SetCounters(
+    RoleStatus* status,
+    std::initializer_list<std::pair<const char*, const std::atomic<uint64_t>*>> counters) {
+  status->clear_counters();
+  for (const auto& [name, value] : counters) {
+    Counter* counter = status->add_counters();
+    counter->set_name(name);
+    counter->set_value(value->load());
+  }
+}
+
 }  // namespace
 
 TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProcessOptions& options,
@@ -52,6 +72,19 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
                                 endpoints.imitation ? " (scored by the discriminator)" : "");
     learner.Start(context, RoleSocketOptions(config), endpoints, stop, options.progress,
                   endpoints.imitation ? DiscriminatorStage::UnknownMetrics() : ExtraMetrics{}, {});
+    const learner::LearnerServiceCounters& c = learner.counters();
+    const Heartbeat heartbeat(options.out, "learner", Identity("learner"), [&c](RoleStatus* s) {
+      SetCounters(s, {{"received", &c.received},
+                      {"malformed", &c.malformed},
+                      {"rejected", &c.rejected},
+                      {"stale", &c.stale},
+                      {"lost", &c.lost},
+                      {"published", &c.published},
+                      {"subscribers", &c.subscribers},
+                      {"env_steps", &c.env_steps}});
+      s->set_policy_version(c.version.load());
+      s->set_success_rate(c.success_rate.load());
+    });
     learner.Join();
   }
   TrainingSummary summary;
@@ -81,7 +114,21 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
              ::getpid(), stage.demos(), config.demos(), config.imitation_method(),
              endpoints.trajectories, endpoints.scored_trajectories);
   stage.Start(stop, {});
-  stage.Join();
+  {
+    const discriminator::DiscriminatorServiceCounters& c = stage.counters();
+    const Heartbeat heartbeat(options.out, "discriminator", Identity("discriminator"),
+                              [&c](RoleStatus* s) {
+                                SetCounters(s, {{"received", &c.received},
+                                                {"malformed", &c.malformed},
+                                                {"rejected", &c.rejected},
+                                                {"scored", &c.scored},
+                                                {"passed", &c.passed},
+                                                {"forwarded", &c.forwarded},
+                                                {"unsent", &c.unsent},
+                                                {"d_updates", &c.updates}});
+                              });
+    stage.Join();
+  }
   const discriminator::DiscriminatorServiceCounters& c = stage.counters();
   DiscriminatorProcessSummary s;
   s.received = c.received.load();
@@ -115,11 +162,27 @@ ActorProcessSummary RunActorProcess(const TrainConfig& requested, const RoleProc
   // The fleet stops on the caller's flag or on its own failure.
   std::atomic<bool> fleet_stop{false};
   fleet.Start(context, RoleSocketOptions(config), endpoints, fleet_stop, {});
-  while (!stop.load() && !fleet_stop.load())
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  fleet_stop.store(true);
-  fleet.Join();  // rethrows the actor's failure (a lost peer)
   const actor::ActorServiceCounters& c = fleet.services().front()->counters();
+  {
+    RoleStatus identity = Identity("actor");
+    identity.set_actor_id(options.actor_id);
+    identity.set_incarnation(fleet.actors().front()->incarnation());
+    const Heartbeat heartbeat(options.out, "actor-" + std::to_string(options.actor_id), identity,
+                              [&c](RoleStatus* s) {
+                                SetCounters(s, {{"episodes_sent", &c.episodes_sent},
+                                                {"send_retries", &c.send_retries},
+                                                {"paced", &c.paced},
+                                                {"updates_applied", &c.updates_applied},
+                                                {"updates_ignored", &c.updates_ignored},
+                                                {"updates_malformed", &c.updates_malformed},
+                                                {"env_steps", &c.env_steps}});
+                                s->set_policy_version(c.policy_version.load());
+                              });
+    while (!stop.load() && !fleet_stop.load())
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    fleet_stop.store(true);
+    fleet.Join();  // rethrows the actor's failure (a lost peer)
+  }
   ActorProcessSummary s;
   s.episodes_sent = c.episodes_sent.load();
   s.env_steps = c.env_steps.load();

@@ -21,7 +21,7 @@ namespace {
 
 // Folders that role processes other than the learner write from their start: not a run by
 // themselves (they may start before the learner), but part of one.
-constexpr const char* kRoleFolders[] = {"logs", "discriminator", "records"};
+constexpr const char* kRoleFolders[] = {"logs", "discriminator", "records", "status"};
 
 bool IsRunFile(const std::string& name) {
   return name == "config.pbtxt" || name == "metrics.csv" || name == "policy.pb" ||

@@ -2,8 +2,9 @@
 # The roles as processes of their own (rilo learner, rilo discriminator, rilo actor) over
 # ipc:// sockets in a run folder: they meet in any start order, a run with a discriminator
 # between them reaches its budget, signals stop a role cleanly, a role whose peer is gone
-# gives up with exit code 3, a second learner or discriminator in one folder is refused, and
-# bad endpoints are refused naming the field. Every wait has a deadline.
+# gives up with exit code 3, a second learner or discriminator in one folder is refused,
+# `rilo status` tells live, unresponsive, killed and exited roles apart, and bad endpoints are
+# refused naming the field. Every wait has a deadline.
 # usage: role_processes_test.sh RILO_BINARY
 set -u
 rilo=$1
@@ -125,6 +126,33 @@ start lonely_learner learner --out "$tmp/lonely-learner" --config "$tmp/short.pb
 finishes "$started" 30
 [ "$code" -eq 3 ] && ok || bad "a lonely learner exited $code: $(cat "$tmp/lonely_learner.log")"
 ls "$tmp/lonely-learner/checkpoints" | grep -q "^ckpt-" && ok || bad "the lonely learner saved no checkpoint"
+
+# rilo status: each role's heartbeat. Live while it runs, UNRESPONSIVE within 5 s of a
+# SIGSTOP, KILLED after a SIGKILL, exited after a clean stop.
+run="$tmp/watched"
+start learner learner --out "$run" "${small[@]}" --steps 100000000 --quiet
+learner=$started
+start actor0 actor --out "$run" --id 0 "${small[@]}"
+actor=$started
+sleep 3
+out=$("$rilo" status "$run" 2>&1)
+grep -q "^learner  *live  *$learner .*received [1-9]" <<<"$out" && ok || bad "learner not live: $out"
+grep -q "^actor 0  *live  *$actor .*incarnation .*episodes_sent [1-9]" <<<"$out" && ok ||
+  bad "actor not live: $out"
+kill -STOP "$actor"
+sleep 5
+out=$("$rilo" status "$run" 2>&1)
+grep -q "^actor 0  *UNRESPONSIVE" <<<"$out" && ok || bad "stopped actor not unresponsive: $out"
+kill -KILL "$actor"
+kill -CONT "$actor" 2>/dev/null
+sleep 0.5
+out=$("$rilo" status "$run" 2>&1)
+grep -q "^actor 0  *KILLED" <<<"$out" && ok || bad "killed actor not KILLED: $out"
+kill -TERM "$learner"
+finishes "$learner" 60
+out=$("$rilo" status "$run" 2>&1)
+grep -q "^learner  *exited" <<<"$out" && ok || bad "stopped learner not exited: $out"
+expect_fail "has no status/ folder" status "$tmp"
 
 # Bad deployments and flags are refused before anything starts.
 printf 'deployment { weights: "inproc://w" }\n' >"$tmp/inproc.pbtxt"
