@@ -106,8 +106,8 @@ void ActorService::Run(const std::atomic<bool>& stop) {
   zmq::socket_t weights = transport::MakeSocket(context_, zmq::socket_type::sub, config_.sockets);
   weights.set(zmq::sockopt::conflate, 1);
   weights.set(zmq::sockopt::subscribe, "");
-  trajectories.connect(config_.trajectory_endpoint);
-  weights.connect(config_.weights_endpoint);
+  transport::Connect(trajectories, config_.trajectory_endpoint, config_.sockets);
+  transport::Connect(weights, config_.weights_endpoint, config_.sockets);
 
   const std::string who = "actor " + std::to_string(actor_->actor_id());
   PeerWatch weights_watch(RoleLogger("actor"),

@@ -2,7 +2,7 @@
 add_executable(rilo main.cc grid_flags.cc number_flags.cc env_command.cc demos_command.cc log_command.cc
                     train_command.cc eval_command.cc reward_command.cc
                     config_flags.cc role_commands.cc replay_command.cc run_summary.cc
-                    status_command.cc)
+                    status_command.cc keys_command.cc)
 target_include_directories(rilo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rilo PRIVATE rilo_runner rilo_replay rilo_discriminator rilo_actor rilo_learner rilo_policy_demos rilo_expert rilo_trajectory_log
                       rilo_env rilo_common CLI11::CLI11)

@@ -22,6 +22,7 @@ void AddRewardCommand(CLI::App& app);  // rilo reward
 void AddRoleCommands(CLI::App& app);   // rilo learner | discriminator | actor
 void AddReplayCommand(CLI::App& app);  // rilo replay
 void AddStatusCommand(CLI::App& app);  // rilo status
+void AddKeysCommand(CLI::App& app);    // rilo keys
 
 // The default TrainConfig, built once (flag defaults of rilo train).
 const TrainConfig& DefaultTrainConfigCached();

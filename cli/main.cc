@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   rilo::cli::AddRoleCommands(app);
   rilo::cli::AddReplayCommand(app);
   rilo::cli::AddStatusCommand(app);
+  rilo::cli::AddKeysCommand(app);
   app.add_subcommand("help", "list the commands (rilo COMMAND --help for one)");
   // The top-level help, made before parsing (afterwards CLI11 shows the chosen command's).
   const std::string help = app.help();

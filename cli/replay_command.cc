@@ -31,22 +31,25 @@ struct ReplayFlags {
   int actor_id = 1000001;
   int max_in_flight = 256;
   double peer_timeout_s = 30;
+  std::string curve_keys;
   bool quiet = false;
 };
 
-// The endpoints of a run folder's job: its config's deployment section, or the default ipc
-// sockets when the folder has no config yet (a discriminator started before the learner).
-runner::RoleEndpoints RunEndpoints(const std::string& run) {
-  TrainConfig config = runner::DefaultTrainConfig();
-  if (fs::exists(fs::path(run) / "config.pbtxt")) config = runner::StoredTrainConfig(run);
-  return runner::ProcessEndpoints(config, run);
+// A run folder's config (its deployment section), or the defaults when the folder has no
+// config yet (a discriminator started before the learner): the default ipc sockets.
+TrainConfig RunConfig(const std::string& run) {
+  if (fs::exists(fs::path(run) / "config.pbtxt")) return runner::StoredTrainConfig(run);
+  return runner::DefaultTrainConfig();
 }
 
 replay::ReplayConfig ConfigOf(const ReplayFlags& f) {
   replay::ReplayConfig c;
   c.logs = f.logs;
+  TrainConfig keys;  // only its deployment.curve_keys is read
   if (fs::is_directory(f.to)) {
-    const runner::RoleEndpoints run = RunEndpoints(f.to);
+    const TrainConfig config = RunConfig(f.to);
+    keys = config;
+    const runner::RoleEndpoints run = runner::ProcessEndpoints(config, f.to);
     if (f.receiver == "discriminator" && !run.imitation) {
       throw InputError("--receiver discriminator: the run in " + f.to +
                        " does not imitate (no demos), so it has no discriminator; accepted "
@@ -61,6 +64,11 @@ replay::ReplayConfig ConfigOf(const ReplayFlags& f) {
                        " chooses among a run folder's endpoints; --to " + f.to +
                        " is an endpoint (or no folder that exists)");
     }
+    if (f.to.find("://") == std::string::npos) {
+      throw InputError("--to \"" + f.to +
+                       "\" is no run folder that exists, and no endpoint (ipc://PATH or "
+                       "tcp://HOST:PORT)");
+    }
     transport::CheckEndpoint(f.to, "--to");
     c.endpoint = f.to;
   }
@@ -69,6 +77,8 @@ replay::ReplayConfig ConfigOf(const ReplayFlags& f) {
     c.weights_endpoint = f.weights;
   }
   if (f.no_weights) c.weights_endpoint.clear();
+  if (!f.curve_keys.empty()) keys.mutable_deployment()->set_curve_keys(f.curve_keys);
+  c.curve = runner::RoleSecurity(keys, "replay");
   c.rate = f.rate;
   c.loop = f.loop;
   c.actor_id = f.actor_id;
@@ -165,6 +175,9 @@ void AddReplayCommand(CLI::App& app) {
                   "(0: forever)")
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
+  cmd->add_option("--curve-keys", f->curve_keys,
+                  "a secured job's key folder (rilo keys): connect with its clients/replay.key "
+                  "(default with a run folder: the run's deployment.curve_keys)");
   cmd->add_flag("--quiet", f->quiet, "no progress lines");
   cmd->footer(
       "A damaged log replays its whole records and the count says what was skipped. The "

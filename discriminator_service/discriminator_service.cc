@@ -56,8 +56,9 @@ void DiscriminatorService::Run(const std::atomic<bool>& stop,
                                const std::function<void(const std::string&)>& on_bound) {
   zmq::socket_t actors = transport::MakeSocket(context_, zmq::socket_type::pull, config_.sockets);
   zmq::socket_t learner = transport::MakeSocket(context_, zmq::socket_type::push, config_.sockets);
-  const std::string endpoint = transport::Bind(actors, config_.trajectory_endpoint);
-  learner.connect(config_.learner_endpoint);
+  const std::string endpoint =
+      transport::Bind(actors, config_.trajectory_endpoint, config_.sockets);
+  transport::Connect(learner, config_.learner_endpoint, config_.sockets);
   if (on_bound) on_bound(endpoint);
 
   transport::ReceiveCounters receive;

@@ -85,8 +85,9 @@ void LearnerService::Run(
   zmq::socket_t weights = transport::MakeSocket(context_, zmq::socket_type::xpub, config_.sockets);
   weights.set(zmq::sockopt::xpub_verbose, 1);
   const std::string trajectory_endpoint =
-      transport::Bind(trajectories, config_.trajectory_endpoint);
-  const std::string weights_endpoint = transport::Bind(weights, config_.weights_endpoint);
+      transport::Bind(trajectories, config_.trajectory_endpoint, config_.sockets);
+  const std::string weights_endpoint =
+      transport::Bind(weights, config_.weights_endpoint, config_.sockets);
   if (on_bound) on_bound(trajectory_endpoint, weights_endpoint);
   Publish(weights);
 

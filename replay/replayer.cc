@@ -1,6 +1,7 @@
 #include "replay/replayer.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <optional>
 #include <random>
@@ -36,23 +37,29 @@ std::string Seconds(std::chrono::milliseconds d) {
 // The learner's side as the replayer follows it: the newest version and this sender's receipt.
 class WeightsFollower {
  public:
-  WeightsFollower(zmq::context_t& context, const std::string& endpoint, int actor_id,
-                  uint64_t incarnation)
-      : socket_(transport::MakeSocket(context, zmq::socket_type::sub)),
+  WeightsFollower(zmq::context_t& context, const std::string& endpoint,
+                  const transport::SocketOptions& options, int actor_id, uint64_t incarnation)
+      : socket_(transport::MakeSocket(context, zmq::socket_type::sub, options)),
         actor_id_(actor_id),
         incarnation_(incarnation) {
     socket_.set(zmq::sockopt::conflate, 1);
     socket_.set(zmq::sockopt::subscribe, "");
-    socket_.connect(endpoint);
+    transport::Connect(socket_, endpoint, options);
   }
 
   // Takes what is waiting, waiting up to `wait` for the first message; true when one came.
   bool Take(std::chrono::milliseconds wait) {
     zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
     bool took = false;
-    if (zmq::poll(&item, 1, wait) <= 0) return false;
     zmq::message_t frame;
-    while (socket_.recv(frame, zmq::recv_flags::dontwait)) {
+    // A signal (Ctrl-C) interrupts the wait: the caller looks at its stop flag and asks again.
+    try {
+      if (zmq::poll(&item, 1, wait) <= 0) return false;
+    } catch (const zmq::error_t& e) {
+      if (e.num() == EINTR) return false;
+      throw;
+    }
+    while (Receive(&frame)) {
       if (frame.more() ||
           !transport::ParseEnvelope(frame, Envelope::kPolicyUpdate, &envelope_).empty()) {
         continue;  // not for us to judge: actors count malformed weights
@@ -73,6 +80,15 @@ class WeightsFollower {
   int64_t confirmed() const { return confirmed_; }
 
  private:
+  bool Receive(zmq::message_t* frame) {
+    try {
+      return socket_.recv(*frame, zmq::recv_flags::dontwait).has_value();
+    } catch (const zmq::error_t& e) {
+      if (e.num() == EINTR) return false;
+      throw;
+    }
+  }
+
   zmq::socket_t socket_;
   int actor_id_;
   uint64_t incarnation_;
@@ -131,20 +147,24 @@ void Replayer::Send(const std::atomic<bool>& stop, const Progress& progress,
   transport::SocketOptions options;
   options.send_high_water_mark = 32;  // a short queue: what is sent is near what arrived
   options.send_timeout = std::chrono::milliseconds(100);
+  options.curve = config_.curve;
   zmq::socket_t out = transport::MakeSocket(context_, zmq::socket_type::push, options);
   // Queue only to a receiver that is there: with none, a send waits (and times out) instead
   // of filling a queue that would be dropped at the end.
   out.set(zmq::sockopt::immediate, 1);
   // What is queued when Run ends still goes out, within a bound.
   out.set(zmq::sockopt::linger, 5000);
-  out.connect(config_.endpoint);
+  transport::Connect(out, config_.endpoint, options);
 
   std::optional<WeightsFollower> weights;
   const auto past = [&](Clock::time_point since) {
     return config_.peer_timeout.count() > 0 && Clock::now() - since > config_.peer_timeout;
   };
   if (!config_.weights_endpoint.empty()) {
-    weights.emplace(context_, config_.weights_endpoint, config_.actor_id, incarnation);
+    transport::SocketOptions weights_options;
+    weights_options.curve = config_.curve;
+    weights.emplace(context_, config_.weights_endpoint, weights_options, config_.actor_id,
+                    incarnation);
     const Clock::time_point since = Clock::now();
     while (weights->version() < 0) {
       if (stop.load()) {

@@ -22,12 +22,14 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <zmq.hpp>
 
 #include "rilo/trajectory.pb.h"
+#include "transport/curve.h"
 #include "transport/socket.h"
 
 namespace rilo::replay {
@@ -51,6 +53,8 @@ struct ReplayConfig {
   std::chrono::milliseconds peer_timeout{30000};
   // With weights: how long Run waits at the end for the receipts of the last trajectories.
   std::chrono::milliseconds confirm_timeout{10000};
+  // CURVE client keys for a secured job (transport/curve.h); null: plain.
+  std::shared_ptr<const transport::CurveSecurity> curve;
   // Called about every `progress_interval` while sending, and once at the end.
   std::chrono::milliseconds progress_interval{2000};
 };

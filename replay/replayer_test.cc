@@ -1,5 +1,8 @@
 #include "replay/replayer.h"
 
+#include <pthread.h>
+#include <signal.h>
+
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
@@ -271,6 +274,45 @@ TEST_F(ReplayerTest, ALearnerThatNeverConfirmsStopsItAtTheInFlightBound) {
   EXPECT_EQ(summary.sent, 8u);
   EXPECT_EQ(summary.confirmed, 0);
   EXPECT_EQ(learner.Stop().size(), 8u);
+}
+
+extern "C" void IgnoreSignal(int) {}
+
+// Ctrl-C arrives while the replayer waits on the learner's weights: the wait is interrupted
+// (EINTR), and Run must end as stopped, not fail with "Interrupted system call".
+TEST_F(ReplayerTest, ASignalDuringAWaitStopsItCleanly) {
+  WriteLog(Path("a.tfrecord"), 3);
+  zmq::socket_t silent = BoundPublisher(context_);  // bound, never publishes
+  ReplayConfig config = Config({Path("a.tfrecord")});
+  config.weights_endpoint = "inproc://replay-weights";
+  config.peer_timeout = milliseconds(0);
+  Replayer replayer(context_, config);
+  struct sigaction action = {};
+  action.sa_handler = IgnoreSignal;  // no SA_RESTART: the wait returns EINTR
+  struct sigaction previous = {};
+  ::sigaction(SIGUSR1, &action, &previous);
+  std::atomic<bool> stop{false};
+  std::atomic<bool> done{false};
+  ReplaySummary summary;
+  std::string failure;
+  std::thread run([&] {
+    try {
+      summary = replayer.Run(stop);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+    done.store(true);
+  });
+  for (int i = 0; i < 20 && !done.load(); ++i) {
+    ::pthread_kill(run.native_handle(), SIGUSR1);
+    std::this_thread::sleep_for(milliseconds(15));
+  }
+  stop.store(true);
+  run.join();
+  ::sigaction(SIGUSR1, &previous, nullptr);
+  EXPECT_EQ(failure, "");
+  EXPECT_TRUE(summary.stopped);
+  EXPECT_EQ(summary.sent, 0u);
 }
 
 TEST_F(ReplayerTest, WithoutAReceiverItGivesUpAtThePeerTimeout) {

@@ -66,6 +66,23 @@ transport::SocketOptions RoleSocketOptions(const TrainConfig& config) {
   return sockets;
 }
 
+std::shared_ptr<const transport::CurveSecurity> RoleSecurity(const TrainConfig& config,
+                                                             const std::string& role) {
+  const std::string& dir = config.deployment().curve_keys();
+  if (dir.empty()) return nullptr;
+  const transport::KeyFolder keys{dir};
+  auto security = std::make_shared<transport::CurveSecurity>();
+  if (role == "learner" || role == "discriminator") {
+    security->server = transport::ReadKeyFile(keys.server_key(), /*need_secret=*/true);
+  }
+  if (role != "learner") {
+    security->client = transport::ReadKeyFile(keys.client_key(role), /*need_secret=*/true);
+    security->server_public_key =
+        transport::ReadKeyFile(keys.server_public(), /*need_secret=*/false).public_key;
+  }
+  return security;
+}
+
 void PrepareToBind(const std::string& endpoint) {
   if (endpoint.compare(0, kIpc.size(), kIpc) != 0) return;
   const fs::path folder = fs::path(endpoint.substr(kIpc.size())).parent_path();

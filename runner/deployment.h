@@ -9,9 +9,11 @@
 #define RILO_RUNNER_DEPLOYMENT_H_
 
 #include <chrono>
+#include <memory>
 #include <string>
 
 #include "rilo/train_config.pb.h"
+#include "transport/curve.h"
 #include "transport/socket.h"
 
 namespace rilo::runner {
@@ -48,6 +50,13 @@ RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out
 // queue; between processes it holds bytes, not messages, and the actors' receipts bound it
 // (RoleEndpoints::max_episodes_in_flight).
 transport::SocketOptions RoleSocketOptions(const TrainConfig& config);
+
+// The CURVE keys of `role` ("learner", "discriminator", "actor" or "replay") under the
+// deployment's curve_keys folder, or null when it is empty: servers (learner,
+// discriminator) get server.key, clients (discriminator, actor, replay) clients/ROLE.key and
+// server.pub. Throws InputError naming a key file that is missing or malformed.
+std::shared_ptr<const transport::CurveSecurity> RoleSecurity(const TrainConfig& config,
+                                                             const std::string& role);
 
 // Before a role binds `endpoint`: makes the folder of an ipc:// path (nothing for others).
 // Throws IoError.

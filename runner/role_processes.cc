@@ -29,7 +29,33 @@ TrainConfig Checked(const TrainConfig& requested, const RoleProcessOptions& opti
   ValidateTrainConfig(requested);
   TrainConfig config = requested;
   config.set_demos(AbsoluteDemosPath(config.demos()));
+  if (!config.deployment().curve_keys().empty()) {
+    config.mutable_deployment()->set_curve_keys(
+        fs::absolute(config.deployment().curve_keys()).lexically_normal().string());
+  }
   return config;
+}
+
+// The role's sockets between processes: its socket options with its CURVE keys (read before
+// anything starts: a missing key file is a config error); for a server also the ZAP handler,
+// made in `context` before any socket binds, kept in `zap`.
+transport::SocketOptions SecuredSockets(const TrainConfig& config, const std::string& role,
+                                        zmq::context_t& context,
+                                        std::unique_ptr<transport::ZapAuthenticator>* zap) {
+  transport::SocketOptions sockets = RoleSocketOptions(config);
+  sockets.curve = RoleSecurity(config, role);
+  if (sockets.curve == nullptr) return sockets;
+  const transport::KeyFolder keys{config.deployment().curve_keys()};
+  if (sockets.curve->serves()) {
+    const std::vector<std::string> allowed = keys.AllowedKeys();
+    *zap = std::make_unique<transport::ZapAuthenticator>(context, allowed);
+    RoleLogger(role)->info("CURVE: serving with {}, admitting the {} key(s) in {}",
+                           keys.server_key().string(), allowed.size(), keys.allowed().string());
+  }
+  if (sockets.curve->connects()) {
+    RoleLogger(role)->info("CURVE: connecting with {}", keys.client_key(role).string());
+  }
+  return sockets;
 }
 
 void LogTo(const RoleProcessOptions& options, const std::string& name) {
@@ -60,6 +86,7 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
                                   const std::atomic<bool>& stop) {
   const TrainConfig config = Checked(requested, options);
   const RoleEndpoints endpoints = ProcessEndpoints(config, options.out);
+  RoleSecurity(config, "learner");  // key files checked before the folder is touched
   RunFolderSession session(options.out, config, options.resume, options.overwrite);
   LearnerStage learner(config, options.out, options.resume, options.log);
   session.ClearOldRun();
@@ -67,10 +94,12 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
   session.Commit(config);
   if (!learner.SayIfBudgetLearned(options.log)) {
     zmq::context_t context;
+    std::unique_ptr<transport::ZapAuthenticator> zap;
+    const transport::SocketOptions sockets = SecuredSockets(config, "learner", context, &zap);
     RoleLogger("learner")->info("pid {}: trajectories at {}, weights at {}{}", ::getpid(),
                                 endpoints.learner_trajectories(), endpoints.weights,
                                 endpoints.imitation ? " (scored by the discriminator)" : "");
-    learner.Start(context, RoleSocketOptions(config), endpoints, stop, options.progress,
+    learner.Start(context, sockets, endpoints, stop, options.progress,
                   endpoints.imitation ? DiscriminatorStage::UnknownMetrics() : ExtraMetrics{}, {});
     const learner::LearnerServiceCounters& c = learner.counters();
     const Heartbeat heartbeat(options.out, "learner", Identity("learner"), [&c](RoleStatus* s) {
@@ -106,9 +135,10 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
   const RunFolderLock lock(options.out, "discriminator.lock");
   LogTo(options, "discriminator");
   zmq::context_t context;
-  DiscriminatorStage stage(config, context, RoleSocketOptions(config), endpoints,
-                           fs::path(options.out), options.resume, options.log,
-                           fs::path(options.out) / "discriminator");
+  std::unique_ptr<transport::ZapAuthenticator> zap;
+  const transport::SocketOptions sockets = SecuredSockets(config, "discriminator", context, &zap);
+  DiscriminatorStage stage(config, context, sockets, endpoints, fs::path(options.out),
+                           options.resume, options.log, fs::path(options.out) / "discriminator");
   RoleLogger("discriminator")
       ->info("pid {}: {} expert demos from {}, method {}; trajectories at {}, scored to {}",
              ::getpid(), stage.demos(), config.demos(), config.imitation_method(),
@@ -161,7 +191,8 @@ ActorProcessSummary RunActorProcess(const TrainConfig& requested, const RoleProc
   zmq::context_t context;
   // The fleet stops on the caller's flag or on its own failure.
   std::atomic<bool> fleet_stop{false};
-  fleet.Start(context, RoleSocketOptions(config), endpoints, fleet_stop, {});
+  std::unique_ptr<transport::ZapAuthenticator> zap;  // stays null: an actor only connects
+  fleet.Start(context, SecuredSockets(config, "actor", context, &zap), endpoints, fleet_stop, {});
   const actor::ActorServiceCounters& c = fleet.services().front()->counters();
   {
     RoleStatus identity = Identity("actor");

@@ -28,6 +28,12 @@ add_test(NAME replay_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh $<T
 set_tests_properties(replay_test PROPERTIES TIMEOUT 600)
 rilo_sanitizer_environment(replay_test)
 
+# A job secured with CURVE (rilo keys, deployment.curve_keys) over tcp loopback.
+add_test(NAME secured_job_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/secured_job_test.sh $<TARGET_FILE:rilo>)
+set_tests_properties(secured_job_test PROPERTIES TIMEOUT 600)
+rilo_sanitizer_environment(secured_job_test)
+
 # Actor and learner wired directly: a seeded A2C run on a small task must learn.
 rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
 

@@ -9,14 +9,10 @@ set -u
 rilo=$1
 here=$(cd "$(dirname "$0")" && pwd)
 launch="$here/../deploy/launch.sh"
-tmp=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
-  pkill -KILL -f "rilo .*--out $tmp/" 2>/dev/null
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
+# shellcheck source=tests/testing/scratch.sh
+. "$here/testing/scratch.sh"
+# The roles the launcher started, should a check fail while they run.
+extra_cleanup() { pkill -KILL -f "rilo .*--out $tmp/" 2>/dev/null; }
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
 

@@ -9,13 +9,8 @@
 set -u
 rilo=$1
 here=$(cd "$(dirname "$0")" && pwd)
-tmp=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
+# shellcheck source=tests/testing/scratch.sh
+. "$here/testing/scratch.sh"
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
 
@@ -101,6 +96,7 @@ finishes "$disc" 60
 
 # 5. Refusals: the exit codes of rilo --help.
 expect_fail "--to = \"tcp://nowhere\" needs a host and a port" replay "$recorded" --to tcp://nowhere
+expect_fail "is no run folder that exists" replay "$recorded" --to "$tmp/no-such-run"
 expect_fail "File does not exist" replay "$tmp/missing.tfrecord" --to "$job"
 expect_ok train --out "$tmp/rl" "${small[@]}" --steps 300 --quiet
 expect_fail "does not imitate" replay "$recorded" --to "$tmp/rl" --receiver discriminator

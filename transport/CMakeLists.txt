@@ -1,9 +1,9 @@
 # rilo_transport: ZeroMQ sockets with deadlines, caps and single-frame messages; shared by
 # every role like common/.
 rilo_library(rilo_transport
-  SRCS endpoint.cc envelope.cc socket.cc
+  SRCS curve.cc endpoint.cc envelope.cc socket.cc
   DEPS cppzmq rilo_common rilo_proto)
 
 rilo_test(transport_test
-  SRCS endpoint_test.cc envelope_test.cc socket_test.cc
+  SRCS curve_test.cc endpoint_test.cc envelope_test.cc socket_test.cc
   DEPS rilo_transport)

@@ -16,9 +16,15 @@ zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type,
   return socket;
 }
 
-std::string Bind(zmq::socket_t& socket, const std::string& endpoint) {
+std::string Bind(zmq::socket_t& socket, const std::string& endpoint, const SocketOptions& options) {
+  SecureServer(socket, options.curve.get());
   socket.bind(endpoint);
   return socket.get(zmq::sockopt::last_endpoint);
+}
+
+void Connect(zmq::socket_t& socket, const std::string& endpoint, const SocketOptions& options) {
+  SecureClient(socket, options.curve.get());
+  socket.connect(endpoint);
 }
 
 std::optional<zmq::message_t> ReceiveFrame(zmq::socket_t& socket, ReceiveCounters* counters) {

@@ -8,10 +8,13 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string_view>
 
 #include <zmq.hpp>
+
+#include "transport/curve.h"
 
 namespace rilo::transport {
 
@@ -26,6 +29,9 @@ struct SocketOptions {
   std::chrono::milliseconds receive_timeout{100};
   // How long a send may wait for room in the queue before it reports failure.
   std::chrono::milliseconds send_timeout{1000};
+  // CURVE keys (transport/curve.h) for sockets bound or connected with these options through
+  // Bind / Connect below; null: plain.
+  std::shared_ptr<const CurveSecurity> curve;
 };
 
 // What a socket's receiver saw; every message that did not become data is counted here.
@@ -40,7 +46,11 @@ zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type,
                          const SocketOptions& options = {});
 
 // Binds to `endpoint`; for tcp://host:* returns the endpoint actually bound (with the port).
-std::string Bind(zmq::socket_t& socket, const std::string& endpoint);
+// With `options.curve` serving, the socket is a CURVE server first.
+std::string Bind(zmq::socket_t& socket, const std::string& endpoint,
+                 const SocketOptions& options = {});
+// Connects to `endpoint`; with `options.curve` connecting, as a CURVE client first.
+void Connect(zmq::socket_t& socket, const std::string& endpoint, const SocketOptions& options = {});
 
 // One single-frame message, or nothing when the deadline (the socket's receive timeout)
 // passes first. Throws zmq::error_t only for errors other than a timeout or EINTR.
