@@ -31,6 +31,7 @@ struct ReplayFlags {
   int actor_id = 1000001;
   int max_in_flight = 256;
   double peer_timeout_s = 30;
+  double hold_s = 10;
   std::string curve_keys;
   bool quiet = false;
 };
@@ -84,6 +85,7 @@ replay::ReplayConfig ConfigOf(const ReplayFlags& f) {
   c.actor_id = f.actor_id;
   c.max_in_flight = f.max_in_flight;
   c.peer_timeout = std::chrono::milliseconds(static_cast<int64_t>(f.peer_timeout_s * 1000));
+  c.hold_after_send = std::chrono::milliseconds(static_cast<int64_t>(f.hold_s * 1000));
   return c;
 }
 
@@ -98,7 +100,9 @@ std::string Counts(const replay::ReplaySummary& s) {
     out += ", " + std::to_string(s.confirmed) + " confirmed by the learner (version " +
            std::to_string(s.policy_version) + ")";
   } else {
-    out += " (sent: taken by ZeroMQ; the receiver's counters say what arrived)";
+    out +=
+        " (sent: taken by ZeroMQ; the receiver's counters say what arrived; follow the "
+        "learner's weights to have them confirmed)";
   }
   return out;
 }
@@ -174,6 +178,12 @@ void AddReplayCommand(CLI::App& app) {
                   "seconds to wait for the receiver, the weights or a receipt before exit code 3 "
                   "(0: forever)")
       ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  cmd->add_option("--hold", f->hold_s,
+                  "without weights: seconds to stay connected after the last send, for the "
+                  "receiver to read what is queued (it is lost when the replay disconnects "
+                  "first)")
+      ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   cmd->add_option("--curve-keys", f->curve_keys,
                   "a secured job's key folder (rilo keys): connect with its clients/replay.key "

@@ -39,6 +39,9 @@ void AddRoleFlags(CLI::App* cmd, RoleFlags* f, bool owns_folder) {
 }
 
 runner::RoleProcessOptions OptionsOf(const RoleFlags& f) {
+  // A role's stdout is a log file under a launcher: each line must be there at once, and
+  // stay there if the process is killed (a full buffer dies with it).
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
   runner::RoleProcessOptions o;
   o.out = f.out;
   o.resume = f.resume;

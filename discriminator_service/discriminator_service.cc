@@ -61,7 +61,6 @@ void DiscriminatorService::Run(const std::atomic<bool>& stop,
   transport::Connect(learner, config_.learner_endpoint, config_.sockets);
   if (on_bound) on_bound(endpoint);
 
-  transport::ReceiveCounters receive;
   RateLimitedLog dropped(RoleLogger("discriminator"));
   PeerWatch actors_watch(RoleLogger("discriminator"), "trajectories at " + endpoint,
                          config_.peer_timeout, config_.waiting_notice);
@@ -71,8 +70,9 @@ void DiscriminatorService::Run(const std::atomic<bool>& stop,
   std::vector<TrajectoryMessage> batch;
   batch.reserve(static_cast<size_t>(config_.score_batch));
   Envelope envelope;
+  transport::EnvelopeFault fault;
   while (!stop.load()) {
-    std::optional<zmq::message_t> frame = transport::ReceiveFrame(actors, &receive);
+    std::optional<zmq::message_t> frame = transport::ReceiveFrame(actors, &counters_.receive);
     if (!frame) {
       if (!batch.empty()) ScoreAndForward(&batch, learner, stop, &learner_watch);
       actors_watch.Check();
@@ -80,9 +80,10 @@ void DiscriminatorService::Run(const std::atomic<bool>& stop,
     }
     ++counters_.received;
     if (const std::string problem =
-            transport::ParseEnvelope(*frame, Envelope::kTrajectory, &envelope);
+            transport::ParseEnvelope(*frame, Envelope::kTrajectory, &envelope, &fault);
         !problem.empty()) {
       ++counters_.malformed;
+      counters_.faults.Count(fault);
       dropped.Warn("dropped a malformed message", problem + ", from " + transport::PeerOf(*frame));
       continue;
     }

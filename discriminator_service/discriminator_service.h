@@ -19,6 +19,7 @@
 
 #include "common/peer_watch.h"
 #include "discriminator_service/discriminator.h"
+#include "transport/envelope.h"
 #include "transport/socket.h"
 
 namespace rilo::discriminator {
@@ -42,14 +43,16 @@ struct DiscriminatorServiceConfig {
 };
 
 struct DiscriminatorServiceCounters {
-  std::atomic<uint64_t> received{0};   // envelopes
-  std::atomic<uint64_t> malformed{0};  // not an Envelope, other protocol, not a trajectory
-  std::atomic<uint64_t> rejected{0};   // a trajectory D cannot score (another map size...)
-  std::atomic<uint64_t> scored{0};     // tau = 1 episodes scored
-  std::atomic<uint64_t> passed{0};     // tau = 0 episodes passed through
-  std::atomic<uint64_t> forwarded{0};  // sent to the learner
-  std::atomic<uint64_t> unsent{0};     // still unsent when the service stopped
-  std::atomic<uint64_t> updates{0};    // D steps
+  std::atomic<uint64_t> received{0};        // envelopes
+  std::atomic<uint64_t> malformed{0};       // not an Envelope, other protocol, not a trajectory
+  transport::EnvelopeFaultCounters faults;  // `malformed` by kind
+  transport::ReceiveCounters receive;       // the trajectory socket's (multipart, oversized)
+  std::atomic<uint64_t> rejected{0};        // a trajectory D cannot score (another map size...)
+  std::atomic<uint64_t> scored{0};          // tau = 1 episodes scored
+  std::atomic<uint64_t> passed{0};          // tau = 0 episodes passed through
+  std::atomic<uint64_t> forwarded{0};       // sent to the learner
+  std::atomic<uint64_t> unsent{0};          // still unsent when the service stopped
+  std::atomic<uint64_t> updates{0};         // D steps
 };
 
 class DiscriminatorService {

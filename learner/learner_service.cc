@@ -92,13 +92,13 @@ void LearnerService::Run(
   Publish(weights);
 
   using Clock = std::chrono::steady_clock;
-  transport::ReceiveCounters receive;
   RateLimitedLog dropped(RoleLogger("learner"));
   PeerWatch actors(RoleLogger("learner"), "trajectories at " + trajectory_endpoint,
                    config_.peer_timeout, config_.waiting_notice);
   std::vector<TrajectoryMessage> batch;
   batch.reserve(static_cast<size_t>(config_.batch_episodes));
   Envelope envelope;
+  transport::EnvelopeFault fault;
   auto last_publish = Clock::now();
   // Since when every trajectory that arrived was stale (while `stale_streak`).
   bool stale_streak = false;
@@ -111,7 +111,7 @@ void LearnerService::Run(
   while (!stop.load() && !stop_requested_.load()) {
     if (config_.max_env_steps > 0 && counters_.env_steps.load() >= config_.max_env_steps) break;
     if (TakeSubscriptions(weights)) publish();
-    std::optional<zmq::message_t> frame = transport::ReceiveFrame(trajectories, &receive);
+    std::optional<zmq::message_t> frame = transport::ReceiveFrame(trajectories, &counters_.receive);
     const Clock::time_point now = Clock::now();
     // Subscribers that joined late or lost a message get the weights again now and then.
     if (now - last_publish > std::chrono::seconds(1)) publish();
@@ -121,9 +121,10 @@ void LearnerService::Run(
     }
     ++counters_.received;
     if (const std::string problem =
-            transport::ParseEnvelope(*frame, Envelope::kTrajectory, &envelope);
+            transport::ParseEnvelope(*frame, Envelope::kTrajectory, &envelope, &fault);
         !problem.empty()) {
       ++counters_.malformed;
+      counters_.faults.Count(fault);
       dropped.Warn("dropped a malformed message", problem + ", from " + transport::PeerOf(*frame));
       continue;
     }

@@ -23,6 +23,7 @@
 #include <zmq.hpp>
 
 #include "learner/learner.h"
+#include "transport/envelope.h"
 #include "transport/socket.h"
 
 namespace rilo::learner {
@@ -51,16 +52,18 @@ struct LearnerServiceConfig {
 };
 
 struct LearnerServiceCounters {
-  std::atomic<uint64_t> received{0};     // envelopes
-  std::atomic<uint64_t> malformed{0};    // not an Envelope, other protocol, not a trajectory
-  std::atomic<uint64_t> rejected{0};     // a trajectory the learner cannot use
-  std::atomic<uint64_t> stale{0};        // beyond max_policy_lag
-  std::atomic<uint64_t> lost{0};         // sequence numbers that never arrived
-  std::atomic<uint64_t> published{0};    // weight updates sent
-  std::atomic<uint64_t> subscribers{0};  // subscriptions seen (each answered with weights)
-  std::atomic<uint64_t> env_steps{0};    // steps learned from
-  std::atomic<int64_t> version{0};       // of the weights last published
-  std::atomic<double> success_rate{0};   // v, as last published
+  std::atomic<uint64_t> received{0};        // envelopes
+  std::atomic<uint64_t> malformed{0};       // not an Envelope, other protocol, not a trajectory
+  transport::EnvelopeFaultCounters faults;  // `malformed` by kind
+  transport::ReceiveCounters receive;       // the trajectory socket's (multipart, oversized)
+  std::atomic<uint64_t> rejected{0};        // a trajectory the learner cannot use
+  std::atomic<uint64_t> stale{0};           // beyond max_policy_lag
+  std::atomic<uint64_t> lost{0};            // sequence numbers that never arrived
+  std::atomic<uint64_t> published{0};       // weight updates sent
+  std::atomic<uint64_t> subscribers{0};     // subscriptions seen (each answered with weights)
+  std::atomic<uint64_t> env_steps{0};       // steps learned from
+  std::atomic<int64_t> version{0};          // of the weights last published
+  std::atomic<double> success_rate{0};      // v, as last published
 };
 
 class LearnerService {

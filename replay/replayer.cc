@@ -268,6 +268,13 @@ void Replayer::Send(const std::atomic<bool>& stop, const Progress& progress,
     summary.stopped = stop.load();
   }
 
+  if (!weights && !summary.stopped) {
+    const Clock::time_point until = Clock::now() + config_.hold_after_send;
+    while (Clock::now() < until && !stop.load()) {
+      std::this_thread::sleep_for(
+          std::min<Clock::duration>(until - Clock::now(), std::chrono::milliseconds(50)));
+    }
+  }
   if (weights && !summary.stopped) {
     const Clock::time_point since = Clock::now();
     while (weights->confirmed() < static_cast<int64_t>(summary.sent) && !stop.load() &&

@@ -53,6 +53,10 @@ struct ReplayConfig {
   std::chrono::milliseconds peer_timeout{30000};
   // With weights: how long Run waits at the end for the receipts of the last trajectories.
   std::chrono::milliseconds confirm_timeout{10000};
+  // Without weights: how long Run stays connected after the last send. libzmq drops what the
+  // receiver has not read yet from a peer that disconnects, and without receipts nothing says
+  // when it has read everything; a slow receiver needs the time.
+  std::chrono::milliseconds hold_after_send{0};
   // CURVE client keys for a secured job (transport/curve.h); null: plain.
   std::shared_ptr<const transport::CurveSecurity> curve;
   // Called about every `progress_interval` while sending, and once at the end.

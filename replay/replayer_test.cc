@@ -315,6 +315,37 @@ TEST_F(ReplayerTest, ASignalDuringAWaitStopsItCleanly) {
   EXPECT_EQ(summary.sent, 0u);
 }
 
+// Without weights, what a slow receiver has not read when the replayer disconnects is lost
+// (libzmq drops a closed peer's queue); staying connected for hold_after_send lets it read all.
+TEST_F(ReplayerTest, WithoutWeightsItStaysConnectedForASlowReceiver) {
+  WriteLog(Path("a.tfrecord"), 20);
+  ReplayConfig config = Config({Path("a.tfrecord")});
+  config.endpoint = "ipc://" + Path("slow");
+  config.loop = false;
+  config.hold_after_send = milliseconds(3000);
+  std::vector<std::string> logs;
+  for (int i = 0; i < 20; ++i) logs.push_back(Path("a.tfrecord"));
+  config.logs = logs;  // 400 trajectories
+  transport::SocketOptions slow_options;
+  slow_options.receive_high_water_mark = 2;
+  slow_options.receive_timeout = milliseconds(500);
+  zmq::socket_t pull = transport::MakeSocket(context_, zmq::socket_type::pull, slow_options);
+  transport::Bind(pull, config.endpoint);
+  Replayer replayer(context_, config);
+  const std::atomic<bool> stop{false};
+  ReplaySummary summary;
+  std::thread run([&] { summary = replayer.Run(stop); });
+  transport::ReceiveCounters counters;
+  size_t got = 0;
+  while (transport::ReceiveFrame(pull, &counters)) {
+    ++got;
+    std::this_thread::sleep_for(milliseconds(2));  // slower than the sender
+  }
+  run.join();
+  EXPECT_EQ(summary.sent, 400u);
+  EXPECT_EQ(got, 400u);
+}
+
 TEST_F(ReplayerTest, WithoutAReceiverItGivesUpAtThePeerTimeout) {
   WriteLog(Path("a.tfrecord"), 3);
   ReplayConfig config = Config({Path("a.tfrecord")});

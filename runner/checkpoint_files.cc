@@ -1,6 +1,9 @@
 #include "runner/checkpoint_files.h"
 
+#include <signal.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <functional>
 #include <string_view>
@@ -63,10 +66,37 @@ fs::path LoadNewestCheckpoint(const fs::path& dir, const std::string& prefix,
   return {};
 }
 
+int RemoveAbandonedTempFiles(const fs::path& dir, const std::string& prefix, std::FILE* warnings) {
+  int removed = 0;
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, error)) {
+    const std::string name = entry.path().filename().string();
+    const size_t tmp = name.rfind(".tmp.");
+    if (name.rfind(prefix + "-", 0) != 0 || tmp == std::string::npos) continue;
+    const std::string pid = name.substr(tmp + 5);
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (::kill(static_cast<pid_t>(std::stol(pid)), 0) == 0 || errno != ESRCH) continue;
+    std::error_code remove_error;
+    if (fs::remove(entry.path(), remove_error)) {
+      ++removed;
+    } else if (remove_error) {
+      std::fprintf(warnings, "rilo: warning: cannot remove %s: %s\n", entry.path().c_str(),
+                   remove_error.message().c_str());
+    }
+  }
+  if (removed > 0) {
+    std::fprintf(warnings,
+                 "rilo: removed %d half-written checkpoint file(s) of a killed writer in %s\n",
+                 removed, dir.c_str());
+  }
+  return removed;
+}
+
 fs::path RestoreNewestCheckpoint(const fs::path& dir, const std::string& prefix,
                                  const std::string& role,
                                  const std::function<void(const std::string&)>& load,
                                  std::FILE* warnings) {
+  RemoveAbandonedTempFiles(dir, prefix, warnings);
   const size_t count = CheckpointFiles(dir, prefix).size();
   fs::path loaded = LoadNewestCheckpoint(dir, prefix, load, warnings);
   if (loaded.empty() && count > 0) {

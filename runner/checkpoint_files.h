@@ -34,7 +34,14 @@ std::filesystem::path LoadNewestCheckpoint(const std::filesystem::path& dir,
                                            const std::function<void(const std::string&)>& load,
                                            std::FILE* warnings);
 
-// What a resume does with a role's checkpoints: LoadNewestCheckpoint, and a DataError naming
+// Removes the temporary files that writers of `prefix` checkpoints killed mid-write left in
+// `dir` (<name>.tmp.<pid>, common/file_util.h WriteFileAtomically) whose pid is gone; a live
+// writer's are kept. Returns how many went; problems are reported on `warnings`.
+int RemoveAbandonedTempFiles(const std::filesystem::path& dir, const std::string& prefix,
+                             std::FILE* warnings);
+
+// What a resume does with a role's checkpoints: RemoveAbandonedTempFiles, LoadNewestCheckpoint,
+// and a DataError naming
 // `dir` and `role` when checkpoints with `prefix` exist but none loads. Returns the path
 // loaded, or an empty path when there are none (a role may have written none yet).
 std::filesystem::path RestoreNewestCheckpoint(const std::filesystem::path& dir,

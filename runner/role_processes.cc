@@ -105,6 +105,11 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
     const Heartbeat heartbeat(options.out, "learner", Identity("learner"), [&c](RoleStatus* s) {
       SetCounters(s, {{"received", &c.received},
                       {"malformed", &c.malformed},
+                      {"not_protobuf", &c.faults.not_protobuf},
+                      {"other_version", &c.faults.other_version},
+                      {"wrong_body", &c.faults.wrong_body},
+                      {"multipart", &c.receive.multipart},
+                      {"oversized", &c.receive.oversized},
                       {"rejected", &c.rejected},
                       {"stale", &c.stale},
                       {"lost", &c.lost},
@@ -150,6 +155,11 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
                               [&c](RoleStatus* s) {
                                 SetCounters(s, {{"received", &c.received},
                                                 {"malformed", &c.malformed},
+                                                {"not_protobuf", &c.faults.not_protobuf},
+                                                {"other_version", &c.faults.other_version},
+                                                {"wrong_body", &c.faults.wrong_body},
+                                                {"multipart", &c.receive.multipart},
+                                                {"oversized", &c.receive.oversized},
                                                 {"rejected", &c.rejected},
                                                 {"scored", &c.scored},
                                                 {"passed", &c.passed},

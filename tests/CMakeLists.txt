@@ -34,6 +34,20 @@ add_test(NAME secured_job_test
 set_tests_properties(secured_job_test PROPERTIES TIMEOUT 600)
 rilo_sanitizer_environment(secured_job_test)
 
+# A hostile peer for the fault tests: bad input of every kind at a trajectory endpoint.
+if(RILO_BUILD_TESTS)
+  add_executable(flood_peer flood_peer.cc)
+  target_link_libraries(flood_peer PRIVATE rilo_transport rilo_proto)
+  rilo_target_settings(flood_peer)
+endif()
+
+# Faults a job of processes survives: floods of bad input, a stopped discriminator, learner
+# kills while it checkpoints.
+add_test(NAME fault_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_test.sh $<TARGET_FILE:rilo>
+                                 $<TARGET_FILE:flood_peer>)
+set_tests_properties(fault_test PROPERTIES TIMEOUT 600)
+rilo_sanitizer_environment(fault_test)
+
 # Actor and learner wired directly: a seeded A2C run on a small task must learn.
 rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
 

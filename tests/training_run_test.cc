@@ -3,6 +3,7 @@
 // watchdog that stops it after a deadline, so a livelock fails the test instead of hanging it.
 #include "runner/training_run.h"
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -254,6 +255,30 @@ TEST_F(TrainingRunTest, RestoreTakesTheNewestCheckpointThatLoadsAndRefusesWhenNo
   // Another role's checkpoints in the folder are not this role's.
   EXPECT_TRUE(
       runner::RestoreNewestCheckpoint(dir, "ckpt", "learner", accept_good, warnings).empty());
+}
+
+// A writer SIGKILLed in the middle of a checkpoint leaves <name>.tmp.<pid> behind. A resume
+// removes those of dead writers and keeps a live writer's (the other role may be writing).
+TEST_F(TrainingRunTest, AResumeRemovesHalfWrittenCheckpointsOfDeadWritersOnly) {
+  const fs::path dir = fs::path(dir_) / "checkpoints";
+  fs::create_directories(dir);
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);  // a pid that is gone
+  const std::string ckpt = runner::CheckpointFileName("ckpt", 5);
+  const fs::path dead = dir / (ckpt + ".tmp." + std::to_string(child));
+  const fs::path live = dir / (ckpt + ".tmp." + std::to_string(::getpid()));
+  const fs::path other_role =
+      dir / (runner::CheckpointFileName("disc", 2) + ".tmp." + std::to_string(child));
+  for (const fs::path& p : {dead, live, other_role}) WriteStringToFile(p.string(), "half");
+  runner::WriteCheckpointFile(dir / runner::CheckpointFileName("ckpt", 4), "good");
+  std::string loaded;
+  runner::RestoreNewestCheckpoint(
+      dir, "ckpt", "learner", [&](const std::string& archive) { loaded = archive; }, log_);
+  EXPECT_EQ(loaded, "good");
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other_role));  // the discriminator's own resume deals with it
 }
 
 // A learner with no checkpoint to resume from is refused before the folder is touched.

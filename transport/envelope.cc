@@ -22,19 +22,41 @@ std::string BodyName(Envelope::BodyCase body) {
 }  // namespace
 
 std::string ParseEnvelope(const zmq::message_t& frame, Envelope::BodyCase expected,
-                          Envelope* envelope) {
+                          Envelope* envelope, EnvelopeFault* fault) {
+  EnvelopeFault ignored;
+  if (fault == nullptr) fault = &ignored;
+  *fault = EnvelopeFault::kNone;
   if (!envelope->ParseFromArray(frame.data(), static_cast<int>(frame.size()))) {
+    *fault = EnvelopeFault::kNotProtobuf;
     return "not a protobuf Envelope (" + std::to_string(frame.size()) + " bytes)";
   }
   if (envelope->protocol_version() != PROTOCOL_VERSION_1) {
+    *fault = EnvelopeFault::kOtherVersion;
     return "protocol version " + std::to_string(static_cast<int>(envelope->protocol_version())) +
            ", this build speaks " + std::to_string(static_cast<int>(PROTOCOL_VERSION_1));
   }
   if (envelope->body_case() != expected) {
+    *fault = EnvelopeFault::kWrongBody;
     return "an envelope holding " + BodyName(envelope->body_case()) + ", expected " +
            BodyName(expected);
   }
   return {};
+}
+
+void EnvelopeFaultCounters::Count(EnvelopeFault fault) {
+  switch (fault) {
+    case EnvelopeFault::kNotProtobuf:
+      ++not_protobuf;
+      break;
+    case EnvelopeFault::kOtherVersion:
+      ++other_version;
+      break;
+    case EnvelopeFault::kWrongBody:
+      ++wrong_body;
+      break;
+    case EnvelopeFault::kNone:
+      break;
+  }
 }
 
 std::string DescribeStamp(const Stamp& stamp) {

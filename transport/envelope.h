@@ -5,6 +5,8 @@
 #ifndef RILO_TRANSPORT_ENVELOPE_H_
 #define RILO_TRANSPORT_ENVELOPE_H_
 
+#include <atomic>
+#include <cstdint>
 #include <string>
 
 #include <zmq.hpp>
@@ -13,10 +15,27 @@
 
 namespace rilo::transport {
 
+// What can be wrong with a received frame, for the receivers' counts by kind.
+enum class EnvelopeFault {
+  kNone,
+  kNotProtobuf,   // not a parsable Envelope (random bytes, a truncated message)
+  kOtherVersion,  // another protocol version
+  kWrongBody,     // another body than the receiver expects, or none
+};
+
 // Parses `frame` into `envelope`. Returns what is wrong with it (not an Envelope, another
-// protocol version, another body than `expected`), or an empty string when it is usable.
+// protocol version, another body than `expected`), or an empty string when it is usable;
+// `fault` (may be null) gets its kind.
 std::string ParseEnvelope(const zmq::message_t& frame, Envelope::BodyCase expected,
-                          Envelope* envelope);
+                          Envelope* envelope, EnvelopeFault* fault = nullptr);
+
+// Counts of dropped frames by kind, as each receiving role keeps them.
+struct EnvelopeFaultCounters {
+  std::atomic<uint64_t> not_protobuf{0};
+  std::atomic<uint64_t> other_version{0};
+  std::atomic<uint64_t> wrong_body{0};
+  void Count(EnvelopeFault fault);
+};
 
 // "actor 3, incarnation 9f2c..., sequence 17": a trajectory's sender for a log line.
 std::string DescribeStamp(const Stamp& stamp);

@@ -41,6 +41,31 @@ TEST(EnvelopeTest, EachProblemIsNamed) {
             "an envelope holding no body, expected policy_update");
 }
 
+TEST(EnvelopeTest, EachProblemHasItsKindAndIsCountedUnderIt) {
+  Envelope got;
+  EnvelopeFault fault = EnvelopeFault::kWrongBody;
+  EnvelopeFaultCounters counts;
+  const auto parse = [&](const Envelope& e, Envelope::BodyCase expected) {
+    ParseEnvelope(FrameOf(e.SerializeAsString()), expected, &got, &fault);
+    counts.Count(fault);
+    return fault;
+  };
+  Envelope good;
+  good.set_protocol_version(PROTOCOL_VERSION_1);
+  good.mutable_trajectory();
+  EXPECT_EQ(parse(good, Envelope::kTrajectory), EnvelopeFault::kNone);
+  EXPECT_EQ(parse(good, Envelope::kPolicyUpdate), EnvelopeFault::kWrongBody);
+  Envelope old = good;
+  old.set_protocol_version(PROTOCOL_VERSION_UNSPECIFIED);
+  EXPECT_EQ(parse(old, Envelope::kTrajectory), EnvelopeFault::kOtherVersion);
+  ParseEnvelope(FrameOf("\xff\xff\xff"), Envelope::kTrajectory, &got, &fault);
+  EXPECT_EQ(fault, EnvelopeFault::kNotProtobuf);
+  counts.Count(fault);
+  EXPECT_EQ(counts.not_protobuf.load(), 1u);
+  EXPECT_EQ(counts.other_version.load(), 1u);
+  EXPECT_EQ(counts.wrong_body.load(), 1u);
+}
+
 TEST(EnvelopeTest, AStampNamesActorIncarnationAndSequence) {
   Stamp stamp;
   stamp.set_actor_id(3);

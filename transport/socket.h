@@ -6,6 +6,7 @@
 #ifndef RILO_TRANSPORT_SOCKET_H_
 #define RILO_TRANSPORT_SOCKET_H_
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -35,11 +36,14 @@ struct SocketOptions {
 };
 
 // What a socket's receiver saw; every message that did not become data is counted here.
+// Atomic, so that a role's status thread may read the counts of its service's socket.
 struct ReceiveCounters {
-  uint64_t frames = 0;     // single-frame messages returned
-  uint64_t multipart = 0;  // messages of more than one frame, dropped
-  uint64_t oversized = 0;  // larger than max_message_bytes (inproc: libzmq cannot check)
-  uint64_t timeouts = 0;   // receives that ended at the deadline
+  std::atomic<uint64_t> frames{0};     // single-frame messages returned
+  std::atomic<uint64_t> multipart{0};  // messages of more than one frame, dropped
+  // Larger than max_message_bytes: over inproc dropped here; over tcp and ipc libzmq drops
+  // the sender's connection instead and nothing is counted.
+  std::atomic<uint64_t> oversized{0};
+  std::atomic<uint64_t> timeouts{0};  // receives that ended at the deadline
 };
 
 zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type,

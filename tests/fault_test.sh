@@ -1,0 +1,171 @@
+#!/usr/bin/env bash
+# Faults a job of role processes must survive, each with its figures printed:
+#  1. thousands of malformed, truncated, multi-frame, wrong-version, wrong-body, unusable and
+#     oversized messages at the learner's and the discriminator's trajectory endpoints: each
+#     counted under its kind (rilo status), none learned from, the good actor still served,
+#     the receiver's memory flat;
+#  2. the discriminator stopped (SIGSTOP) for 10 s: the learner's and the actor's memory stay
+#     bounded, and after SIGCONT the job drains and learns on;
+#  3. the learner killed with SIGKILL three times while it checkpoints after every update:
+#     each time it resumes from a whole checkpoint, and the run reaches its budget.
+# Loopback (ipc) only; every wait has a deadline.
+# usage: fault_test.sh RILO_BINARY FLOOD_PEER_BINARY
+set -u
+rilo=$1
+flood=$2
+here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=tests/testing/scratch.sh
+. "$here/testing/scratch.sh"
+# shellcheck source=tests/testing/cli_helpers.sh
+. "$here/testing/cli_helpers.sh"
+
+small=(--env grid-f --moves king --size 7 --channels 4 --hidden 16 --batch 8 --envs 8)
+"$rilo" demos --size 7 --episodes 200 --out "$tmp/demos.tfrecord" --quiet >/dev/null 2>&1 ||
+  bad "demos"
+
+start() {
+  local name=$1
+  shift
+  "$rilo" "$@" >"$tmp/$name.log" 2>&1 &
+  started=$!
+  pids+=("$started")
+}
+rss_kb() { awk '/^VmRSS/ {print $2}' "/proc/$1/status" 2>/dev/null || echo 0; }
+# counter RUN ROLE NAME: a counter from rilo status ("learner", "discriminator", "actor 0").
+counter() {
+  "$rilo" status "$1" 2>/dev/null | grep "^$2 " | grep -o "[ ,]$3 [0-9]*" | grep -o '[0-9]*$'
+}
+version() { "$rilo" status "$1" 2>/dev/null | grep "^$2 " | awk '{print $7}'; }
+# counted RUN ROLE KIND WANT: waits up to 30 s for the role to have taken in the whole flood.
+counted() {
+  local deadline=$((SECONDS + 30))
+  while [ "$SECONDS" -lt "$deadline" ]; do
+    [ "$(counter "$1" "$2" "$3")" = "$4" ] && return 0
+    sleep 0.5
+  done
+  return 1
+}
+# wait_version RUN ROLE ABOVE SECONDS: until the role's policy version exceeds ABOVE.
+wait_version() {
+  local deadline=$((SECONDS + $4)) v
+  while [ "$SECONDS" -lt "$deadline" ]; do
+    v=$(version "$1" "$2")
+    [ -n "$v" ] && [ "$v" -gt "$3" ] && return 0
+    sleep 0.5
+  done
+  return 1
+}
+count=500
+# flood ENDPOINT ARGS...: floods in the background, staying connected (--hold) until killed;
+# sets $sent to its counts once it has sent everything.
+flood() {
+  "$flood" "$1" "$count" --hold 120 "${@:2}" >"$tmp/flood.out" 2>&1 &
+  flooder=$!
+  pids+=("$flooder")
+  local deadline=$((SECONDS + 120))
+  while [ "$(grep -c . "$tmp/flood.out")" -lt 5 ] && [ "$SECONDS" -lt "$deadline" ]; do sleep 0.2; done
+  sent=$(cat "$tmp/flood.out")
+}
+
+# 1a. The learner's endpoint (a run without demos).
+run="$tmp/rl"
+start learner learner --out "$run" "${small[@]}" --steps 100000000 --quiet
+learner=$started
+start actor actor --out "$run" --id 0 "${small[@]}"
+actor=$started
+wait_version "$run" learner 2 60 && ok || bad "the job did not start: $(cat "$tmp/learner.log")"
+rss_before=$(rss_kb "$learner")
+v_before=$(version "$run" learner)
+t0=$SECONDS
+flood "ipc://$run/sockets/trajectories" --oversized
+for kind in not_protobuf other_version wrong_body multipart rejected; do
+  want=$(grep "^$kind " <<<"$sent" | awk '{print $2}')
+  counted "$run" learner "$kind" "$want" && ok ||
+    bad "learner counted $kind $(counter "$run" learner "$kind"), the flood sent $want"
+done
+echo "flood of the learner: $((count * 9 + 1)) bad messages taken in $((SECONDS - t0)) s"
+kill "$flooder"
+wait_version "$run" learner $((v_before + 3)) 30 && ok || bad "the learner stopped learning under the flood"
+rss_after=$(rss_kb "$learner")
+echo "learner RSS: ${rss_before} kB before the flood, ${rss_after} kB after"
+[ $((rss_after - rss_before)) -lt 65536 ] && ok || bad "learner RSS grew from $rss_before to $rss_after kB"
+lines=$(grep -c "dropped a malformed message\|rejected a trajectory" "$run/logs/learner.log")
+echo "learner log: $lines lines for the flood (rate-limited)"
+[ "$lines" -le 12 ] && ok || bad "$lines log lines for the flood"
+kill -TERM "$learner" "$actor"
+finishes "$learner" 60
+
+# 1b and 2. The discriminator's endpoint, then the discriminator stopped for 10 s.
+run="$tmp/imit"
+start learner2 learner --out "$run" "${small[@]}" --demos "$tmp/demos.tfrecord" \
+  --steps 100000000 --quiet
+learner=$started
+for _ in $(seq 100); do [ -f "$run/config.pbtxt" ] && break; sleep 0.1; done
+start disc discriminator --config "$run/config.pbtxt" --out "$run"
+disc=$started
+start actor2 actor --config "$run/config.pbtxt" --out "$run" --id 0
+actor=$started
+wait_version "$run" learner 2 60 && ok || bad "the imitation job did not start: $(cat "$tmp/learner2.log")"
+rss_before=$(rss_kb "$disc")
+flood "ipc://$run/sockets/trajectories"
+for kind in not_protobuf other_version wrong_body multipart; do
+  want=$(grep "^$kind " <<<"$sent" | awk '{print $2}')
+  counted "$run" discriminator "$kind" "$want" && ok ||
+    bad "discriminator counted $kind $(counter "$run" discriminator "$kind"), the flood sent $want"
+done
+kill "$flooder"
+sleep 1  # the episodes D forwarded reach the learner
+# What the discriminator cannot score it rejects; what it can (a NaN reward) the learner does.
+rejected=$(($(counter "$run" discriminator rejected) + $(counter "$run" learner rejected)))
+want=$(grep "^rejected " <<<"$sent" | awk '{print $2}')
+[ "$rejected" = "$want" ] && ok || bad "$rejected rejected by the discriminator and the learner, the flood sent $want"
+rss_after=$(rss_kb "$disc")
+echo "discriminator RSS: ${rss_before} kB before the flood, ${rss_after} kB after"
+[ $((rss_after - rss_before)) -lt 65536 ] && ok || bad "discriminator RSS grew from $rss_before to $rss_after kB"
+
+learner_rss=$(rss_kb "$learner")
+actor_rss=$(rss_kb "$actor")
+kill -STOP "$disc"
+sleep 10
+learner_rss_stopped=$(rss_kb "$learner")
+actor_rss_stopped=$(rss_kb "$actor")
+v_stopped=$(version "$run" learner)
+echo "discriminator stopped 10 s: learner RSS $learner_rss -> $learner_rss_stopped kB, actor RSS $actor_rss -> $actor_rss_stopped kB"
+[ $((learner_rss_stopped - learner_rss)) -lt 32768 ] && ok || bad "learner RSS grew while D was stopped"
+[ $((actor_rss_stopped - actor_rss)) -lt 32768 ] && ok || bad "actor RSS grew while D was stopped"
+"$rilo" status "$run" | grep -q "^discriminator  *UNRESPONSIVE" && ok || bad "stopped D not unresponsive: $("$rilo" status "$run")"
+kill -CONT "$disc"
+wait_version "$run" learner $((v_stopped + 3)) 30 && ok || bad "the job did not drain after SIGCONT"
+kill -TERM "$learner" "$disc" "$actor"
+finishes "$learner" 60
+finishes "$disc" 60
+finishes "$actor" 60
+
+# 3. The learner SIGKILLed three times, checkpointing after every update; the actor runs on.
+run="$tmp/kills"
+start actor3 actor --out "$run" --id 0 "${small[@]}"
+actor=$started
+start learner3 learner --out "$run" "${small[@]}" --steps 60000 --checkpoint-every 1 --quiet
+learner=$started
+mid_write=0
+for kill in 1 2 3; do
+  sleep "$(awk -v r=$RANDOM 'BEGIN {print 1.5 + r / 32768 * 1.5}')"
+  kill -KILL "$learner"
+  finishes "$learner" 10
+  ls "$run/checkpoints/"*.tmp.* >/dev/null 2>&1 && mid_write=$((mid_write + 1))
+  start "learner3-$kill" learner --out "$run" --resume --quiet
+  learner=$started
+  sleep 1
+  grep -q "resuming from" "$tmp/learner3-$kill.log" && ok ||
+    bad "resume $kill: $(cat "$tmp/learner3-$kill.log")"
+done
+finishes "$learner" 180
+[ "$code" -eq 0 ] && ok || bad "the learner after three kills exited $code: $(cat "$tmp/learner3-3.log")"
+grep -q "^learner done after" "$tmp/learner3-3.log" && ok || bad "no budget: $(cat "$tmp/learner3-3.log")"
+echo "learner kills: 3, of them $mid_write left a half-written checkpoint behind"
+# No half-written checkpoint survives a resume: the next start removes those of dead writers.
+ls "$run/checkpoints/"*.tmp.* >/dev/null 2>&1 && bad "temporary checkpoint files left: $(ls "$run/checkpoints")" || ok
+kill -TERM "$actor"
+finishes "$actor" 30
+
+finish
