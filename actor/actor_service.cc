@@ -30,6 +30,7 @@ bool ActorService::Apply(const zmq::message_t& frame) {
     // A learner that has not heard from this incarnation (it just started, or restarted and
     // lost its queue) cannot be waited on for receipts: what was in flight is gone.
     if (!known) received_by_learner_ = actor_->next_sequence();
+    counters_.unconfirmed.store(actor_->next_sequence() - received_by_learner_);
     try {
       if (actor_->ApplyUpdate(envelope.policy_update())) {
         ++counters_.updates_applied;
@@ -144,6 +145,7 @@ void ActorService::Run(const std::atomic<bool>& stop) {
         queue_watch.Check();
       }
       ++counters_.episodes_sent;
+      counters_.unconfirmed.store(actor_->next_sequence() - received_by_learner_);
     }
     finished.clear();
   }

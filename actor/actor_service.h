@@ -52,6 +52,10 @@ struct ActorServiceCounters {
   std::atomic<uint64_t> env_steps{0};
   std::atomic<uint64_t> paced{0};  // waits for the learner's receipts (max_episodes_in_flight)
   std::atomic<int64_t> policy_version{-1};  // of the weights it acts with (-1: none yet)
+  // Episodes sent and not yet in the learner's receipts. What is still unconfirmed when an
+  // actor process ends may never arrive: libzmq drops what a receiver has not read from a peer
+  // that disconnects, so the actor's summary says how many.
+  std::atomic<uint64_t> unconfirmed{0};
 };
 
 class ActorService {

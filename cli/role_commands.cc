@@ -85,10 +85,12 @@ void RunActor(const RoleFlags& f) {
   const std::atomic<bool>& stop = StopOnSignals();
   const runner::ActorProcessSummary s = runner::RunActorProcess(config, OptionsOf(f), stop);
   std::printf(
-      "actor %d: %llu episodes sent (%llu env steps, %llu sends waited out a full queue); "
-      "%llu weight updates applied, %llu malformed\n",
+      "actor %d: %llu episodes sent (%llu env steps, %llu sends waited out a full queue), %llu "
+      "of them not confirmed by the learner at exit; %llu weight updates applied, %llu "
+      "malformed\n",
       f.id, static_cast<unsigned long long>(s.episodes_sent),
       static_cast<unsigned long long>(s.env_steps), static_cast<unsigned long long>(s.send_retries),
+      static_cast<unsigned long long>(s.unconfirmed),
       static_cast<unsigned long long>(s.updates_applied),
       static_cast<unsigned long long>(s.updates_malformed));
   ThrowIfInterrupted(stop, "actor");

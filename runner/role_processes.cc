@@ -216,6 +216,7 @@ ActorProcessSummary RunActorProcess(const TrainConfig& requested, const RoleProc
                                                 {"updates_applied", &c.updates_applied},
                                                 {"updates_ignored", &c.updates_ignored},
                                                 {"updates_malformed", &c.updates_malformed},
+                                                {"unconfirmed", &c.unconfirmed},
                                                 {"env_steps", &c.env_steps}});
                                 s->set_policy_version(c.policy_version.load());
                               });
@@ -230,6 +231,7 @@ ActorProcessSummary RunActorProcess(const TrainConfig& requested, const RoleProc
   s.updates_applied = c.updates_applied.load();
   s.updates_malformed = c.updates_malformed.load();
   s.send_retries = c.send_retries.load();
+  s.unconfirmed = c.unconfirmed.load();
   return s;
 }
 

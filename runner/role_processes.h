@@ -45,6 +45,7 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& config,
 struct ActorProcessSummary {
   uint64_t episodes_sent = 0, env_steps = 0, updates_applied = 0, updates_malformed = 0,
            send_retries = 0;
+  uint64_t unconfirmed = 0;  // sent, not in the learner's receipts at exit
 };
 
 // One actor: connects to the trajectory endpoint and the weights and acts until stopped.

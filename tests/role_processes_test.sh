@@ -39,7 +39,7 @@ grep -q "0 malformed, 0 rejected" "$tmp/learner.log" && ok || bad "learner dropp
 kill -TERM "$actor"
 finishes "$actor" 30
 [ "$code" -eq 130 ] && ok || bad "actor after SIGTERM exited $code: $(cat "$tmp/actor0.log")"
-grep -q "^actor 0: [1-9][0-9]* episodes sent" "$tmp/actor0.log" && ok || bad "actor summary: $(cat "$tmp/actor0.log")"
+grep -q "^actor 0: [1-9][0-9]* episodes sent .* [0-9]* of them not confirmed by the learner at exit" "$tmp/actor0.log" && ok || bad "actor summary: $(cat "$tmp/actor0.log")"
 for f in config.pbtxt metrics.csv policy.pb logs/learner.log logs/actor-0.log; do
   [ -e "$run/$f" ] && ok || bad "no $f in the run folder"
 done
