@@ -68,16 +68,29 @@ RoleStatus Identity(const std::string& role) {
   return identity;
 }
 
-// Copies named atomic counters into a status.
-void SetCounters(
+// Appends named atomic counters to a status.
+void AddCounters(
     RoleStatus* status,
     std::initializer_list<std::pair<const char*, const std::atomic<uint64_t>*>> counters) {
-  status->clear_counters();
   for (const auto& [name, value] : counters) {
     Counter* counter = status->add_counters();
     counter->set_name(name);
     counter->set_value(value->load());
   }
+}
+
+// What a receiving role (learner, discriminator) counts at its trajectory socket: all that
+// arrived, and what it dropped by kind.
+template <typename ServiceCounters>
+void AddIntakeCounters(RoleStatus* status, const ServiceCounters& c) {
+  AddCounters(status, {{"received", &c.received},
+                       {"malformed", &c.malformed},
+                       {"not_protobuf", &c.faults.not_protobuf},
+                       {"other_version", &c.faults.other_version},
+                       {"wrong_body", &c.faults.wrong_body},
+                       {"multipart", &c.receive.multipart},
+                       {"oversized", &c.receive.oversized},
+                       {"rejected", &c.rejected}});
 }
 
 }  // namespace
@@ -103,15 +116,9 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
                   endpoints.imitation ? DiscriminatorStage::UnknownMetrics() : ExtraMetrics{}, {});
     const learner::LearnerServiceCounters& c = learner.counters();
     const Heartbeat heartbeat(options.out, "learner", Identity("learner"), [&c](RoleStatus* s) {
-      SetCounters(s, {{"received", &c.received},
-                      {"malformed", &c.malformed},
-                      {"not_protobuf", &c.faults.not_protobuf},
-                      {"other_version", &c.faults.other_version},
-                      {"wrong_body", &c.faults.wrong_body},
-                      {"multipart", &c.receive.multipart},
-                      {"oversized", &c.receive.oversized},
-                      {"rejected", &c.rejected},
-                      {"stale", &c.stale},
+      s->clear_counters();
+      AddIntakeCounters(s, c);
+      AddCounters(s, {{"stale", &c.stale},
                       {"lost", &c.lost},
                       {"published", &c.published},
                       {"subscribers", &c.subscribers},
@@ -153,15 +160,9 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
     const discriminator::DiscriminatorServiceCounters& c = stage.counters();
     const Heartbeat heartbeat(options.out, "discriminator", Identity("discriminator"),
                               [&c](RoleStatus* s) {
-                                SetCounters(s, {{"received", &c.received},
-                                                {"malformed", &c.malformed},
-                                                {"not_protobuf", &c.faults.not_protobuf},
-                                                {"other_version", &c.faults.other_version},
-                                                {"wrong_body", &c.faults.wrong_body},
-                                                {"multipart", &c.receive.multipart},
-                                                {"oversized", &c.receive.oversized},
-                                                {"rejected", &c.rejected},
-                                                {"scored", &c.scored},
+                                s->clear_counters();
+                                AddIntakeCounters(s, c);
+                                AddCounters(s, {{"scored", &c.scored},
                                                 {"passed", &c.passed},
                                                 {"forwarded", &c.forwarded},
                                                 {"unsent", &c.unsent},
@@ -210,7 +211,8 @@ ActorProcessSummary RunActorProcess(const TrainConfig& requested, const RoleProc
     identity.set_incarnation(fleet.actors().front()->incarnation());
     const Heartbeat heartbeat(options.out, "actor-" + std::to_string(options.actor_id), identity,
                               [&c](RoleStatus* s) {
-                                SetCounters(s, {{"episodes_sent", &c.episodes_sent},
+                                s->clear_counters();
+                                AddCounters(s, {{"episodes_sent", &c.episodes_sent},
                                                 {"send_retries", &c.send_retries},
                                                 {"paced", &c.paced},
                                                 {"updates_applied", &c.updates_applied},

@@ -23,13 +23,6 @@ small=(--env grid-f --moves king --size 7 --channels 4 --hidden 16 --batch 8 --e
 "$rilo" demos --size 7 --episodes 200 --out "$tmp/demos.tfrecord" --quiet >/dev/null 2>&1 ||
   bad "demos"
 
-start() {
-  local name=$1
-  shift
-  "$rilo" "$@" >"$tmp/$name.log" 2>&1 &
-  started=$!
-  pids+=("$started")
-}
 rss_kb() { awk '/^VmRSS/ {print $2}' "/proc/$1/status" 2>/dev/null || echo 0; }
 # counter RUN ROLE NAME: a counter from rilo status ("learner", "discriminator", "actor 0").
 counter() {
@@ -155,7 +148,8 @@ for kill in 1 2 3; do
   ls "$run/checkpoints/"*.tmp.* >/dev/null 2>&1 && mid_write=$((mid_write + 1))
   start "learner3-$kill" learner --out "$run" --resume --quiet
   learner=$started
-  sleep 1
+  # Resumed (from a whole checkpoint) before the next kill comes.
+  for _ in $(seq 600); do grep -q "resuming from" "$tmp/learner3-$kill.log" && break; sleep 0.1; done
   grep -q "resuming from" "$tmp/learner3-$kill.log" && ok ||
     bad "resume $kill: $(cat "$tmp/learner3-$kill.log")"
 done

@@ -16,15 +16,6 @@ here=$(cd "$(dirname "$0")" && pwd)
 
 small=(--env grid-f --moves king --size 7 --channels 4 --hidden 16 --batch 8 --envs 8)
 
-# start NAME ARGS...: runs rilo ARGS in the background, output to $tmp/NAME.log; sets $started.
-start() {
-  local name=$1
-  shift
-  "$rilo" "$@" >"$tmp/$name.log" 2>&1 &
-  started=$!
-  pids+=("$started")
-}
-
 # Actor first, learner second: the actor waits for the weights, then both work.
 run="$tmp/rl"
 start actor0 actor --out "$run" --id 0 "${small[@]}"

@@ -1,6 +1,6 @@
 # Shared by the shell tests that start background processes: a scratch folder $tmp, and the
-# array pids of what they started (append to it). When the script exits, every pid is killed,
-# then extra_cleanup runs if the script defines one, then $tmp goes.
+# array pids of what they started (append to it; `start` does). When the script exits, every
+# pid is killed, then extra_cleanup runs if the script defines one, then $tmp goes.
 tmp=$(mktemp -d)
 pids=()
 cleanup() {
@@ -9,3 +9,13 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
+
+# start NAME ARGS...: runs "$rilo" ARGS in the background, output to $tmp/NAME.log; its pid in
+# $started and in pids.
+start() {
+  local name=$1
+  shift
+  "$rilo" "$@" >"$tmp/$name.log" 2>&1 &
+  started=$!
+  pids+=("$started")
+}
