@@ -115,17 +115,21 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
     learner.Start(context, sockets, endpoints, stop, options.progress,
                   endpoints.imitation ? DiscriminatorStage::UnknownMetrics() : ExtraMetrics{}, {});
     const learner::LearnerServiceCounters& c = learner.counters();
-    const Heartbeat heartbeat(options.out, "learner", Identity("learner"), [&c](RoleStatus* s) {
-      s->clear_counters();
-      AddIntakeCounters(s, c);
-      AddCounters(s, {{"stale", &c.stale},
-                      {"lost", &c.lost},
-                      {"published", &c.published},
-                      {"subscribers", &c.subscribers},
-                      {"env_steps", &c.env_steps}});
-      s->set_policy_version(c.version.load());
-      s->set_success_rate(c.success_rate.load());
-    });
+    const transport::ZapAuthenticator* auth = zap.get();
+    const Heartbeat heartbeat(options.out, "learner", Identity("learner"),
+                              [&c, auth](RoleStatus* s) {
+                                s->clear_counters();
+                                AddIntakeCounters(s, c);
+                                if (auth != nullptr)
+                                  AddCounters(s, {{"curve_refused", &auth->refused_counter()}});
+                                AddCounters(s, {{"stale", &c.stale},
+                                                {"lost", &c.lost},
+                                                {"published", &c.published},
+                                                {"subscribers", &c.subscribers},
+                                                {"env_steps", &c.env_steps}});
+                                s->set_policy_version(c.version.load());
+                                s->set_success_rate(c.success_rate.load());
+                              });
     learner.Join();
   }
   TrainingSummary summary;
@@ -159,9 +163,12 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
   {
     const discriminator::DiscriminatorServiceCounters& c = stage.counters();
     const Heartbeat heartbeat(options.out, "discriminator", Identity("discriminator"),
-                              [&c](RoleStatus* s) {
+                              [&c, auth = zap.get()](RoleStatus* s) {
                                 s->clear_counters();
                                 AddIntakeCounters(s, c);
+                                if (auth != nullptr) {
+                                  AddCounters(s, {{"curve_refused", &auth->refused_counter()}});
+                                }
                                 AddCounters(s, {{"scored", &c.scored},
                                                 {"passed", &c.passed},
                                                 {"forwarded", &c.forwarded},

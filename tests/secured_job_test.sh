@@ -75,6 +75,7 @@ grep -q "refused a client: from 127.0.0.1, mechanism CURVE, public key .* is not
 # Its last status: nothing received from the stranger.
 out=$("$rilo" status "$tmp/guarded" 2>&1)
 grep -q "^learner  *exited .*received 0, " <<<"$out" && ok || bad "the stranger's episodes arrived: $out"
+grep -q "^learner .*curve_refused [1-9]" <<<"$out" && ok || bad "no refusal counted: $out"
 
 # Missing keys are a config error, before any folder is made.
 config "$tmp/no-such-keys" "$port" >"$tmp/nokeys.pbtxt"

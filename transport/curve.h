@@ -70,6 +70,7 @@ class ZapAuthenticator {
 
   uint64_t admitted() const { return admitted_.load(); }
   uint64_t refused() const { return refused_.load(); }
+  const std::atomic<uint64_t>& refused_counter() const { return refused_; }
 
  private:
   void Serve(zmq::socket_t& socket);
