@@ -24,6 +24,18 @@ small=(--env grid-f --moves king --size 7 --channels 4 --hidden 16 --batch 8 --e
   bad "demos"
 
 rss_kb() { awk '/^VmRSS/ {print $2}' "/proc/$1/status" 2>/dev/null || echo 0; }
+# memory_bound WHAT BEFORE AFTER LIMIT_KB: RSS may grow by less than LIMIT_KB. Under the
+# sanitizers (LSAN_OPTIONS is set for their tests) freed memory sits in ASan's quarantine, so
+# RSS says nothing there: the figures are printed, not checked.
+memory_bound() {
+  if [ -n "${LSAN_OPTIONS:-}" ]; then
+    echo "$1: RSS $2 -> $3 kB (not checked under the sanitizers)"
+  elif [ $(($3 - $2)) -lt "$4" ]; then
+    ok
+  else
+    bad "$1: RSS grew from $2 to $3 kB"
+  fi
+}
 # counter RUN ROLE NAME: a counter from rilo status ("learner", "discriminator", "actor 0").
 counter() {
   "$rilo" status "$1" 2>/dev/null | grep "^$2 " | grep -o "[ ,]$3 [0-9]*" | grep -o '[0-9]*$'
@@ -81,7 +93,7 @@ kill "$flooder"
 wait_version "$run" learner $((v_before + 3)) 30 && ok || bad "the learner stopped learning under the flood"
 rss_after=$(rss_kb "$learner")
 echo "learner RSS: ${rss_before} kB before the flood, ${rss_after} kB after"
-[ $((rss_after - rss_before)) -lt 65536 ] && ok || bad "learner RSS grew from $rss_before to $rss_after kB"
+memory_bound "learner under the flood" "$rss_before" "$rss_after" 65536
 lines=$(grep -c "dropped a malformed message\|rejected a trajectory" "$run/logs/learner.log")
 echo "learner log: $lines lines for the flood (rate-limited)"
 [ "$lines" -le 12 ] && ok || bad "$lines log lines for the flood"
@@ -114,7 +126,7 @@ want=$(grep "^rejected " <<<"$sent" | awk '{print $2}')
 [ "$rejected" = "$want" ] && ok || bad "$rejected rejected by the discriminator and the learner, the flood sent $want"
 rss_after=$(rss_kb "$disc")
 echo "discriminator RSS: ${rss_before} kB before the flood, ${rss_after} kB after"
-[ $((rss_after - rss_before)) -lt 65536 ] && ok || bad "discriminator RSS grew from $rss_before to $rss_after kB"
+memory_bound "discriminator under the flood" "$rss_before" "$rss_after" 65536
 
 learner_rss=$(rss_kb "$learner")
 actor_rss=$(rss_kb "$actor")
@@ -124,8 +136,8 @@ learner_rss_stopped=$(rss_kb "$learner")
 actor_rss_stopped=$(rss_kb "$actor")
 v_stopped=$(version "$run" learner)
 echo "discriminator stopped 10 s: learner RSS $learner_rss -> $learner_rss_stopped kB, actor RSS $actor_rss -> $actor_rss_stopped kB"
-[ $((learner_rss_stopped - learner_rss)) -lt 32768 ] && ok || bad "learner RSS grew while D was stopped"
-[ $((actor_rss_stopped - actor_rss)) -lt 32768 ] && ok || bad "actor RSS grew while D was stopped"
+memory_bound "learner while D was stopped" "$learner_rss" "$learner_rss_stopped" 32768
+memory_bound "actor while D was stopped" "$actor_rss" "$actor_rss_stopped" 32768
 "$rilo" status "$run" | grep -q "^discriminator  *UNRESPONSIVE" && ok || bad "stopped D not unresponsive: $("$rilo" status "$run")"
 kill -CONT "$disc"
 wait_version "$run" learner $((v_stopped + 3)) 30 && ok || bad "the job did not drain after SIGCONT"
