@@ -38,8 +38,8 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   if (!config.demos().empty()) {
     // Before anything is written to the run folder: demos that cannot be used (another env, a
     // damaged log) leave no half-made run behind.
-    discriminator = std::make_unique<DiscriminatorStage>(
-        config, context, sockets, endpoints, out, options.resume, options.log);
+    discriminator = std::make_unique<DiscriminatorStage>(config, context, sockets, endpoints, out,
+                                                         options.resume, options.log);
     std::fprintf(options.log,
                  "discriminator: %zu expert demos from %s, method %s, %s normalization%s\n",
                  discriminator->demos(), config.demos().c_str(), config.imitation_method().c_str(),
