@@ -46,6 +46,26 @@ TEST(CurveKeysTest, KeyFilesRoundTripAndAreNeverReplaced) {
   fs::remove_all(dir);
 }
 
+// Socket options of a CURVE server with `server`'s pair.
+SocketOptions ServerOptions(const CurveKeyPair& server) {
+  auto security = std::make_shared<CurveSecurity>();
+  security->server = server;
+  SocketOptions options;
+  options.curve = security;
+  return options;
+}
+
+// Socket options of a client with `keys` that trusts `server_public_key`; plain when null.
+SocketOptions ClientOptions(const CurveKeyPair* keys, const std::string& server_public_key) {
+  SocketOptions options;
+  if (keys == nullptr) return options;
+  auto security = std::make_shared<CurveSecurity>();
+  security->client = *keys;
+  security->server_public_key = server_public_key;
+  options.curve = security;
+  return options;
+}
+
 // A secured PULL on tcp loopback with one allowed client: that client's messages arrive, an
 // unknown key's and a plain client's never do, and each refusal is counted.
 TEST(CurveTest, OnlyAnAllowedClientGetsIn) {
@@ -54,22 +74,13 @@ TEST(CurveTest, OnlyAnAllowedClientGetsIn) {
   const CurveKeyPair allowed = NewCurveKeyPair();
   const CurveKeyPair unknown = NewCurveKeyPair();
   ZapAuthenticator zap(context, {allowed.public_key});
-  SocketOptions server_options;
-  auto server_security = std::make_shared<CurveSecurity>();
-  server_security->server = server;
-  server_options.curve = server_security;
+  SocketOptions server_options = ServerOptions(server);
   server_options.receive_timeout = milliseconds(1500);
   zmq::socket_t pull = MakeSocket(context, zmq::socket_type::pull, server_options);
   const std::string endpoint = Bind(pull, "tcp://127.0.0.1:*", server_options);
 
   const auto client = [&](const CurveKeyPair* keys) {
-    SocketOptions options;
-    if (keys != nullptr) {
-      auto security = std::make_shared<CurveSecurity>();
-      security->client = *keys;
-      security->server_public_key = server.public_key;
-      options.curve = security;
-    }
+    const SocketOptions options = ClientOptions(keys, server.public_key);
     zmq::socket_t push = MakeSocket(context, zmq::socket_type::push, options);
     Connect(push, endpoint, options);
     return push;
@@ -97,18 +108,11 @@ TEST(CurveTest, AnUnknownSubscriberHearsNothing) {
   const CurveKeyPair allowed = NewCurveKeyPair();
   const CurveKeyPair unknown = NewCurveKeyPair();
   ZapAuthenticator zap(context, {allowed.public_key});
-  SocketOptions server_options;
-  auto server_security = std::make_shared<CurveSecurity>();
-  server_security->server = server;
-  server_options.curve = server_security;
+  const SocketOptions server_options = ServerOptions(server);
   zmq::socket_t pub = MakeSocket(context, zmq::socket_type::pub, server_options);
   const std::string endpoint = Bind(pub, "tcp://127.0.0.1:*", server_options);
   const auto subscriber = [&](const CurveKeyPair& keys) {
-    SocketOptions options;
-    auto security = std::make_shared<CurveSecurity>();
-    security->client = keys;
-    security->server_public_key = server.public_key;
-    options.curve = security;
+    SocketOptions options = ClientOptions(&keys, server.public_key);
     options.receive_timeout = milliseconds(50);
     zmq::socket_t sub = MakeSocket(context, zmq::socket_type::sub, options);
     sub.set(zmq::sockopt::subscribe, "");
