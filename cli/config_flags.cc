@@ -1,9 +1,11 @@
 #include "cli/config_flags.h"
 
 #include <csignal>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -40,12 +42,24 @@ CLI::Option* AddValueFlag(CLI::App* cmd, ConfigFlags* flags, const std::string& 
   return option;
 }
 
+namespace pb = google::protobuf;
+
+// The message a flag's field lives in: the TrainConfig itself or one of its sections
+// (deployment), reached from the config for reading and for writing.
+struct Section {
+  std::function<const pb::Message&(const TrainConfig&)> read;
+  std::function<pb::Message*(TrainConfig*)> write;
+  std::string prefix;  // "" or "deployment."
+};
+
 // --NAME A,B for a repeated string field: when given (once, or again for more values), it
 // replaces the file's list.
-void AddListFlag(CLI::App* cmd, ConfigFlags* flags, const google::protobuf::FieldDescriptor* field,
-                 const rilo::Flag& flag, const std::string& help) {
-  if (field->cpp_type() != google::protobuf::FieldDescriptor::CPPTYPE_STRING) {
-    throw std::logic_error("TrainConfig." + field->name() + ": no flag for a list of its type");
+void AddListFlag(CLI::App* cmd, ConfigFlags* flags, const Section& section,
+                 const pb::FieldDescriptor* field, const rilo::Flag& flag,
+                 const std::string& help) {
+  if (field->cpp_type() != pb::FieldDescriptor::CPPTYPE_STRING) {
+    throw std::logic_error("TrainConfig." + section.prefix + field->name() +
+                           ": no flag for a list of its type");
   }
   auto values = std::make_shared<std::vector<std::string>>();
   CLI::Option* option = cmd->add_option("--" + flag.name(), *values, help)
@@ -56,59 +70,80 @@ void AddListFlag(CLI::App* cmd, ConfigFlags* flags, const google::protobuf::Fiel
     option->check(
         CLI::IsMember(std::vector<std::string>(flag.accepted().begin(), flag.accepted().end())));
   }
-  flags->overrides.push_back([option, values, field](TrainConfig* c) {
+  flags->overrides.push_back([option, values, field, write = section.write](TrainConfig* c) {
     if (option->count() == 0) return;
-    const google::protobuf::Reflection* reflection = c->GetReflection();
-    reflection->ClearField(c, field);
-    for (const std::string& value : *values) reflection->AddString(c, field, value);
+    pb::Message* m = write(c);
+    const pb::Reflection* reflection = m->GetReflection();
+    reflection->ClearField(m, field);
+    for (const std::string& value : *values) reflection->AddString(m, field, value);
   });
 }
 
-// One flag per TrainConfig field that carries the (flag) option, in the proto's order, with
-// the proto's name, help and accepted values: the proto is the one table of flags.
-void AddFieldFlags(CLI::App* cmd, ConfigFlags* flags) {
-  namespace pb = google::protobuf;
-  const pb::Descriptor* descriptor = TrainConfig::descriptor();
-  const pb::Reflection* reflection = TrainConfig::GetReflection();
+// One flag per field of `section` that carries the (flag) option, in the proto's order, with
+// the proto's name, help and accepted values: the proto is the one table of flags. A
+// message field without the option is a section whose own fields may carry it.
+void AddFieldFlags(CLI::App* cmd, ConfigFlags* flags, const Section& section,
+                   const pb::Descriptor* descriptor) {
   for (int i = 0; i < descriptor->field_count(); ++i) {
     const pb::FieldDescriptor* field = descriptor->field(i);
-    if (!field->options().HasExtension(rilo::flag)) continue;
-    const rilo::Flag& flag = field->options().GetExtension(rilo::flag);
-    const std::string help = flag.help() + " [" + field->name() + "]";
-    if (field->is_repeated()) {
-      AddListFlag(cmd, flags, field, flag, help);
+    if (!field->options().HasExtension(rilo::flag)) {
+      if (field->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE && !field->is_repeated()) {
+        const Section inner{
+            [read = section.read, field](const TrainConfig& c) -> const pb::Message& {
+              const pb::Message& m = read(c);
+              return m.GetReflection()->GetMessage(m, field);
+            },
+            [write = section.write, field](TrainConfig* c) {
+              pb::Message* m = write(c);
+              return m->GetReflection()->MutableMessage(m, field);
+            },
+            section.prefix + field->name() + "."};
+        AddFieldFlags(cmd, flags, inner, field->message_type());
+      }
       continue;
     }
+    const rilo::Flag& flag = field->options().GetExtension(rilo::flag);
+    const std::string help = flag.help() + " [" + section.prefix + field->name() + "]";
+    if (field->is_repeated()) {
+      AddListFlag(cmd, flags, section, field, flag, help);
+      continue;
+    }
+    const auto& read = section.read;
+    const auto& write = section.write;
+    // One reflection serves every message of the section's type.
+    const pb::Reflection* reflection = read(DefaultTrainConfigCached()).GetReflection();
     switch (field->cpp_type()) {
       case pb::FieldDescriptor::CPPTYPE_INT32:
         AddValueFlag<int32_t>(
             cmd, flags, flag.name(), help,
-            [=](const TrainConfig& c) { return reflection->GetInt32(c, field); },
-            [=](TrainConfig* c, int32_t v) { reflection->SetInt32(c, field, v); });
+            [=](const TrainConfig& c) { return reflection->GetInt32(read(c), field); },
+            [=](TrainConfig* c, int32_t v) { reflection->SetInt32(write(c), field, v); });
         break;
       case pb::FieldDescriptor::CPPTYPE_INT64:
         AddValueFlag<int64_t>(
             cmd, flags, flag.name(), help,
-            [=](const TrainConfig& c) { return reflection->GetInt64(c, field); },
-            [=](TrainConfig* c, int64_t v) { reflection->SetInt64(c, field, v); });
+            [=](const TrainConfig& c) { return reflection->GetInt64(read(c), field); },
+            [=](TrainConfig* c, int64_t v) { reflection->SetInt64(write(c), field, v); });
         break;
       case pb::FieldDescriptor::CPPTYPE_UINT64:
         AddValueFlag<uint64_t>(
             cmd, flags, flag.name(), help,
-            [=](const TrainConfig& c) { return reflection->GetUInt64(c, field); },
-            [=](TrainConfig* c, uint64_t v) { reflection->SetUInt64(c, field, v); });
+            [=](const TrainConfig& c) { return reflection->GetUInt64(read(c), field); },
+            [=](TrainConfig* c, uint64_t v) { reflection->SetUInt64(write(c), field, v); });
         break;
       case pb::FieldDescriptor::CPPTYPE_DOUBLE:
         AddValueFlag<double>(
             cmd, flags, flag.name(), help,
-            [=](const TrainConfig& c) { return reflection->GetDouble(c, field); },
-            [=](TrainConfig* c, double v) { reflection->SetDouble(c, field, v); });
+            [=](const TrainConfig& c) { return reflection->GetDouble(read(c), field); },
+            [=](TrainConfig* c, double v) { reflection->SetDouble(write(c), field, v); });
         break;
       case pb::FieldDescriptor::CPPTYPE_STRING: {
         CLI::Option* option = AddValueFlag<std::string>(
             cmd, flags, flag.name(), help,
-            [=](const TrainConfig& c) { return reflection->GetString(c, field); },
-            [=](TrainConfig* c, const std::string& v) { reflection->SetString(c, field, v); });
+            [=](const TrainConfig& c) { return reflection->GetString(read(c), field); },
+            [=](TrainConfig* c, const std::string& v) {
+              reflection->SetString(write(c), field, v);
+            });
         if (flag.accepted_size() > 0) {
           option->check(CLI::IsMember(
               std::vector<std::string>(flag.accepted().begin(), flag.accepted().end())));
@@ -118,14 +153,15 @@ void AddFieldFlags(CLI::App* cmd, ConfigFlags* flags) {
       case pb::FieldDescriptor::CPPTYPE_BOOL: {
         // A switch: present sets the field true.
         CLI::Option* option = cmd->add_flag("--" + flag.name(), help);
-        flags->overrides.push_back([option, reflection, field](TrainConfig* c) {
-          if (option->count() > 0) reflection->SetBool(c, field, true);
+        flags->overrides.push_back([option, reflection, field, write](TrainConfig* c) {
+          if (option->count() > 0) reflection->SetBool(write(c), field, true);
         });
         break;
       }
       default:
         // Every rilo command fails at its start then, so cli_test.sh catches it.
-        throw std::logic_error("TrainConfig." + field->name() + ": no flag for its type");
+        throw std::logic_error("TrainConfig." + section.prefix + field->name() +
+                               ": no flag for its type");
     }
   }
 }
@@ -135,7 +171,9 @@ void AddFieldFlags(CLI::App* cmd, ConfigFlags* flags) {
 void AddConfigFlags(CLI::App* cmd, ConfigFlags* flags) {
   cmd->add_option("--config", flags->config_file, "TrainConfig in protobuf text format")
       ->check(CLI::ExistingFile);
-  AddFieldFlags(cmd, flags);
+  const Section config{[](const TrainConfig& c) -> const pb::Message& { return c; },
+                       [](TrainConfig* c) -> pb::Message* { return c; }, ""};
+  AddFieldFlags(cmd, flags, config, TrainConfig::descriptor());
   cmd->add_flag("--no-env-reward", flags->no_env_reward,
                 "pure imitation: learn from the imitation reward only");
 }

@@ -26,6 +26,13 @@ std::string Resolve(const std::string& value, const std::string& field, const st
 
 }  // namespace
 
+std::string RoleEndpoints::BindAddress(const std::string& endpoint) const {
+  constexpr std::string_view kTcp = "tcp://";
+  if (bind_host.empty() || endpoint.rfind(kTcp, 0) != 0) return endpoint;
+  const size_t colon = endpoint.rfind(':');
+  return std::string(kTcp) + bind_host + endpoint.substr(colon);
+}
+
 RoleEndpoints InprocEndpoints(bool imitation) {
   RoleEndpoints e;
   e.imitation = imitation;
@@ -54,6 +61,12 @@ RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out
         "different endpoints (they are " +
         e.trajectories + ", " + e.scored_trajectories + ", " + e.weights + ")");
   }
+  if (d.bind_host().find_first_of(":/ \t[]") != std::string::npos) {
+    throw InputError("deployment.bind_host = \"" + d.bind_host() +
+                     "\" is invalid; accepted: an interface name, an IPv4 address or * (no "
+                     "port, no scheme)");
+  }
+  e.bind_host = d.bind_host();
   e.peer_timeout = std::chrono::seconds(d.peer_timeout_s());
   e.max_episodes_in_flight = 2 * config.batch_episodes();
   return e;

@@ -28,10 +28,17 @@ struct RoleEndpoints {
   // (actor_service.h; 0: no bound, as inproc's queue bounds itself).
   int max_episodes_in_flight = 0;
 
+  // deployment.bind_host: what a binding role puts in place of a tcp:// endpoint's host
+  // (empty: the endpoint as it is).
+  std::string bind_host;
+
   // What the learner binds for the episodes it learns from.
   const std::string& learner_trajectories() const {
     return imitation ? scored_trajectories : trajectories;
   }
+  // What the role that serves `endpoint` binds: tcp://HOST:PORT becomes tcp://BIND_HOST:PORT
+  // when bind_host is set; every other endpoint is bound as it is.
+  std::string BindAddress(const std::string& endpoint) const;
 };
 
 // The embedded run's endpoints: inproc://, no peer deadline (the roles are threads of one

@@ -62,7 +62,7 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
         resume ? static_cast<int64_t>(discriminator_->updates()) : -1);
   }
   discriminator::DiscriminatorServiceConfig service_config;
-  service_config.trajectory_endpoint = endpoints.trajectories;
+  service_config.trajectory_endpoint = endpoints.BindAddress(endpoints.trajectories);
   service_config.learner_endpoint = endpoints.scored_trajectories;
   service_config.peer_timeout = endpoints.peer_timeout;
   PrepareToBind(service_config.trajectory_endpoint);

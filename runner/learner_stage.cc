@@ -156,8 +156,8 @@ void LearnerStage::Start(zmq::context_t& context, const transport::SocketOptions
   service_config.max_env_steps =
       config_.env_steps() > learned_steps_ ? config_.env_steps() - learned_steps_ : 1;
   service_config.sockets = sockets;
-  service_config.trajectory_endpoint = endpoints.learner_trajectories();
-  service_config.weights_endpoint = endpoints.weights;
+  service_config.trajectory_endpoint = endpoints.BindAddress(endpoints.learner_trajectories());
+  service_config.weights_endpoint = endpoints.BindAddress(endpoints.weights);
   service_config.peer_timeout = endpoints.peer_timeout;
   // What the learner learns from: the actors' episodes, or the discriminator's scored ones.
   recorder_ = StreamRecorder::For(

@@ -120,6 +120,13 @@ expect_fail "bogus_field" train --config "$tmp/bad.pbtxt" --out "$tmp/never"
 printf 'env: "grid-f"\nsize: 7\nchannels: 4\nhidden: 12\n' >"$tmp/good.pbtxt"
 "$rilo" train --config "$tmp/good.pbtxt" --hidden 16 --print-config | grep -q "^hidden: 16$" \
   && ok || bad "flags do not override the config file"
+# A section's fields have flags too (deployment.*), and its checks name the field.
+"$rilo" train "${small[@]}" --weights-endpoint tcp://node1:5002 --bind-host '*' \
+  --print-config | tr -d '\n ' | grep -q 'weights:"tcp://node1:5002".*bind_host:"\*"' \
+  && ok || bad "deployment flags are not in the config"
+expect_fail 'bind_host = "eth0:1"' learner "${small[@]}" --out "$tmp/never" --bind-host eth0:1
+expect_fail "cannot bind tcp://nohost.invalid:5003" learner "${small[@]}" --out "$tmp/never-bound" \
+  --trajectories-endpoint tcp://nohost.invalid:5003 --weights-endpoint tcp://nohost.invalid:5004
 expect_fail "learning_rate = 5" train "${small[@]}" --lr 5 --out "$run"
 expect_fail "learner_threads = 17" train "${small[@]}" --learner-threads 17 --out "$run"
 expect_fail "fp16" train "${small[@]}" --precision fp16 --out "$run"

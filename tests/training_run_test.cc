@@ -331,10 +331,31 @@ TEST(DeploymentTest, BadEndpointsAreRefusedNamingTheField) {
       },
       "three different endpoints");
   refused([](Deployment* d) { d->set_peer_timeout_s(-1); }, "peer_timeout_s = -1");
+  refused([](Deployment* d) { d->set_bind_host("tcp://*"); }, "deployment.bind_host");
+  refused([](Deployment* d) { d->set_bind_host("eth0:5000"); }, "no port");
   TrainConfig ok = SmallConfig();
   ok.mutable_deployment()->set_trajectories("tcp://node1:5001");
   ok.mutable_deployment()->set_weights("tcp://node1:5002");
   EXPECT_EQ(runner::ProcessEndpoints(ok, "/tmp/run-b").weights, "tcp://node1:5002");
+}
+
+// A host name can be connected to but not bound: with bind_host the serving roles bind that
+// interface on the endpoint's port, and everyone else still connects to the name.
+TEST(DeploymentTest, BindHostReplacesTheHostOfTcpEndpointsOnly) {
+  TrainConfig c = SmallConfig();
+  c.mutable_deployment()->set_trajectories("tcp://node1:5001");
+  c.mutable_deployment()->set_weights("ipc:///tmp/run-c/w");
+  const runner::RoleEndpoints plain = runner::ProcessEndpoints(c, "/tmp/run-c");
+  EXPECT_EQ(plain.BindAddress(plain.trajectories), "tcp://node1:5001");
+  c.mutable_deployment()->set_bind_host("*");
+  const runner::RoleEndpoints e = runner::ProcessEndpoints(c, "/tmp/run-c");
+  EXPECT_EQ(e.trajectories, "tcp://node1:5001");  // what clients connect to is unchanged
+  EXPECT_EQ(e.BindAddress(e.trajectories), "tcp://*:5001");
+  EXPECT_EQ(e.BindAddress(e.weights), "ipc:///tmp/run-c/w");
+  c.mutable_deployment()->set_bind_host("192.0.2.7");
+  c.mutable_deployment()->set_weights("tcp://[fd00::1]:5002");
+  const runner::RoleEndpoints v6 = runner::ProcessEndpoints(c, "/tmp/run-c");
+  EXPECT_EQ(v6.BindAddress(v6.weights), "tcp://192.0.2.7:5002");
 }
 
 TEST(RunFolderTest, EveryResumableFieldIsAConfigField) {

@@ -2,6 +2,8 @@
 
 #include <cerrno>
 
+#include "common/error.h"
+
 namespace rilo::transport {
 
 zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type,
@@ -18,7 +20,17 @@ zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type,
 
 std::string Bind(zmq::socket_t& socket, const std::string& endpoint, const SocketOptions& options) {
   SecureServer(socket, options.curve.get());
-  socket.bind(endpoint);
+  try {
+    socket.bind(endpoint);
+  } catch (const zmq::error_t& e) {
+    std::string hint;
+    if (e.num() == ENODEV) {
+      hint = " (a tcp:// bind takes an interface name, an IP address or *, not a host name)";
+    } else if (e.num() == EADDRINUSE) {
+      hint = " (another process holds it: a second copy of this job, or another job)";
+    }
+    throw IoError("cannot bind " + endpoint + ": " + e.what() + hint);
+  }
   return socket.get(zmq::sockopt::last_endpoint);
 }
 

@@ -50,6 +50,7 @@ zmq::socket_t MakeSocket(zmq::context_t& context, zmq::socket_type type,
                          const SocketOptions& options = {});
 
 // Binds to `endpoint`; for tcp://host:* returns the endpoint actually bound (with the port).
+// Throws IoError naming the endpoint when it cannot be bound.
 // With `options.curve` serving, the socket is a CURVE server first.
 std::string Bind(zmq::socket_t& socket, const std::string& endpoint,
                  const SocketOptions& options = {});
