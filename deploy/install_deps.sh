@@ -2,6 +2,8 @@
 # Installs the Debian 12 packages rilo builds and tests with, skipping those already present.
 # Used by quickstart.sh and test.sh; safe to run again. Needs root (or sudo) only when
 # something is missing.
+#   --tests   also what only the tests use: a single-node SLURM cluster (slurm-wlm, munge)
+#             and network namespaces (iproute2)
 set -euo pipefail
 
 packages=(
@@ -16,6 +18,12 @@ packages=(
   # the independent log reader used by the tests
   python3 python3-protobuf
 )
+case "${1:-}" in
+  "") ;;
+  --tests) packages+=(slurm-wlm munge iproute2) ;;
+  -h | --help) sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  *) echo "install_deps: unknown option $1; accepted: --tests" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${packages[@]}"; do

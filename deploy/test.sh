@@ -7,7 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-./deploy/install_deps.sh
+./deploy/install_deps.sh --tests
 
 echo "== build and test (build/)"
 ./deploy/build.sh build

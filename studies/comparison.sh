@@ -9,6 +9,9 @@
 # cell only re-evaluates), so the study can be stopped with Ctrl-C and started again; cell
 # results are kept in RUNS/cells.tsv and the table is rebuilt from it every time.
 # Writes RUNS/results.md (mean and spread over seeds).
+# With --slurm it submits the cells that have not finished as one SLURM job array, a cell per
+# task (each resumable as above, each rebuilding the table from whatever has finished), and
+# returns; run it again after a time limit or a failure to submit what is left.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source studies/lib.sh
@@ -21,6 +24,7 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                              [--seeds "1 2 3"]
                              [--demos-f N] [--demos-p N] [--batch-p N] [--episodes N]
                              [--train-flags "FLAGS"] [--runs DIR] [--rilo PATH]
+                             [--slurm [--slurm-args "SBATCH OPTIONS"]] [--cell K] [--table-only]
   --steps N       env steps per learner (default 250000, the quickstart's)
   --size N        map side (default 9; the paper's is 13)
   --maps LIST     maps (default "grid-f grid-p")
@@ -41,6 +45,12 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --runs DIR      run folders, demos and tables (default runs/comparison); a cell folder
                   made with another --size, demo count or batch is refused: give each its own
   --rilo PATH     the rilo binary (default build/bin/rilo)
+  --slurm         submit the unfinished cells as a SLURM job array (sbatch; one cell per task,
+                  2 CPUs each, output in RUNS/slurm/) and return; RUNS must be on a folder
+                  every node sees
+  --slurm-args A  more sbatch options for the array, e.g. "--partition=cpu --time=12:00:00"
+  --cell K        run only the K-th cell of the list (1-based; what each array task does)
+  --table-only    rebuild RUNS/results.md from RUNS/cells.tsv and train nothing
 The expert is the 4-way shortest-path planner (an optimal 4-way expert; trained grid-p
 experts do not reach it yet, see docs/learning.md).
 EOF
@@ -60,6 +70,7 @@ episodes=1000
 runs=runs/comparison
 rilo=build/bin/rilo
 train_flags=""
+slurm=0 slurm_args="" only_cell="" table_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps=$2; shift 2 ;;
@@ -76,11 +87,15 @@ while [ $# -gt 0 ]; do
     --runs) runs=$2; shift 2 ;;
     --rilo) rilo=$2; shift 2 ;;
     --train-flags) train_flags=$2; shift 2 ;;
+    --slurm) slurm=1; shift ;;
+    --slurm-args) slurm_args=$2; shift 2 ;;
+    --cell) only_cell=$2; shift 2 ;;
+    --table-only) table_only=1; shift ;;
     -h | --help) usage; exit 0 ;;
     *) echo "comparison.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
-for n in "$steps" "$size" "$demos_f" "$demos_p" "$batch_p" "$episodes"; do
+for n in "$steps" "$size" "$demos_f" "$demos_p" "$batch_p" "$episodes" ${only_cell:+"$only_cell"}; do
   [[ "$n" =~ ^[0-9]+$ ]] || { echo "comparison.sh: '$n' is not a count" >&2; exit 2; }
 done
 for se in $se_list; do
@@ -90,8 +105,9 @@ done
 mkdir -p "$runs"
 cells_tsv="$runs/cells.tsv"
 touch "$cells_tsv"
+# Cells finishing at once (array tasks) take turns at cells.tsv and the table.
+lock="$runs/.cells.lock"
 
-total=0
 for method in $methods; do
   case "$method" in
     csd | ssd | rtgd | atd | dense | sparse) ;;
@@ -100,68 +116,125 @@ for method in $methods; do
 done
 # The references without demos have no self-exploration (nothing to explore from).
 se_of() { if [ "$1" = dense ] || [ "$1" = sparse ]; then echo off; else echo "$se_list"; fi; }
+# The cells, in the order they run: "map learner method se seed" each.
+cells=()
 for map in $maps; do for learner in $learners; do for method in $methods; do
-  for se in $(se_of "$method"); do for seed in $seeds; do total=$((total + 1)); done; done
+  for se in $(se_of "$method"); do for seed in $seeds; do
+    cells+=("$map $learner $method $se $seed")
+  done; done
 done; done; done
+total=${#cells[@]}
+if [ -n "$only_cell" ] && { [ "$only_cell" -lt 1 ] || [ "$only_cell" -gt "$total" ]; }; then
+  echo "comparison.sh: --cell $only_cell is invalid; accepted: 1 to $total (the cells of this list)" >&2
+  exit 2
+fi
+cell_name() { # MAP LEARNER METHOD SE SEED
+  local name="$1-$2-$3"
+  [ "$4" = on ] && name="$name-se"
+  echo "$name-s$5"
+}
 
-done_cells=0
-for map in $maps; do
+# --slurm: the unfinished cells as one job array of this script with --cell, and return.
+if [ "$slurm" -eq 1 ]; then
+  command -v sbatch >/dev/null || { echo "comparison.sh: --slurm needs sbatch on PATH" >&2; exit 2; }
+  todo=()
+  for ((k = 1; k <= total; k++)); do
+    # shellcheck disable=SC2086 # the cell's words
+    name=$(cell_name ${cells[k - 1]})
+    if grep -q "^$name	" "$cells_tsv" && [ -f "$runs/$name/metrics.csv" ] &&
+      [ "$(last_metric "$runs/$name" env_steps)" -ge "$steps" ]; then
+      continue
+    fi
+    todo+=("$k")
+  done
+  if [ ${#todo[@]} -eq 0 ]; then
+    echo "comparison.sh: all $total cells have finished; the table: $runs/results.md"
+    exit 0
+  fi
+  mkdir -p "$runs/slurm"
+  here=$(pwd)
+  again=("$here/studies/comparison.sh" --steps "$steps" --size "$size" --maps "$maps"
+    --learners "$learners" --methods "$methods" --se "$se_list" --seeds "$seeds"
+    --demos-f "$demos_f" --demos-p "$demos_p" --batch-p "$batch_p" --episodes "$episodes"
+    --train-flags "$train_flags" --runs "$(realpath "$runs")" --rilo "$(realpath "$rilo")")
+  list=$(IFS=,; echo "${todo[*]}")
+  # shellcheck disable=SC2086 # the sbatch options are words to split
+  job=$(sbatch --parsable --job-name=rilo-comparison --array="$list" --ntasks=1 --cpus-per-task=2 \
+    --chdir="$here" --output="$(realpath "$runs")/slurm/cell-%a.out" $slurm_args \
+    --wrap="$(printf '%q ' "${again[@]}") --cell \$SLURM_ARRAY_TASK_ID") || exit 1
+  echo "comparison.sh: submitted ${#todo[@]} of $total cells as job array $job (tasks $list);"
+  echo "  each cell's output: $runs/slurm/cell-K.out; the table, rebuilt as cells finish:"
+  echo "  $runs/results.md; after a time limit or a failure, run this again for what is left"
+  exit 0
+fi
+
+# demos MAP COUNT: the planner's demos for the map, made once (by whichever cell needs them
+# first).
+demos_of() {
+  local demos="$runs/demos-$1$size-4way-$2.tfrecord"
+  (
+    flock 9
+    if [ ! -f "$demos" ]; then
+      "$rilo" demos --env "$1" --size "$size" --moves 4-way --expert planner --episodes "$2" \
+        --seed 1 --out "$demos.tmp" --force --quiet >&2
+      mv "$demos.tmp" "$demos"
+    fi
+  ) 9>"$demos.lock" || exit 1
+  echo "$demos"
+}
+
+for ((k = 1; k <= total; k++)); do
+  [ "$table_only" -eq 1 ] && break
+  [ -n "$only_cell" ] && [ "$k" -ne "$only_cell" ] && continue
+  read -r map learner method se seed <<<"${cells[k - 1]}"
   count=$demos_f
   batch=64
   [ "$map" = grid-p ] && count=$demos_p && batch=$batch_p
-  demos="$runs/demos-$map$size-4way-$count.tfrecord"
-  if [ ! -f "$demos" ]; then
-    "$rilo" demos --env "$map" --size "$size" --moves 4-way --expert planner --episodes "$count" \
-      --seed 1 --out "$demos.tmp" --force --quiet
-    mv "$demos.tmp" "$demos"
-  fi
-  for learner in $learners; do for method in $methods; do for se in $(se_of "$method"); do
-    for seed in $seeds; do
-      done_cells=$((done_cells + 1))
-      name="$map-$learner-$method"
-      flags=(--demos "$demos" --method "$method")
-      [ "$method" = dense ] || [ "$method" = sparse ] && flags=(--reward "$method")
-      if [ "$se" = on ]; then name="$name-se"; flags+=(--self-explore); fi
-      name="$name-s$seed"
-      out="$runs/$name"
-      echo "== cell $done_cells/$total: $name ($steps env steps)"
-      if [ -f "$out/config.pbtxt" ]; then
-        # A cell's folder name does not hold the map size, demo count or batch: a folder made
-        # with other ones is refused, not resumed as if it were this cell.
-        want=("size: $size" "batch_episodes: $batch")
-        [ "$method" = dense ] || [ "$method" = sparse ] || want+=("demos: \"$demos\"")
-        for line in "${want[@]}"; do
-          if ! grep -qxF "$line" "$out/config.pbtxt"; then
-            echo "comparison.sh: $out was made with other settings (wants '$line', has" \
-              "'$(grep -E "^${line%%:*}:" "$out/config.pbtxt")'); give another --runs folder" >&2
-            exit 2
-          fi
-        done
-        "$rilo" train --resume "$out" --steps "$steps" --quiet
-      else
-        # shellcheck disable=SC2086 # the extra flags are words to split
-        "$rilo" train --env "$map" --size "$size" --moves "$learner" --batch "$batch" "${flags[@]}" \
-          $train_flags --steps "$steps" --seed "$seed" --out "$out" --quiet
+  demos=$(demos_of "$map" "$count")
+  name=$(cell_name "$map" "$learner" "$method" "$se" "$seed")
+  flags=(--demos "$demos" --method "$method")
+  [ "$method" = dense ] || [ "$method" = sparse ] && flags=(--reward "$method")
+  [ "$se" = on ] && flags+=(--self-explore)
+  out="$runs/$name"
+  echo "== cell $k/$total: $name ($steps env steps)"
+  if [ -f "$out/config.pbtxt" ]; then
+    # A cell's folder name does not hold the map size, demo count or batch: a folder made
+    # with other ones is refused, not resumed as if it were this cell.
+    want=("size: $size" "batch_episodes: $batch")
+    [ "$method" = dense ] || [ "$method" = sparse ] || want+=("demos: \"$demos\"")
+    for line in "${want[@]}"; do
+      if ! grep -qxF "$line" "$out/config.pbtxt"; then
+        echo "comparison.sh: $out was made with other settings (wants '$line', has" \
+          "'$(grep -E "^${line%%:*}:" "$out/config.pbtxt")'); give another --runs folder" >&2
+        exit 2
       fi
-      learned=$(last_metric "$out" env_steps)
-      if [ "$learned" -lt "$steps" ]; then
-        echo "comparison.sh: $out stopped at $learned of $steps env steps; run again to continue" >&2
-        exit 1
-      fi
-      result=$("$rilo" eval --policy "$out" --episodes "$episodes" --expert-moves 4-way)
-      read -r success _ mean optimum _ outside < <(eval_fields <<<"$result")
-      seconds=$(printf '%.0f' "$(last_metric "$out" elapsed_s)")
-      grep -v "^$name	" "$cells_tsv" >"$cells_tsv.tmp" || true
-      printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$map" "$learner" "$method" \
-        "$se" "$seed" "$success" "$mean" "$optimum" "$outside" "$seconds" >>"$cells_tsv.tmp"
-      mv "$cells_tsv.tmp" "$cells_tsv"
-      echo "   success $success, steps on success $mean (planner $optimum), outside 4-way $outside, $seconds s"
     done
-  done; done; done
+    "$rilo" train --resume "$out" --steps "$steps" --quiet
+  else
+    # shellcheck disable=SC2086 # the extra flags are words to split
+    "$rilo" train --env "$map" --size "$size" --moves "$learner" --batch "$batch" "${flags[@]}" \
+      $train_flags --steps "$steps" --seed "$seed" --out "$out" --quiet
+  fi
+  learned=$(last_metric "$out" env_steps)
+  if [ "$learned" -lt "$steps" ]; then
+    echo "comparison.sh: $out stopped at $learned of $steps env steps; run again to continue" >&2
+    exit 1
+  fi
+  result=$("$rilo" eval --policy "$out" --episodes "$episodes" --expert-moves 4-way)
+  read -r success _ mean optimum _ outside < <(eval_fields <<<"$result")
+  seconds=$(printf '%.0f' "$(last_metric "$out" elapsed_s)")
+  (
+    flock 9
+    grep -v "^$name	" "$cells_tsv" >"$cells_tsv.tmp" || true
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$map" "$learner" "$method" \
+      "$se" "$seed" "$success" "$mean" "$optimum" "$outside" "$seconds" >>"$cells_tsv.tmp"
+    mv "$cells_tsv.tmp" "$cells_tsv"
+  ) 9>"$lock"
+  echo "   success $success, steps on success $mean (planner $optimum), outside 4-way $outside, $seconds s"
 done
 
 # The table, one row per (map, learner, method, se), mean and spread (min-max) over seeds.
-{
+table() {
   echo "| map | learner | method | SE | seeds | success mean (min-max) | steps on success | planner | outside 4-way | train s |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
   sort -t$'\t' -k2,2 -k3,3 -k4,4 -k5,5 "$cells_tsv" | awk -F'\t' '
@@ -205,4 +278,9 @@ done
   echo "cell, sparse env reward + lambda 1 imitation reward, fixed normalization; dense and"
   echo "sparse: no demos, that reward alone; eval on $episodes sampled episodes, seed 12345, a"
   echo "self-exploring policy with tau = 0${train_flags:+; train flags: $train_flags})"
-} | tee "$runs/results.md"
+}
+(
+  flock 9
+  table >"$runs/results.md.tmp" && mv "$runs/results.md.tmp" "$runs/results.md"
+) 9>"$lock"
+cat "$runs/results.md"

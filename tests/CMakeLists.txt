@@ -34,6 +34,19 @@ add_test(NAME secured_job_test
 set_tests_properties(secured_job_test PROPERTIES TIMEOUT 600)
 rilo_sanitizer_environment(secured_job_test)
 
+# The cluster path: deploy/slurm/rilo.sbatch and studies/comparison.sh --slurm on a
+# single-node SLURM cluster the test starts (skipped, exit 77, where SLURM cannot start). These
+# two test the scripts and the network set-up, so they run once, in the plain build.
+if(NOT RILO_SANITIZE)
+  add_test(NAME slurm_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:rilo>)
+  set_tests_properties(slurm_test PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
+  # Three hosts as network namespaces joined by a bridge: learner and discriminator in one,
+  # actors in the others, over tcp with CURVE (skipped, exit 77, without namespaces).
+  add_test(NAME multihost_test
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh $<TARGET_FILE:rilo>)
+  set_tests_properties(multihost_test PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+endif()
+
 # A hostile peer for the fault tests: bad input of every kind at a trajectory endpoint.
 if(RILO_BUILD_TESTS)
   add_executable(flood_peer flood_peer.cc)

@@ -104,6 +104,26 @@ finishes "$pid" 120
 [ "$code" -eq 0 ] && ok || bad "launch --resume exited $code: $(tail -5 "$tmp/resume.log")"
 grep -q "resuming from" "$tmp/int/logs/learner.out" && ok || bad "the learner did not resume"
 
+# Actors that join a job from elsewhere (as on a cluster's other nodes): the learner's
+# launcher runs no actors, a second one adds two with ids of their own; when the learner has
+# reached its budget, the joined actors lose it (peer_timeout_s) and their launcher exits 3.
+"$launch" "$tmp/small.pbtxt" --out "$tmp/joined" --actors 0 --rilo "$rilo" -- --steps 3000 \
+  --peer-timeout 3 >"$tmp/joined.log" 2>&1 &
+head_pid=$!
+pids+=("$head_pid")
+"$launch" --join "$tmp/joined" --actors 2 --first-id 5 --rilo "$rilo" >"$tmp/joiner.log" 2>&1 &
+joiner=$!
+pids+=("$joiner")
+finishes "$head_pid" 120
+[ "$code" -eq 0 ] && ok || bad "the learner's launcher exited $code: $(cat "$tmp/joined.log")"
+finishes "$joiner" 60
+[ "$code" -eq 3 ] && ok || bad "the joined actors' launcher exited $code: $(cat "$tmp/joiner.log")"
+grep -q "every actor here lost the learner" "$tmp/joiner.log" && ok || bad "no end line: $(cat "$tmp/joiner.log")"
+[ -s "$tmp/joined/logs/actor-5.log" ] && [ -s "$tmp/joined/logs/actor-6.log" ] && ok ||
+  bad "no logs of actors 5 and 6: $(ls "$tmp/joined/logs")"
+[ -e "$tmp/joined/logs/actor-0.log" ] && bad "the learner's launcher started an actor" || ok
+grep -q "^[0-9]" "$tmp/joined/metrics.csv" && ok || bad "the joined job has no metrics"
+
 # Bad arguments.
 expect_launch_fail() { # NEEDLE ARGS...
   local needle=$1 out
@@ -112,7 +132,12 @@ expect_launch_fail() { # NEEDLE ARGS...
     bad "launch.sh $* exited 0"
   elif grep -qF -- "$needle" <<<"$out"; then ok; else bad "launch.sh $*: lacks '$needle': $out"; fi
 }
-expect_launch_fail "--actors 0 is invalid; accepted: 1 to 64" "$tmp/small.pbtxt" --out "$tmp/x" --actors 0
+expect_launch_fail "--actors 65 is invalid; accepted: 0 to 64" "$tmp/small.pbtxt" --out "$tmp/x" --actors 65
+expect_launch_fail "--first-id -1 is invalid" --join "$tmp/x" --first-id -1
+expect_launch_fail "--join uses the run's own config" "$tmp/small.pbtxt" --join "$tmp/x"
+expect_launch_fail "--join needs --actors 1 or more" --join "$tmp/x" --actors 0
+expect_launch_fail "--join takes no config flags" --join "$tmp/x" -- --steps 5
+expect_launch_fail "--resume and --join do not go together" --resume "$tmp/job" --join "$tmp/x"
 expect_launch_fail "a CONFIG file is required" --out "$tmp/x"
 expect_launch_fail "is not a file" "$tmp/missing.pbtxt" --out "$tmp/x"
 expect_launch_fail "holds no run to resume" --resume "$tmp/x"
