@@ -13,6 +13,7 @@ endif()
 
 option(RILO_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RILO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(RILO_TSAN "Build the LibTorch-free libraries and their tests with ThreadSanitizer" OFF)
 option(RILO_BUILD_TESTS "Build the unit and integration tests" ON)
 option(RILO_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 
@@ -33,6 +34,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 if(NOT RILO_FUZZ)
   find_package(cppzmq CONFIG REQUIRED)
+endif()
+if(NOT RILO_FUZZ AND NOT RILO_TSAN)
   find_package(Torch REQUIRED)
 endif()
 if(RILO_BUILD_TESTS)
@@ -55,6 +58,21 @@ if(RILO_FUZZ)
   add_subdirectory(trajectory_log)
   add_subdirectory(expert)
   add_subdirectory(fuzz)
+  return()
+endif()
+
+if(RILO_TSAN)
+  # The ThreadSanitizer build covers the threads that need no LibTorch: the shard pool, the
+  # role loggers and peer deadlines (common), the sockets and the CURVE authenticator thread
+  # (transport), the log writers, and the replayer with its receipt thread. LibTorch itself is
+  # not built with TSan, so its thread pool would only report on its own internals.
+  add_subdirectory(proto)
+  add_subdirectory(common)
+  add_subdirectory(transport)
+  add_subdirectory(env)
+  add_subdirectory(trajectory_log)
+  add_subdirectory(expert)
+  add_subdirectory(replay)
   return()
 endif()
 

@@ -12,6 +12,8 @@ if(RILO_FUZZ)
   # Coverage for the fuzzer in every library, with ASan + UBSan to turn bugs into crashes.
   set(RILO_SANITIZER_FLAGS -fsanitize=fuzzer-no-link,address,undefined
       -fno-sanitize-recover=all -fno-omit-frame-pointer)
+elseif(RILO_TSAN)
+  set(RILO_SANITIZER_FLAGS -fsanitize=thread -fno-omit-frame-pointer)
 elseif(RILO_SANITIZE)
   set(RILO_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
       -fno-omit-frame-pointer)
@@ -33,8 +35,13 @@ function(rilo_library name)
   rilo_target_settings(${name})
 endfunction()
 
-# Sanitizer runtime settings for a test (ASan builds only): our LeakSanitizer suppressions.
+# Sanitizer runtime settings for a test: our LeakSanitizer (ASan builds) or ThreadSanitizer
+# (TSan builds) suppressions.
 function(rilo_sanitizer_environment test)
+  if(RILO_TSAN)
+    set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT
+                 "TSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/tsan.supp:second_deadlock_stack=1")
+  endif()
   if(RILO_SANITIZE)
     set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT
                  "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")

@@ -10,7 +10,10 @@ rilo_test(common_test
        record_io_test.cc rng_test.cc
        shard_pool_test.cc thread_name_test.cc
   DEPS rilo_common)
-# Replaces operator new to watch allocation sizes, so it gets a binary of its own.
-rilo_test(record_io_alloc_test
-  SRCS record_io_alloc_test.cc
-  DEPS rilo_common)
+# Replaces operator new to watch allocation sizes, so it gets a binary of its own (and no
+# ThreadSanitizer build, whose runtime owns the allocator).
+if(NOT RILO_TSAN)
+  rilo_test(record_io_alloc_test
+    SRCS record_io_alloc_test.cc
+    DEPS rilo_common)
+endif()

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sets up a bare Debian 12 machine and runs every test: the normal build, the same tests under
-# AddressSanitizer + UndefinedBehaviorSanitizer, and a bounded libFuzzer run of the log
-# readers (clang). Exits non-zero on any failure.
-#   RILO_TEST_SANITIZE=0  skip the sanitizer build
+# AddressSanitizer + UndefinedBehaviorSanitizer, the LibTorch-free tests under ThreadSanitizer,
+# and a bounded libFuzzer run of the log readers (clang). Exits non-zero on any failure.
+#   RILO_TEST_SANITIZE=0  skip the sanitizer builds (ASan + UBSan, and TSan)
 #   RILO_FUZZ_SECONDS=N   fuzzing time (default 60; 0 skips the fuzz build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +17,9 @@ if [ "${RILO_TEST_SANITIZE:-1}" != 0 ]; then
   echo "== ASan + UBSan build and test (build-asan/)"
   ./deploy/build.sh build-asan -DRILO_SANITIZE=ON -DRILO_BUILD_BENCHMARKS=OFF
   ctest --test-dir build-asan --output-on-failure -j 2
+  echo "== ThreadSanitizer build and test of the LibTorch-free parts (build-tsan/)"
+  ./deploy/build.sh build-tsan -DRILO_TSAN=ON -DRILO_BUILD_BENCHMARKS=OFF
+  ctest --test-dir build-tsan --output-on-failure -j 2
 fi
 
 fuzz_seconds=${RILO_FUZZ_SECONDS:-60}

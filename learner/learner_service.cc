@@ -56,10 +56,20 @@ bool LearnerService::TakeSubscriptions(zmq::socket_t& weights) {
 
 LearnerService::Verdict LearnerService::Admit(const TrajectoryMessage& m, std::string* why) {
   const auto key = std::make_pair(m.stamp().actor_id(), m.stamp().incarnation());
-  auto [it, fresh] = next_sequence_.try_emplace(key, 0);
-  // A new incarnation starts at 0; whatever it skipped before its first message is lost.
-  if (m.stamp().sequence() > it->second) counters_.lost += m.stamp().sequence() - it->second;
-  if (fresh || m.stamp().sequence() >= it->second) it->second = m.stamp().sequence() + 1;
+  const auto [it, fresh] = next_sequence_.try_emplace(key, 0);
+  const uint64_t sequence = m.stamp().sequence();
+  // One incarnation's episodes arrive in order (one connection, one path), so a number below
+  // the next expected one has been taken already: learning from it twice would weigh it double.
+  if (!fresh && sequence < it->second) {
+    ++counters_.duplicates;
+    *why = "a duplicate (sequence " + std::to_string(sequence) + " taken already, next " +
+           std::to_string(it->second) + ")";
+    return Verdict::kDuplicate;
+  }
+  // A gap after an incarnation's first episode is lost on the way. Before its first one
+  // nothing is known: a learner that resumed cannot tell what its predecessor took.
+  if (!fresh) counters_.lost += sequence - it->second;
+  it->second = sequence + 1;
   try {
     learner_->CheckTrajectory(m);
   } catch (const InputError& e) {
@@ -131,8 +141,8 @@ void LearnerService::Run(
     actors.Heard();
     std::string why;
     const Verdict verdict = Admit(envelope.trajectory(), &why);
-    if (verdict == Verdict::kReject) {
-      dropped.Warn("rejected a trajectory",
+    if (verdict == Verdict::kReject || verdict == Verdict::kDuplicate) {
+      dropped.Warn(verdict == Verdict::kDuplicate ? "dropped a trajectory" : "rejected a trajectory",
                    transport::DescribeStamp(envelope.trajectory().stamp()) + ", from " +
                        transport::PeerOf(*frame) + ": " + why);
       continue;

@@ -59,6 +59,7 @@ struct LearnerServiceCounters {
   std::atomic<uint64_t> rejected{0};        // a trajectory the learner cannot use
   std::atomic<uint64_t> stale{0};           // beyond max_policy_lag
   std::atomic<uint64_t> lost{0};            // sequence numbers that never arrived
+  std::atomic<uint64_t> duplicates{0};      // a sequence number taken already: dropped
   std::atomic<uint64_t> published{0};       // weight updates sent
   std::atomic<uint64_t> subscribers{0};     // subscriptions seen (each answered with weights)
   std::atomic<uint64_t> env_steps{0};       // steps learned from
@@ -86,7 +87,7 @@ class LearnerService {
   const LearnerServiceCounters& counters() const { return counters_; }
 
  private:
-  enum class Verdict { kAdmit, kReject, kStale };
+  enum class Verdict { kAdmit, kReject, kStale, kDuplicate };
   // Whether the trajectory goes into the batch; counts why not otherwise, and for a
   // rejection says why in `why`.
   Verdict Admit(const TrajectoryMessage& message, std::string* why);

@@ -215,6 +215,7 @@ void LearnerStage::Summarize(const std::atomic<bool>& stop, TrainingSummary* sum
   summary->rejected = c.rejected.load();
   summary->stale = c.stale.load();
   summary->lost = c.lost.load();
+  summary->duplicates = c.duplicates.load();
   summary->published = c.published.load();
 }
 

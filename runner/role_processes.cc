@@ -124,6 +124,7 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
                                   AddCounters(s, {{"curve_refused", &auth->refused_counter()}});
                                 AddCounters(s, {{"stale", &c.stale},
                                                 {"lost", &c.lost},
+                                                {"duplicates", &c.duplicates},
                                                 {"published", &c.published},
                                                 {"subscribers", &c.subscribers},
                                                 {"env_steps", &c.env_steps}});

@@ -23,6 +23,7 @@
 #include "learner/learner_service.h"
 #include "runner/actor_fleet.h"
 #include "runner/train_config.h"
+#include "tests/testing/pacing_trajectory.h"
 #include "tests/testing/temp_path.h"
 #include "transport/socket.h"
 
@@ -216,6 +217,62 @@ TEST(ActorPacingTest, AnActorWaitsForTheLearnersReceipts) {
   EXPECT_GT(service.counters().episodes_sent.load(), held);
   stop = true;
   actor_thread.join();
+}
+
+// Per (actor, incarnation) sequence numbers: a gap counts the episodes that never came; a
+// number taken already is a duplicate, counted and not learned from twice; an incarnation's
+// first episode, whatever its number, counts nothing lost (a learner that resumed cannot know
+// what its predecessor took).
+TEST(LearnerServiceTest, GapsAndDuplicatesAreCountedPerIncarnation) {
+  const TrainConfig config = SmallConfig();
+  learner::Learner learner(runner::GridConfigOf(config), runner::NetworkConfigOf(config),
+                           learner::LearnerConfig{}, 1);
+  zmq::context_t context;
+  learner::LearnerServiceConfig service_config;
+  service_config.batch_episodes = 64;  // no update: every episode stays in the batch
+  service_config.trajectory_endpoint = "inproc://sequence-traj";
+  service_config.weights_endpoint = "inproc://sequence-weights";
+  learner::LearnerService service(context, service_config, &learner);
+  std::atomic<bool> stop{false};
+  std::promise<void> bound;
+  std::thread learner_thread([&] {
+    service.Run(stop, [&](const std::string&, const std::string&) { bound.set_value(); });
+  });
+  ASSERT_EQ(bound.get_future().wait_for(std::chrono::seconds(30)), std::future_status::ready);
+
+  zmq::socket_t push = transport::MakeSocket(context, zmq::socket_type::push);
+  push.connect("inproc://sequence-traj");
+  const auto send = [&](int actor, uint64_t incarnation, uint64_t sequence) {
+    Envelope envelope;
+    envelope.set_protocol_version(PROTOCOL_VERSION_1);
+    TrajectoryMessage* m = envelope.mutable_trajectory();
+    m->mutable_stamp()->set_actor_id(actor);
+    m->mutable_stamp()->set_incarnation(incarnation);
+    m->mutable_stamp()->set_sequence(sequence);
+    *m->mutable_trajectory() = testing::PacingTrajectory(6);
+    m->mutable_behaviour_log_probs()->Swap(m->mutable_trajectory()->mutable_behaviour_log_probs());
+    ASSERT_TRUE(transport::SendFrame(push, envelope.SerializeAsString()));
+  };
+  send(1, 11, 0);
+  send(1, 11, 1);
+  send(1, 11, 1);  // a duplicate
+  send(1, 11, 3);  // 2 lost
+  send(1, 11, 2);  // too late: taken as a duplicate
+  send(2, 22, 7);  // first heard at 7: nothing lost
+  send(2, 22, 8);
+  send(1, 12, 0);  // actor 1's next incarnation starts afresh
+  const learner::LearnerServiceCounters& c = service.counters();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (c.received.load() < 8 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  stop = true;
+  learner_thread.join();
+  EXPECT_EQ(c.received.load(), 8u);
+  EXPECT_EQ(c.duplicates.load(), 2u);
+  EXPECT_EQ(c.lost.load(), 1u);
+  EXPECT_EQ(c.rejected.load(), 0u);
+  EXPECT_EQ(c.env_steps.load(), 0u);  // nothing learned yet: 6 episodes wait for a batch of 64
 }
 
 INSTANTIATE_TEST_SUITE_P(Transports, PipelineTest, ::testing::Values("inproc", "tcp"),
