@@ -12,7 +12,11 @@
 namespace rilo::actor {
 
 ActorService::ActorService(zmq::context_t& context, ActorServiceConfig config, Actor* actor)
-    : context_(context), config_(std::move(config)), actor_(actor), dropped_(RoleLogger("actor")) {}
+    : context_(context),
+      config_(std::move(config)),
+      actor_(actor),
+      dropped_(RoleLogger("actor")),
+      in_flight_limit_(static_cast<uint64_t>(std::max(config_.max_episodes_in_flight, 0))) {}
 
 bool ActorService::Apply(const zmq::message_t& frame) {
   Envelope envelope;
@@ -30,6 +34,9 @@ bool ActorService::Apply(const zmq::message_t& frame) {
     // A learner that has not heard from this incarnation (it just started, or restarted and
     // lost its queue) cannot be waited on for receipts: what was in flight is gone.
     if (!known) received_by_learner_ = actor_->next_sequence();
+    const uint64_t own = static_cast<uint64_t>(std::max(config_.max_episodes_in_flight, 0));
+    const uint32_t share = envelope.policy_update().in_flight_per_actor();
+    in_flight_limit_ = share > 0 && own > 0 ? std::min<uint64_t>(own, share) : own;
     counters_.unconfirmed.store(actor_->next_sequence() - received_by_learner_);
     try {
       if (actor_->ApplyUpdate(envelope.policy_update())) {
@@ -71,9 +78,7 @@ bool ActorService::WaitForFirstWeights(zmq::socket_t& weights, const std::atomic
 }
 
 bool ActorService::InFlightFull() const {
-  return config_.max_episodes_in_flight > 0 &&
-         actor_->next_sequence() - received_by_learner_ >=
-             static_cast<uint64_t>(config_.max_episodes_in_flight);
+  return in_flight_limit_ > 0 && actor_->next_sequence() - received_by_learner_ >= in_flight_limit_;
 }
 
 void ActorService::WaitForReceipts(zmq::socket_t& weights, const std::atomic<bool>& stop,

@@ -36,7 +36,9 @@ struct ActorServiceConfig {
   // messages) before the actor waits (0: no bound). Between processes the queue to the
   // learner holds many more small episodes than its high-water marks say (ZeroMQ's batching
   // and the kernel's buffers count bytes, not messages): without this credit an actor runs
-  // far ahead of the learner, which then drops its episodes as stale.
+  // far ahead of the learner, which then drops its episodes as stale. When the learner
+  // publishes a share of its queue per actor (PolicyUpdate.in_flight_per_actor) and that is
+  // smaller, the share holds: many actors then keep no more in flight than one would.
   int max_episodes_in_flight = 0;
   // Receipts that do not move for this long while the actor waits on them: the episodes in
   // flight are taken as lost (logged) and the actor acts on.
@@ -85,6 +87,8 @@ class ActorService {
   ActorServiceCounters counters_;
   RateLimitedLog dropped_;            // weights messages it could not use
   uint64_t received_by_learner_ = 0;  // this incarnation's episodes, per the newest receipt
+  // max_episodes_in_flight, or the learner's smaller share of it (in_flight_per_actor).
+  uint64_t in_flight_limit_ = 0;
 };
 
 }  // namespace rilo::actor

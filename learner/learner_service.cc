@@ -1,5 +1,6 @@
 #include "learner/learner_service.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -34,6 +35,14 @@ void LearnerService::Publish(zmq::socket_t& weights) {
     r->set_incarnation(key.second);
     r->set_next_sequence(next);
   }
+  if (config_.in_flight_episodes > 0) {
+    const auto since = std::chrono::steady_clock::now() - config_.active_window;
+    int active = 0;
+    for (const auto& [key, heard] : last_heard_) active += heard >= since;
+    const int share = (config_.in_flight_episodes + std::max(active, 1) - 1) / std::max(active, 1);
+    envelope.mutable_policy_update()->set_in_flight_per_actor(
+        static_cast<uint32_t>(std::max(share, 1)));
+  }
   // PUB never blocks: a subscriber too slow to take it simply gets a later version.
   if (transport::SendFrame(weights, envelope.SerializeAsString())) ++counters_.published;
   counters_.version.store(learner_->version());
@@ -57,6 +66,7 @@ bool LearnerService::TakeSubscriptions(zmq::socket_t& weights) {
 LearnerService::Verdict LearnerService::Admit(const TrajectoryMessage& m, std::string* why) {
   const auto key = std::make_pair(m.stamp().actor_id(), m.stamp().incarnation());
   const auto [it, fresh] = next_sequence_.try_emplace(key, 0);
+  last_heard_[key] = std::chrono::steady_clock::now();
   const uint64_t sequence = m.stamp().sequence();
   // One incarnation's episodes arrive in order (one connection, one path), so a number below
   // the next expected one has been taken already: learning from it twice would weigh it double.
@@ -142,9 +152,10 @@ void LearnerService::Run(
     std::string why;
     const Verdict verdict = Admit(envelope.trajectory(), &why);
     if (verdict == Verdict::kReject || verdict == Verdict::kDuplicate) {
-      dropped.Warn(verdict == Verdict::kDuplicate ? "dropped a trajectory" : "rejected a trajectory",
-                   transport::DescribeStamp(envelope.trajectory().stamp()) + ", from " +
-                       transport::PeerOf(*frame) + ": " + why);
+      dropped.Warn(
+          verdict == Verdict::kDuplicate ? "dropped a trajectory" : "rejected a trajectory",
+          transport::DescribeStamp(envelope.trajectory().stamp()) + ", from " +
+              transport::PeerOf(*frame) + ": " + why);
       continue;
     }
     if (verdict == Verdict::kStale) {

@@ -35,6 +35,11 @@ struct LearnerServiceConfig {
   // Episodes acted by weights more than this many versions old are dropped (and counted):
   // V-trace corrects small lags, very stale data is not worth learning from.
   int64_t max_policy_lag = 20;
+  // Episodes in flight from all actors together, shared evenly among the incarnations heard
+  // from within `active_window` and published as PolicyUpdate.in_flight_per_actor (0: none
+  // published; the actors keep their own bound).
+  int in_flight_episodes = 0;
+  std::chrono::milliseconds active_window{10000};
   // While only stale trajectories arrive, the weights are re-published at most this often;
   // after `stale_warning` of nothing but stale traffic the learner logs a warning.
   std::chrono::milliseconds stale_republish_interval{100};
@@ -101,8 +106,9 @@ class LearnerService {
   UpdateCallback on_update_;
   LearnerServiceCounters counters_;
   std::atomic<bool> stop_requested_{false};
-  // Next expected sequence number per (actor id, incarnation).
+  // Next expected sequence number per (actor id, incarnation), and when it was last heard from.
   std::map<std::pair<int, uint64_t>, uint64_t> next_sequence_;
+  std::map<std::pair<int, uint64_t>, std::chrono::steady_clock::time_point> last_heard_;
 };
 
 }  // namespace rilo::learner

@@ -25,7 +25,8 @@ struct RoleEndpoints {
   std::string weights;              // the learner binds; actors connect
   std::chrono::milliseconds peer_timeout{0};  // 0: wait forever
   // Actors: episodes sent and not yet received by the learner before an actor waits
-  // (actor_service.h; 0: no bound, as inproc's queue bounds itself).
+  // (actor_service.h; 0: no bound, as inproc's queue bounds itself). The learner shares the
+  // same number among all the actors it hears from (PolicyUpdate.in_flight_per_actor).
   int max_episodes_in_flight = 0;
 
   // deployment.bind_host: what a binding role puts in place of a tcp:// endpoint's host
@@ -46,10 +47,10 @@ struct RoleEndpoints {
 RoleEndpoints InprocEndpoints(bool imitation);
 
 // The deployment's endpoints for role processes, with the run folder `out` for the default
-// ipc:// sockets (<out>/sockets/NAME). Each actor keeps at most two batches in flight: one
-// fills the learner's next batch while it trains on the one before. Throws InputError
-// naming the field for an endpoint that is not ipc://PATH or tcp://HOST:PORT, or an ipc path longer
-// than the system allows.
+// ipc:// sockets (<out>/sockets/NAME). The actors keep at most two batches in flight, all
+// together: one fills the learner's next batch while it trains on the one before. Throws
+// InputError naming the field for an endpoint that is not ipc://PATH or tcp://HOST:PORT, or an
+// ipc path longer than the system allows.
 RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out);
 
 // The roles' socket options: a trajectory queue of half a batch at each end keeps the policy

@@ -21,10 +21,12 @@ std::vector<std::string> ScoreColumns() {
   return {"d_loss", "d_expert_accuracy", "d_learner_accuracy", "mu_mean", "mu_stddev"};
 }
 
-// A discriminator process's own rows, one per D update.
-std::vector<std::string> ProcessMetricsColumns() {
+// A discriminator process's own rows, one per D update, then its message counters.
+std::vector<std::string> ProcessMetricsColumns(const CounterColumns& messages) {
   std::vector<std::string> columns = ScoreColumns();
   columns.insert(columns.end(), {"imitation_reward", "scored", "passed"});
+  const std::vector<std::string> counted = messages.columns();
+  columns.insert(columns.end(), counted.begin(), counted.end());
   return columns;
 }
 
@@ -58,7 +60,7 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
     std::filesystem::create_directories(metrics_dir);
     // A resume drops rows past the restored D (written after its last checkpoint).
     metrics_ = std::make_unique<MetricsWriter>(
-        metrics_dir.string(), ProcessMetricsColumns(),
+        metrics_dir.string(), ProcessMetricsColumns(message_columns_),
         resume ? static_cast<int64_t>(discriminator_->updates()) : -1);
   }
   discriminator::DiscriminatorServiceConfig service_config;
@@ -78,13 +80,21 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
           latest_ = m;
         }
         if (metrics_) {
-          metrics_->Write(
-              discriminator_->updates(),
-              {m.loss, m.expert_accuracy, m.learner_accuracy, m.mean_mu, m.stddev_mu,
-               m.imitation_reward, static_cast<double>(m.scored), static_cast<double>(m.passed)});
+          std::vector<double> row = {m.loss,
+                                     m.expert_accuracy,
+                                     m.learner_accuracy,
+                                     m.mean_mu,
+                                     m.stddev_mu,
+                                     m.imitation_reward,
+                                     static_cast<double>(m.scored),
+                                     static_cast<double>(m.passed)};
+          message_columns_.Append(&row);
+          metrics_->Write(discriminator_->updates(), row);
         }
         if (discriminator_->updates() % checkpoint_every_ == 0) Checkpoint();
       });
+  const discriminator::DiscriminatorServiceCounters& c = service_->counters();
+  message_columns_.Bind({&c.received, &c.malformed, &c.rejected, &c.forwarded});
 }
 
 DiscriminatorStage::~DiscriminatorStage() {

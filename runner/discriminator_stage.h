@@ -23,6 +23,7 @@
 #include "discriminator_service/discriminator.h"
 #include "discriminator_service/discriminator_service.h"
 #include "rilo/train_config.pb.h"
+#include "runner/counter_columns.h"
 #include "runner/deployment.h"
 #include "runner/learner_stage.h"
 #include "runner/stream_recorder.h"
@@ -88,6 +89,8 @@ class DiscriminatorStage {
   mutable std::mutex mutex_;
   discriminator::ScoreMetrics latest_;
   std::unique_ptr<MetricsWriter> metrics_;  // a discriminator process's own rows
+  // Its intake counters in those rows (bound once the service exists).
+  CounterColumns message_columns_{{"received", "malformed", "rejected", "forwarded"}};
   TrainConfig config_;
   std::filesystem::path out_;
   std::unique_ptr<StreamRecorder> recorder_;  // made by Start

@@ -126,6 +126,7 @@ void LearnerStage::OnUpdate(const learner::UpdateMetrics& m) {
                              static_cast<double>(m.max_policy_lag)};
   if (!config_.demos().empty()) row.insert(row.end(), {m.tau_rate, m.mean_imitation_return});
   if (extra_.append) extra_.append(&row);
+  message_columns_.Append(&row);
   metrics_->Write(m.version, row);
   if (m.version % config_.checkpoint_every() == 0) Checkpoint();
   if (progress_ && progress_->Due()) {
@@ -142,6 +143,8 @@ void LearnerStage::Start(zmq::context_t& context, const transport::SocketOptions
   extra_ = std::move(extra);
   std::vector<std::string> columns = LearnerColumns(!config_.demos().empty());
   columns.insert(columns.end(), extra_.columns.begin(), extra_.columns.end());
+  const std::vector<std::string> message_columns = message_columns_.columns();
+  columns.insert(columns.end(), message_columns.begin(), message_columns.end());
   metrics_ =
       std::make_unique<MetricsWriter>(out_.string(), columns, resume_ ? learner_->version() : -1);
   if (progress) {
@@ -159,6 +162,9 @@ void LearnerStage::Start(zmq::context_t& context, const transport::SocketOptions
   service_config.trajectory_endpoint = endpoints.BindAddress(endpoints.learner_trajectories());
   service_config.weights_endpoint = endpoints.BindAddress(endpoints.weights);
   service_config.peer_timeout = endpoints.peer_timeout;
+  // One actor's bound, shared among all of them: more actors keep no more in flight (and so
+  // add no policy lag) than one does.
+  service_config.in_flight_episodes = endpoints.max_episodes_in_flight;
   // What the learner learns from: the actors' episodes, or the discriminator's scored ones.
   recorder_ = StreamRecorder::For(
       config_, out_, endpoints.imitation ? kRecordScoredTrajectories : kRecordLearnerTrajectories,
@@ -169,6 +175,8 @@ void LearnerStage::Start(zmq::context_t& context, const transport::SocketOptions
   service_ = std::make_unique<learner::LearnerService>(
       context, service_config, learner_.get(),
       [this](const learner::UpdateMetrics& m) { OnUpdate(m); });
+  const learner::LearnerServiceCounters& c = service_->counters();
+  message_columns_.Bind({&c.received, &c.malformed, &c.rejected, &c.stale, &c.lost, &c.duplicates});
 
   // true once bound; false when the service failed before binding.
   auto bound = std::make_shared<std::promise<bool>>();

@@ -25,6 +25,7 @@
 #include "learner/learner.h"
 #include "learner/learner_service.h"
 #include "rilo/train_config.pb.h"
+#include "runner/counter_columns.h"
 #include "runner/deployment.h"
 #include "runner/training_run.h"
 #include "transport/socket.h"
@@ -100,6 +101,9 @@ class LearnerStage {
   std::string resumed_from_;
   std::chrono::steady_clock::time_point start_;
   ExtraMetrics extra_;
+  // The service's intake counters, per row (bound once the service exists).
+  CounterColumns message_columns_{
+      {"received", "malformed", "rejected", "stale", "lost", "duplicates"}};
   std::unique_ptr<MetricsWriter> metrics_;
   std::unique_ptr<ProgressReporter> progress_;
   std::unique_ptr<StreamRecorder> recorder_;  // what the learner learns from, when recorded

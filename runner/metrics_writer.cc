@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "common/check.h"
 #include "common/error.h"
@@ -62,6 +64,48 @@ void TrimEvents(const std::string& path, int64_t last_step) {
   if (dropped > 0 || !reader.report().clean()) WriteFileAtomically(path, kept);
 }
 
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> fields;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    fields.push_back(line.substr(start, comma == std::string::npos ? comma : comma - start));
+    if (comma == std::string::npos) return fields;
+    start = comma + 1;
+  }
+}
+
+// A metrics.csv written by an older rilo lacks the columns added since (the message counters,
+// say). When every old column is among the new ones, in the same order, the file gets the new
+// header and "nan" (not known then) in the old rows' new columns, so the run resumes. Returns
+// false, touching nothing, when the old columns do not fit that way.
+bool AddNewColumns(const std::string& path, const std::string& old_header,
+                   const std::string& new_header) {
+  const std::vector<std::string> old_columns = SplitCsvLine(old_header);
+  const std::vector<std::string> new_columns = SplitCsvLine(new_header);
+  std::vector<int> source(new_columns.size(), -1);  // for each new column, its old index
+  size_t next_old = 0;
+  for (size_t i = 0; i < new_columns.size() && next_old < old_columns.size(); ++i) {
+    if (new_columns[i] == old_columns[next_old]) source[i] = static_cast<int>(next_old++);
+  }
+  if (next_old != old_columns.size()) return false;
+  std::ifstream in(path);
+  std::string line, rewritten = new_header + "\n";
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const std::vector<std::string> fields = SplitCsvLine(line);
+    if (fields.size() != old_columns.size()) return false;  // a torn row: leave it to the reader
+    for (size_t i = 0; i < new_columns.size(); ++i) {
+      if (i > 0) rewritten += ",";
+      rewritten += source[i] >= 0 ? fields[static_cast<size_t>(source[i])] : "nan";
+    }
+    rewritten += "\n";
+  }
+  WriteFileAtomically(path, rewritten);
+  return true;
+}
+
 }  // namespace
 
 MetricsWriter::MetricsWriter(const std::string& dir, std::vector<std::string> columns,
@@ -76,7 +120,7 @@ MetricsWriter::MetricsWriter(const std::string& dir, std::vector<std::string> co
     for (const std::string& c : columns_) header += "," + c;
     std::ifstream in(csv_path);
     std::getline(in, old);
-    if (old != header) {
+    if (old != header && !AddNewColumns(csv_path.string(), old, header)) {
       throw InputError(csv_path.string() + " has the columns \"" + old +
                        "\"; this session writes \"" + header +
                        "\" (another kind of run?); resume the run as it was started");

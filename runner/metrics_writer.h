@@ -20,9 +20,10 @@ class MetricsWriter {
   // (resumed_step < 0) starts a new metrics.csv. A resumed run continues the existing one
   // after dropping its rows past `resumed_step`: a run killed between checkpoints wrote rows
   // for updates that the resumed run does again, and a step must not appear twice. The
-  // earlier runs' TensorBoard event files are trimmed the same way. Throws InputError when the
-  // existing metrics.csv has other columns. A NaN value is written to the CSV as "nan" and
-  // left out of the TensorBoard event (not known in that row).
+  // earlier runs' TensorBoard event files are trimmed the same way. An existing metrics.csv
+  // from before columns were added (its columns all among `columns`, in order) gets the new
+  // ones, "nan" in its old rows. Throws InputError when it has other columns. A NaN value is
+  // written to the CSV as "nan" and left out of the TensorBoard event (not known in that row).
   MetricsWriter(const std::string& dir, std::vector<std::string> columns, int64_t resumed_step);
   ~MetricsWriter();
   MetricsWriter(const MetricsWriter&) = delete;

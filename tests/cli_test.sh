@@ -137,6 +137,13 @@ expect_ok train "${small[@]}" --steps 3000 --out "$run"
 rows=$(($(wc -l <"$run/metrics.csv") - 1))
 [ "$rows" -ge 3 ] && ok || bad "metrics.csv has $rows rows"
 head -1 "$run/metrics.csv" | grep -q "^step,env_steps" && ok || bad "metrics.csv header"
+# The learner's message counters per row: what arrived since the row before. Every episode
+# learned from arrived, so the rows' sum of received covers the sum of episodes.
+awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) {if ($i == "msgs_received") r = i; if ($i == "episodes") e = i;
+                                             if ($i == "msgs_malformed") m = i}; next}
+         {received += $r; episodes += $e; malformed += $m}
+         END {exit !(r > 0 && received >= episodes && episodes > 0 && malformed == 0)}' \
+  "$run/metrics.csv" && ok || bad "msgs_received in metrics.csv: $(head -1 "$run/metrics.csv")"
 expect_fail "--force" train "${small[@]}" --steps 500 --out "$run"
 # The TensorBoard event file holds one event per metrics row, plus the version event.
 events=$(ls "$run"/events.out.tfevents.* | head -1)

@@ -12,6 +12,7 @@
 #include <future>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -145,78 +146,109 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
 // An actor with a bound on episodes in flight stops sending when the learner's receipts fall
 // behind by that many, however fast its episodes are taken off the socket, and goes on once a
 // receipt catches up. (Without the bound it would send as fast as it acts.)
-TEST(ActorPacingTest, AnActorWaitsForTheLearnersReceipts) {
-  const TrainConfig config = SmallConfig();
-  const env::GridConfig grid = runner::GridConfigOf(config);
-  const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
-  learner::Learner learner(grid, network, learner::LearnerConfig{}, 1);
+// One actor bounded to `in_flight` episodes, fed weights and receipts by hand: `Drain` takes
+// its episodes off the socket for a while, publishing the weights every 20 ms with a receipt
+// for `receipt` episodes (none before the actor is known) and the learner's share per actor.
+class PacingHarness {
+ public:
+  explicit PacingHarness(int in_flight, const std::string& name)
+      : config_(SmallConfig()),
+        network_(runner::NetworkConfigOf(config_)),
+        learner_(runner::GridConfigOf(config_), network_, learner::LearnerConfig{}, 1),
+        trajectories_(transport::MakeSocket(context_, zmq::socket_type::pull)),
+        weights_(transport::MakeSocket(context_, zmq::socket_type::pub)),
+        actor_(runner::ActorConfigOf(config_, 5), network_) {
+    actor::ActorServiceConfig service_config;
+    service_config.trajectory_endpoint = transport::Bind(trajectories_, "inproc://" + name + "-t");
+    service_config.weights_endpoint = transport::Bind(weights_, "inproc://" + name + "-w");
+    service_config.max_episodes_in_flight = in_flight;
+    service_config.lost_in_flight_after = std::chrono::minutes(5);
+    service_ = std::make_unique<actor::ActorService>(context_, service_config, &actor_);
+    thread_ = std::thread([this] { service_->Run(stop_); });
+  }
+  ~PacingHarness() {
+    stop_ = true;
+    thread_.join();
+  }
 
-  zmq::context_t context;
-  zmq::socket_t trajectories = transport::MakeSocket(context, zmq::socket_type::pull);
-  zmq::socket_t weights = transport::MakeSocket(context, zmq::socket_type::pub);
-  const std::string trajectory_endpoint = transport::Bind(trajectories, "inproc://pacing-traj");
-  const std::string weights_endpoint = transport::Bind(weights, "inproc://pacing-weights");
-  constexpr int kInFlight = 8;
-  actor::ActorConfig actor_config = runner::ActorConfigOf(config, 5);
-  actor::Actor actor(actor_config, network);
-  actor::ActorServiceConfig service_config;
-  service_config.trajectory_endpoint = trajectory_endpoint;
-  service_config.weights_endpoint = weights_endpoint;
-  service_config.max_episodes_in_flight = kInFlight;
-  service_config.lost_in_flight_after = std::chrono::minutes(5);
-  actor::ActorService service(context, service_config, &actor);
-  std::atomic<bool> stop{false};
-  std::thread actor_thread([&] { service.Run(stop); });
-
-  // Publishes the weights with a receipt for the actor's incarnation (none before it is known).
-  auto publish = [&](const Stamp* receipt_for, uint64_t next_sequence) {
-    Envelope envelope;
-    envelope.set_protocol_version(PROTOCOL_VERSION_1);
-    learner.MakePolicyUpdate(envelope.mutable_policy_update());
-    if (receipt_for != nullptr) {
-      Receipt* r = envelope.mutable_policy_update()->add_receipts();
-      r->set_actor_id(receipt_for->actor_id());
-      r->set_incarnation(receipt_for->incarnation());
-      r->set_next_sequence(next_sequence);
-    }
-    transport::SendFrame(weights, envelope.SerializeAsString());
-  };
-  transport::ReceiveCounters receive;
-  Envelope got;
-  Stamp stamp;
-  uint64_t taken = 0;
-  // Drains the trajectory socket for `seconds`, publishing the receipt every 20 ms.
-  auto drain = [&](double seconds, uint64_t receipt) {
+  void Drain(double seconds, uint64_t receipt, uint32_t share = 0) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
     while (std::chrono::steady_clock::now() < until) {
-      publish(taken > 0 ? &stamp : nullptr, receipt);
+      Envelope envelope;
+      envelope.set_protocol_version(PROTOCOL_VERSION_1);
+      learner_.MakePolicyUpdate(envelope.mutable_policy_update());
+      envelope.mutable_policy_update()->set_in_flight_per_actor(share);
+      if (taken_ > 0) {
+        Receipt* r = envelope.mutable_policy_update()->add_receipts();
+        r->set_actor_id(stamp_.actor_id());
+        r->set_incarnation(stamp_.incarnation());
+        r->set_next_sequence(receipt);
+      }
+      transport::SendFrame(weights_, envelope.SerializeAsString());
       zmq::message_t frame;
-      while (trajectories.recv(frame, zmq::recv_flags::dontwait)) {
+      while (trajectories_.recv(frame, zmq::recv_flags::dontwait)) {
+        Envelope got;
         ASSERT_TRUE(got.ParseFromArray(frame.data(), static_cast<int>(frame.size())));
-        stamp = got.trajectory().stamp();
-        ++taken;
+        stamp_ = got.trajectory().stamp();
+        ++taken_;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-  };
-  drain(1.0, 0);
-  ASSERT_GT(taken, 0u) << "the actor sent nothing";
+  }
+  uint64_t taken() const { return taken_; }
+  const actor::ActorServiceCounters& counters() const { return service_->counters(); }
+
+ private:
+  TrainConfig config_;
+  model::PolicyNetworkConfig network_;
+  learner::Learner learner_;
+  zmq::context_t context_;
+  zmq::socket_t trajectories_;
+  zmq::socket_t weights_;
+  actor::Actor actor_;
+  std::unique_ptr<actor::ActorService> service_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  Stamp stamp_;
+  uint64_t taken_ = 0;
+};
+
+TEST(ActorPacingTest, AnActorWaitsForTheLearnersReceipts) {
+  constexpr int kInFlight = 8;
+  PacingHarness h(kInFlight, "pacing");
+  h.Drain(1.0, 0);
+  ASSERT_GT(h.taken(), 0u) << "the actor sent nothing";
   // From here a receipt for its first episode only: it may send at most kInFlight beyond it,
   // plus the episodes of the step in progress when it noticed (one per environment), beyond
   // what it had sent while the learner did not know it. Unpaced, it sends hundreds a second.
-  const uint64_t before = service.counters().episodes_sent.load();
-  drain(1.5, 1);
-  const uint64_t held = service.counters().episodes_sent.load();
+  const uint64_t before = h.counters().episodes_sent.load();
+  h.Drain(1.5, 1);
+  const uint64_t held = h.counters().episodes_sent.load();
   EXPECT_LE(held, std::max<uint64_t>(before, 1u + kInFlight) + 8u)
       << "sent past the bound while the receipts stood still";
-  EXPECT_GT(service.counters().paced.load(), 0u);
-  drain(0.5, 1);
-  EXPECT_EQ(service.counters().episodes_sent.load(), held) << "sent more without a receipt";
+  EXPECT_GT(h.counters().paced.load(), 0u);
+  h.Drain(0.5, 1);
+  EXPECT_EQ(h.counters().episodes_sent.load(), held) << "sent more without a receipt";
   // Receipts catch up: it acts on.
-  drain(1.0, held);
-  EXPECT_GT(service.counters().episodes_sent.load(), held);
-  stop = true;
-  actor_thread.join();
+  h.Drain(1.0, held);
+  EXPECT_GT(h.counters().episodes_sent.load(), held);
+}
+
+// The learner's share per actor, when smaller than the actor's own bound, is the bound: with
+// many actors each keeps only its part of the learner's queue in flight.
+TEST(ActorPacingTest, TheLearnersShareBoundsAnActorBelowItsOwnBound) {
+  constexpr int kOwn = 40;
+  constexpr uint32_t kShare = 2;
+  PacingHarness h(kOwn, "share");
+  h.Drain(1.0, 0, kShare);
+  ASSERT_GT(h.taken(), 0u) << "the actor sent nothing";
+  const uint64_t sent = h.counters().episodes_sent.load();
+  h.Drain(1.5, sent, kShare);  // a receipt for all it sent, then standing still
+  const uint64_t held = h.counters().episodes_sent.load();
+  // At most the share beyond the receipt, plus the rest of the step it noticed in (8 envs);
+  // its own bound would let it send 40.
+  EXPECT_GT(held, sent);
+  EXPECT_LE(held, sent + kShare + 8u) << "sent past the learner's share";
 }
 
 // Per (actor, incarnation) sequence numbers: a gap counts the episodes that never came; a
@@ -232,6 +264,7 @@ TEST(LearnerServiceTest, GapsAndDuplicatesAreCountedPerIncarnation) {
   service_config.batch_episodes = 64;  // no update: every episode stays in the batch
   service_config.trajectory_endpoint = "inproc://sequence-traj";
   service_config.weights_endpoint = "inproc://sequence-weights";
+  service_config.in_flight_episodes = 10;  // shared by the incarnations heard from
   learner::LearnerService service(context, service_config, &learner);
   std::atomic<bool> stop{false};
   std::promise<void> bound;
@@ -266,6 +299,21 @@ TEST(LearnerServiceTest, GapsAndDuplicatesAreCountedPerIncarnation) {
   while (c.received.load() < 8 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  // Three incarnations heard from: each may keep ceil(10 / 3) = 4 in flight. (The learner
+  // publishes again every second; a subscriber joining now is answered at once.)
+  zmq::socket_t sub = transport::MakeSocket(context, zmq::socket_type::sub);
+  sub.set(zmq::sockopt::subscribe, "");
+  sub.connect("inproc://sequence-weights");
+  uint32_t share = 0;
+  while (share != 4 && std::chrono::steady_clock::now() < deadline) {
+    transport::ReceiveCounters receive;
+    if (std::optional<zmq::message_t> frame = transport::ReceiveFrame(sub, &receive)) {
+      Envelope update;
+      ASSERT_TRUE(update.ParseFromArray(frame->data(), static_cast<int>(frame->size())));
+      share = update.policy_update().in_flight_per_actor();
+    }
+  }
+  EXPECT_EQ(share, 4u);
   stop = true;
   learner_thread.join();
   EXPECT_EQ(c.received.load(), 8u);

@@ -207,6 +207,26 @@ TEST_F(TrainingRunTest, AResumeWithOtherMetricsColumnsIsRefused) {
   EXPECT_EQ(ReadFileToString((fs::path(dir_) / "metrics.csv").string()), before);
 }
 
+// A run from before columns were added resumes: its rows get "nan" where the new columns were
+// not known yet, and the new rows follow under the new header.
+TEST_F(TrainingRunTest, AResumeAddsNewColumnsToAnOlderMetricsFile) {
+  fs::create_directories(dir_);
+  {
+    runner::MetricsWriter first(dir_, {"loss", "d_loss"}, -1);
+    first.Write(1, {0.5, 0.75});
+    first.Write(2, {0.25, 0.5});
+    first.Flush();
+  }
+  {
+    runner::MetricsWriter second(dir_, {"loss", "received", "d_loss", "lost"}, 2);
+    second.Write(3, {0.125, 16, 0.25, 0});
+    second.Flush();
+  }
+  EXPECT_EQ(ReadFileToString((fs::path(dir_) / "metrics.csv").string()),
+            "step,loss,received,d_loss,lost\n1,0.5,nan,0.75,nan\n2,0.25,nan,0.5,nan\n"
+            "3,0.125,16,0.25,0\n");
+}
+
 TEST_F(TrainingRunTest, SessionsInTheSameSecondEachGetAnEventFile) {
   fs::create_directories(dir_);
   const std::vector<std::string> columns = {"loss"};
