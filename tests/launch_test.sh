@@ -16,15 +16,9 @@ extra_cleanup() { pkill -KILL -f "rilo .*--out $tmp/" 2>/dev/null; }
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
 
-cat >"$tmp/small.pbtxt" <<'CONFIG'
-env: "grid-f"
-moves: "king"
-size: 7
-channels: 4
-hidden: 16
-batch_episodes: 8
-envs_per_actor: 8
-CONFIG
+# shellcheck source=tests/testing/small_job.sh
+. "$here/testing/small_job.sh"
+small_config "$tmp/small.pbtxt"
 
 # A short job: budget reached, exit 0, where things are said.
 "$launch" "$tmp/small.pbtxt" --out "$tmp/job" --actors 2 --rilo "$rilo" -- --steps 3000 >"$tmp/job.log" 2>&1 &

@@ -82,17 +82,10 @@ ip netns exec "${hosts[2]}" bash -c "$(declare -f reachable); reachable $learner
   bad "host 3 cannot reach $learner_host"
 
 "$rilo" keys "$tmp/keys" >/dev/null || bad "rilo keys failed"
-cat >"$tmp/small.pbtxt" <<'CONFIG'
-env: "grid-f"
-moves: "king"
-size: 7
-channels: 4
-hidden: 16
-batch_episodes: 8
-envs_per_actor: 8
-CONFIG
-"$rilo" demos --env grid-f --size 7 --moves 4-way --expert planner --episodes 100 --seed 1 \
-  --out "$tmp/demos.tfrecord" --quiet >/dev/null
+# shellcheck source=tests/testing/small_job.sh
+. "$here/testing/small_job.sh"
+small_config "$tmp/small.pbtxt"
+small_demos "$tmp/demos.tfrecord"
 job_flags=(--demos "$tmp/demos.tfrecord" --method csd --disc-batch 8 --peer-timeout 5
   --trajectories-endpoint "tcp://$learner_host:5601" --scored-endpoint "tcp://$learner_host:5602"
   --weights-endpoint "tcp://$learner_host:5603" --bind-host "$learner_host"

@@ -29,17 +29,10 @@ if ! slurm_cluster_start "$tmp/cluster"; then
 fi
 echo "a single-node SLURM cluster on $(hostname -s): $SLURM_CONF"
 
-cat >"$tmp/small.pbtxt" <<'CONFIG'
-env: "grid-f"
-moves: "king"
-size: 7
-channels: 4
-hidden: 16
-batch_episodes: 8
-envs_per_actor: 8
-CONFIG
-"$rilo" demos --env grid-f --size 7 --moves 4-way --expert planner --episodes 100 --seed 1 \
-  --out "$tmp/demos.tfrecord" --quiet >/dev/null
+# shellcheck source=tests/testing/small_job.sh
+. "$here/testing/small_job.sh"
+small_config "$tmp/small.pbtxt"
+small_demos "$tmp/demos.tfrecord"
 imitation=(--demos "$tmp/demos.tfrecord" --method csd --disc-batch 8 --peer-timeout 30)
 sbatch_file="$repo/deploy/slurm/rilo.sbatch"
 
