@@ -39,7 +39,6 @@ die() {
 here=${RILO_HOME:-${SLURM_SUBMIT_DIR:-$PWD}}
 [ -x "$here/deploy/launch.sh" ] ||
   die "no deploy/launch.sh under $here: submit from the rilo checkout or set RILO_HOME to it"
-[ -n "${SLURM_JOB_ID:-}" ] || die "run it with sbatch (no SLURM_JOB_ID here)"
 
 config="" out="" resume=0 per_node=1 port="" rilo="$here/build/bin/rilo"
 flags=()
@@ -56,6 +55,7 @@ while [ $# -gt 0 ]; do
     *) [ -z "$config" ] || die "one CONFIG only (got $config and $1)"; config=$1; shift ;;
   esac
 done
+[ -n "${SLURM_JOB_ID:-}" ] || die "run it with sbatch (no SLURM_JOB_ID here; see --help)"
 [ -n "$out" ] || die "--out RUN is required (or --resume RUN)"
 if ! [[ "$per_node" =~ ^[0-9]+$ ]] || [ "$per_node" -lt 1 ] || [ "$per_node" -gt 64 ]; then
   die "--actors-per-node $per_node is invalid; accepted: 1 to 64"
