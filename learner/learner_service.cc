@@ -29,6 +29,15 @@ void LearnerService::Publish(zmq::socket_t& weights) {
   Envelope envelope;
   envelope.set_protocol_version(PROTOCOL_VERSION_1);
   learner_->MakePolicyUpdate(envelope.mutable_policy_update());
+  const auto now = std::chrono::steady_clock::now();
+  for (auto it = last_heard_.begin(); it != last_heard_.end();) {
+    if (now - it->second > config_.forget_after) {
+      next_sequence_.erase(it->first);
+      it = last_heard_.erase(it);
+    } else {
+      ++it;
+    }
+  }
   for (const auto& [key, next] : next_sequence_) {
     Receipt* r = envelope.mutable_policy_update()->add_receipts();
     r->set_actor_id(key.first);
@@ -36,7 +45,7 @@ void LearnerService::Publish(zmq::socket_t& weights) {
     r->set_next_sequence(next);
   }
   if (config_.in_flight_episodes > 0) {
-    const auto since = std::chrono::steady_clock::now() - config_.active_window;
+    const auto since = now - config_.active_window;
     int active = 0;
     for (const auto& [key, heard] : last_heard_) active += heard >= since;
     const int share = (config_.in_flight_episodes + std::max(active, 1) - 1) / std::max(active, 1);

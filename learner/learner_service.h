@@ -40,6 +40,10 @@ struct LearnerServiceConfig {
   // published; the actors keep their own bound).
   int in_flight_episodes = 0;
   std::chrono::milliseconds active_window{10000};
+  // An incarnation not heard from for this long is forgotten: no receipt for it any more, and
+  // should it come back it starts afresh (nothing counted lost). Without it, a job whose
+  // actors are restarted for days would grow every weights message by a receipt per restart.
+  std::chrono::milliseconds forget_after{std::chrono::minutes(10)};
   // While only stale trajectories arrive, the weights are re-published at most this often;
   // after `stale_warning` of nothing but stale traffic the learner logs a warning.
   std::chrono::milliseconds stale_republish_interval{100};

@@ -323,6 +323,61 @@ TEST(LearnerServiceTest, GapsAndDuplicatesAreCountedPerIncarnation) {
   EXPECT_EQ(c.env_steps.load(), 0u);  // nothing learned yet: 6 episodes wait for a batch of 64
 }
 
+// Incarnations that went quiet are forgotten after forget_after: their receipts leave the
+// weights messages (which would otherwise grow by one per actor restart, for ever).
+TEST(LearnerServiceTest, QuietIncarnationsLeaveTheReceipts) {
+  const TrainConfig config = SmallConfig();
+  learner::Learner learner(runner::GridConfigOf(config), runner::NetworkConfigOf(config),
+                           learner::LearnerConfig{}, 1);
+  zmq::context_t context;
+  learner::LearnerServiceConfig service_config;
+  service_config.batch_episodes = 64;
+  service_config.trajectory_endpoint = "inproc://forget-traj";
+  service_config.weights_endpoint = "inproc://forget-weights";
+  service_config.forget_after = std::chrono::seconds(3);
+  learner::LearnerService service(context, service_config, &learner);
+  std::atomic<bool> stop{false};
+  std::promise<void> bound;
+  std::thread learner_thread([&] {
+    service.Run(stop, [&](const std::string&, const std::string&) { bound.set_value(); });
+  });
+  ASSERT_EQ(bound.get_future().wait_for(std::chrono::seconds(30)), std::future_status::ready);
+  zmq::socket_t push = transport::MakeSocket(context, zmq::socket_type::push);
+  push.connect("inproc://forget-traj");
+  Envelope envelope;
+  envelope.set_protocol_version(PROTOCOL_VERSION_1);
+  TrajectoryMessage* m = envelope.mutable_trajectory();
+  m->mutable_stamp()->set_actor_id(3);
+  m->mutable_stamp()->set_incarnation(33);
+  *m->mutable_trajectory() = testing::PacingTrajectory(6);
+  m->mutable_behaviour_log_probs()->Swap(m->mutable_trajectory()->mutable_behaviour_log_probs());
+  ASSERT_TRUE(transport::SendFrame(push, envelope.SerializeAsString()));
+
+  zmq::socket_t sub = transport::MakeSocket(context, zmq::socket_type::sub);
+  sub.set(zmq::sockopt::subscribe, "");
+  sub.connect("inproc://forget-weights");
+  // The receipts of the newest weights message, read for up to `seconds`.
+  const auto receipts_within = [&](double seconds, int want) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    int receipts = -1;
+    while (receipts != want && std::chrono::steady_clock::now() < until) {
+      transport::ReceiveCounters receive;
+      if (std::optional<zmq::message_t> frame = transport::ReceiveFrame(sub, &receive)) {
+        Envelope update;
+        if (update.ParseFromArray(frame->data(), static_cast<int>(frame->size()))) {
+          receipts = update.policy_update().receipts_size();
+        }
+      }
+    }
+    return receipts;
+  };
+  EXPECT_EQ(receipts_within(2.5, 1), 1) << "no receipt for the incarnation heard from";
+  // Re-published every second; after 3 s of quiet the receipt is gone.
+  EXPECT_EQ(receipts_within(6.0, 0), 0) << "a quiet incarnation still has a receipt";
+  stop = true;
+  learner_thread.join();
+}
+
 INSTANTIATE_TEST_SUITE_P(Transports, PipelineTest, ::testing::Values("inproc", "tcp"),
                          [](const auto& param) { return param.param; });
 
