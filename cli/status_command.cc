@@ -1,15 +1,26 @@
 // rilo status RUN: the role processes of a job as their heartbeats show them
 // (runner/heartbeat.h): state, pid and host, incarnation, uptime, heartbeat age, policy
-// version, v, states/s and every counter.
+// version, v, states/s and every counter. rilo status --endpoint E: what the learner's weights
+// stream at E says (version, v, the actors' receipts), for a host that does not share the run
+// folder.
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
+
+#include <zmq.hpp>
 
 #include "cli/commands.h"
 #include "common/error.h"
 #include "common/progress.h"
+#include "rilo/messages.pb.h"
+#include "runner/deployment.h"
 #include "runner/heartbeat.h"
+#include "transport/endpoint.h"
+#include "transport/envelope.h"
+#include "transport/socket.h"
 
 namespace rilo::cli {
 namespace {
@@ -55,19 +66,101 @@ void PrintStatus(const std::string& run) {
   if (roles.empty()) std::printf("(no role status in %s/status)\n", run.c_str());
 }
 
+struct EndpointFlags {
+  std::string endpoint;
+  std::string curve_keys;
+  double timeout_s = 5;
+};
+
+// Subscribes to the learner's weights (re-published every second) and prints the newest
+// message's version, v, the share of the in-flight bound and a line per actor incarnation the
+// learner has heard from lately, with the episodes it has received from it.
+void PrintEndpointStatus(const EndpointFlags& f) {
+  const std::string problem = transport::EndpointProblem(f.endpoint);
+  if (!problem.empty()) throw InputError("--endpoint " + f.endpoint + " " + problem);
+  if (f.timeout_s <= 0) {
+    throw InputError("--timeout " + std::to_string(f.timeout_s) + " is invalid; accepted: > 0");
+  }
+  TrainConfig keys;  // only its deployment.curve_keys is read
+  keys.mutable_deployment()->set_curve_keys(f.curve_keys);
+  transport::SocketOptions options;
+  options.curve = runner::RoleSecurity(keys, "replay");
+  zmq::context_t context;
+  zmq::socket_t socket = transport::MakeSocket(context, zmq::socket_type::sub, options);
+  socket.set(zmq::sockopt::subscribe, "");
+  transport::Connect(socket, f.endpoint, options);
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<int64_t>(f.timeout_s * 1e3));
+  Envelope envelope;
+  size_t bytes = 0;
+  transport::ReceiveCounters receive;
+  while (true) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      char waited[32];
+      std::snprintf(waited, sizeof waited, "%.1f s", f.timeout_s);
+      throw PeerLost("no weights from the learner at " + f.endpoint + " within " + waited +
+                     ": no learner runs there, or (with CURVE) this client's key is not "
+                     "allowed or the server key is another job's");
+    }
+    std::optional<zmq::message_t> frame = transport::ReceiveFrame(socket, &receive);
+    if (frame && transport::ParseEnvelope(*frame, Envelope::kPolicyUpdate, &envelope).empty()) {
+      bytes = frame->size();
+      break;
+    }
+  }
+  const PolicyUpdate& u = envelope.policy_update();
+  std::printf("learner at %s: version %lld, v %.3f, weights message %.1f kB", f.endpoint.c_str(),
+              static_cast<long long>(u.version()), u.success_rate(),
+              static_cast<double>(bytes) / 1e3);
+  if (u.in_flight_per_actor() > 0) {
+    std::printf(", %u episodes in flight per actor", u.in_flight_per_actor());
+  }
+  std::printf("\nactor incarnations heard from in the last 10 minutes: %d\n", u.receipts_size());
+  for (const Receipt& r : u.receipts()) {
+    std::printf("  actor %-8d incarnation %016llx  %llu episodes received\n", r.actor_id(),
+                static_cast<unsigned long long>(r.incarnation()),
+                static_cast<unsigned long long>(r.next_sequence()));
+  }
+}
+
 }  // namespace
 
 void AddStatusCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "status", "the role processes of a job: state, heartbeat, version, rate and counters");
   auto run = std::make_shared<std::string>();
-  cmd->add_option("run", *run, "the run folder the roles share (--out)")->required();
+  auto endpoint = std::make_shared<EndpointFlags>();
+  CLI::Option* run_option = cmd->add_option("run", *run, "the run folder the roles share (--out)");
+  CLI::Option* endpoint_option = cmd->add_option(
+      "--endpoint", endpoint->endpoint,
+      "instead of RUN: the learner's weights endpoint (deployment.weights), for a host without "
+      "the run folder");
+  run_option->excludes(endpoint_option);
+  cmd->add_option("--curve-keys", endpoint->curve_keys,
+                  "with --endpoint: the job's key folder (rilo keys; connects as the replay "
+                  "client)")
+      ->needs(endpoint_option);
+  cmd->add_option("--timeout", endpoint->timeout_s,
+                  "with --endpoint: seconds to wait for the weights (the learner sends them "
+                  "every second)")
+      ->capture_default_str()
+      ->needs(endpoint_option);
   cmd->footer(
       "Each role process rewrites RUN/status/ROLE.pb every second. A role is live while its "
       "heartbeat is younger than three intervals and a second, UNRESPONSIVE after that (a "
       "stopped process or a hung host), exited when it ended by itself, and KILLED when its "
-      "pid on this host is gone without a last status. Uptime and v are the role's own.");
-  cmd->callback([run] { PrintStatus(*run); });
+      "pid on this host is gone without a last status. Uptime and v are the role's own. "
+      "--endpoint shows what the learner's weights say instead: its version and v, and the "
+      "episodes it has received from each actor incarnation (exit 3 when none come).");
+  cmd->callback([run, endpoint] {
+    if (!endpoint->endpoint.empty()) {
+      PrintEndpointStatus(*endpoint);
+    } else if (!run->empty()) {
+      PrintStatus(*run);
+    } else {
+      throw InputError("rilo status needs a run folder RUN or --endpoint ENDPOINT");
+    }
+  });
 }
 
 }  // namespace rilo::cli

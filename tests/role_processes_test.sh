@@ -125,6 +125,15 @@ out=$("$rilo" status "$run" 2>&1)
 grep -q "^learner  *live  *$learner .*received [1-9]" <<<"$out" && ok || bad "learner not live: $out"
 grep -q "^actor 0  *live  *$actor .*incarnation .*episodes_sent [1-9]" <<<"$out" && ok ||
   bad "actor not live: $out"
+# --endpoint: the same job as the learner's weights stream shows it, without the folder.
+out=$("$rilo" status --endpoint "ipc://$run/sockets/weights" 2>&1)
+grep -q "^learner at ipc://$run/sockets/weights: version [1-9]" <<<"$out" && ok ||
+  bad "status --endpoint: $out"
+grep -q "^  actor 0  *incarnation [0-9a-f]*  [1-9][0-9]* episodes received" <<<"$out" && ok ||
+  bad "status --endpoint lacks actor 0: $out"
+expect_fail "no weights from the learner at ipc://$tmp/none/weights within 1.0 s" \
+  status --endpoint "ipc://$tmp/none/weights" --timeout 1
+expect_fail "needs a run folder RUN or --endpoint" status
 kill -STOP "$actor"
 sleep 5
 out=$("$rilo" status "$run" 2>&1)

@@ -95,6 +95,15 @@ code=$?
 [ "$code" -eq 0 ] && ok || bad "secured replay exited $code: $out"
 grep -q "^replay: \([0-9]*\) sent .* \1 confirmed by the learner" <<<"$out" && ok ||
   bad "secured replay not confirmed: $out"
+# rilo status --endpoint on a secured job: with the job's keys it sees the learner (and the
+# replayer's incarnation); without them, nothing.
+weights="tcp://127.0.0.1:$((port + 1))"
+out=$("$rilo" status --endpoint "$weights" --curve-keys "$tmp/keys" 2>&1)
+grep -q "^learner at $weights: version" <<<"$out" && grep -q "^  actor 1000001 " <<<"$out" && ok ||
+  bad "secured status --endpoint: $out"
+"$rilo" status --endpoint "$weights" --timeout 2 >"$tmp/status-plain.log" 2>&1
+code=$?
+[ "$code" -eq 3 ] && ok || bad "status without the keys exited $code: $(cat "$tmp/status-plain.log")"
 kill -INT "$learner"
 finishes "$learner" 60
 
