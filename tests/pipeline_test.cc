@@ -9,6 +9,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <filesystem>
+#include <functional>
 #include <future>
 #include <memory>
 #include <mutex>
@@ -251,31 +252,38 @@ TEST(ActorPacingTest, TheLearnersShareBoundsAnActorBelowItsOwnBound) {
   EXPECT_LE(held, sent + kShare + 8u) << "sent past the learner's share";
 }
 
-// Per (actor, incarnation) sequence numbers: a gap counts the episodes that never came; a
-// number taken already is a duplicate, counted and not learned from twice; an incarnation's
-// first episode, whatever its number, counts nothing lost (a learner that resumed cannot know
-// what its predecessor took).
-TEST(LearnerServiceTest, GapsAndDuplicatesAreCountedPerIncarnation) {
-  const TrainConfig config = SmallConfig();
-  learner::Learner learner(runner::GridConfigOf(config), runner::NetworkConfigOf(config),
-                           learner::LearnerConfig{}, 1);
-  zmq::context_t context;
-  learner::LearnerServiceConfig service_config;
-  service_config.batch_episodes = 64;  // no update: every episode stays in the batch
-  service_config.trajectory_endpoint = "inproc://sequence-traj";
-  service_config.weights_endpoint = "inproc://sequence-weights";
-  service_config.in_flight_episodes = 10;  // shared by the incarnations heard from
-  learner::LearnerService service(context, service_config, &learner);
-  std::atomic<bool> stop{false};
-  std::promise<void> bound;
-  std::thread learner_thread([&] {
-    service.Run(stop, [&](const std::string&, const std::string&) { bound.set_value(); });
-  });
-  ASSERT_EQ(bound.get_future().wait_for(std::chrono::seconds(30)), std::future_status::ready);
+// A learner service on its own thread over inproc, fed episodes by hand (Send) and read back
+// through its weights stream (NextWeights); `name` keeps each test's endpoints apart.
+class RunningLearnerService {
+ public:
+  RunningLearnerService(const std::string& name, learner::LearnerServiceConfig service_config)
+      : config_(SmallConfig()),
+        learner_(runner::GridConfigOf(config_), runner::NetworkConfigOf(config_),
+                 learner::LearnerConfig{}, 1) {
+    service_config.trajectory_endpoint = "inproc://" + name + "-traj";
+    service_config.weights_endpoint = "inproc://" + name + "-weights";
+    service_ = std::make_unique<learner::LearnerService>(context_, service_config, &learner_);
+    std::promise<void> bound;
+    std::future<void> bound_future = bound.get_future();
+    thread_ = std::thread([this, &bound] {
+      service_->Run(stop_, [&](const std::string&, const std::string&) { bound.set_value(); });
+    });
+    if (bound_future.wait_for(std::chrono::seconds(30)) != std::future_status::ready) {
+      ADD_FAILURE() << "the learner service did not bind";
+    }
+    push_.connect(service_config.trajectory_endpoint);
+    sub_.set(zmq::sockopt::subscribe, "");
+    sub_.connect(service_config.weights_endpoint);
+  }
+  ~RunningLearnerService() { Stop(); }
 
-  zmq::socket_t push = transport::MakeSocket(context, zmq::socket_type::push);
-  push.connect("inproc://sequence-traj");
-  const auto send = [&](int actor, uint64_t incarnation, uint64_t sequence) {
+  void Stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+
+  // A valid 6-step episode with this stamp.
+  void Send(int actor, uint64_t incarnation, uint64_t sequence) {
     Envelope envelope;
     envelope.set_protocol_version(PROTOCOL_VERSION_1);
     TrajectoryMessage* m = envelope.mutable_trajectory();
@@ -284,38 +292,67 @@ TEST(LearnerServiceTest, GapsAndDuplicatesAreCountedPerIncarnation) {
     m->mutable_stamp()->set_sequence(sequence);
     *m->mutable_trajectory() = testing::PacingTrajectory(6);
     m->mutable_behaviour_log_probs()->Swap(m->mutable_trajectory()->mutable_behaviour_log_probs());
-    ASSERT_TRUE(transport::SendFrame(push, envelope.SerializeAsString()));
-  };
-  send(1, 11, 0);
-  send(1, 11, 1);
-  send(1, 11, 1);  // a duplicate
-  send(1, 11, 3);  // 2 lost
-  send(1, 11, 2);  // too late: taken as a duplicate
-  send(2, 22, 7);  // first heard at 7: nothing lost
-  send(2, 22, 8);
-  send(1, 12, 0);  // actor 1's next incarnation starts afresh
+    ASSERT_TRUE(transport::SendFrame(push_, envelope.SerializeAsString()));
+  }
+
+  // Weights messages as they come (re-published every second), until `done` holds for one or
+  // `seconds` pass; the last one read.
+  PolicyUpdate NextWeights(double seconds, const std::function<bool(const PolicyUpdate&)>& done) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    PolicyUpdate last;
+    while (std::chrono::steady_clock::now() < until) {
+      transport::ReceiveCounters receive;
+      std::optional<zmq::message_t> frame = transport::ReceiveFrame(sub_, &receive);
+      Envelope update;
+      if (!frame || !update.ParseFromArray(frame->data(), static_cast<int>(frame->size()))) {
+        continue;
+      }
+      last = update.policy_update();
+      if (done(last)) break;
+    }
+    return last;
+  }
+
+  const learner::LearnerServiceCounters& counters() const { return service_->counters(); }
+
+ private:
+  TrainConfig config_;
+  learner::Learner learner_;
+  zmq::context_t context_;
+  std::unique_ptr<learner::LearnerService> service_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  zmq::socket_t push_ = transport::MakeSocket(context_, zmq::socket_type::push);
+  zmq::socket_t sub_ = transport::MakeSocket(context_, zmq::socket_type::sub);
+};
+
+// Per (actor, incarnation) sequence numbers: a gap counts the episodes that never came; a
+// number taken already is a duplicate, counted and not learned from twice; an incarnation's
+// first episode, whatever its number, counts nothing lost (a learner that resumed cannot know
+// what its predecessor took).
+TEST(LearnerServiceTest, GapsAndDuplicatesAreCountedPerIncarnation) {
+  learner::LearnerServiceConfig service_config;
+  service_config.batch_episodes = 64;      // no update: every episode stays in the batch
+  service_config.in_flight_episodes = 10;  // shared by the incarnations heard from
+  RunningLearnerService service("sequence", service_config);
+  service.Send(1, 11, 0);
+  service.Send(1, 11, 1);
+  service.Send(1, 11, 1);  // a duplicate
+  service.Send(1, 11, 3);  // 2 lost
+  service.Send(1, 11, 2);  // too late: taken as a duplicate
+  service.Send(2, 22, 7);  // first heard at 7: nothing lost
+  service.Send(2, 22, 8);
+  service.Send(1, 12, 0);  // actor 1's next incarnation starts afresh
   const learner::LearnerServiceCounters& c = service.counters();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (c.received.load() < 8 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  // Three incarnations heard from: each may keep ceil(10 / 3) = 4 in flight. (The learner
-  // publishes again every second; a subscriber joining now is answered at once.)
-  zmq::socket_t sub = transport::MakeSocket(context, zmq::socket_type::sub);
-  sub.set(zmq::sockopt::subscribe, "");
-  sub.connect("inproc://sequence-weights");
-  uint32_t share = 0;
-  while (share != 4 && std::chrono::steady_clock::now() < deadline) {
-    transport::ReceiveCounters receive;
-    if (std::optional<zmq::message_t> frame = transport::ReceiveFrame(sub, &receive)) {
-      Envelope update;
-      ASSERT_TRUE(update.ParseFromArray(frame->data(), static_cast<int>(frame->size())));
-      share = update.policy_update().in_flight_per_actor();
-    }
-  }
-  EXPECT_EQ(share, 4u);
-  stop = true;
-  learner_thread.join();
+  // Three incarnations heard from: each may keep ceil(10 / 3) = 4 in flight.
+  const PolicyUpdate weights =
+      service.NextWeights(30, [](const PolicyUpdate& u) { return u.in_flight_per_actor() == 4; });
+  EXPECT_EQ(weights.in_flight_per_actor(), 4u);
+  service.Stop();
   EXPECT_EQ(c.received.load(), 8u);
   EXPECT_EQ(c.duplicates.load(), 2u);
   EXPECT_EQ(c.lost.load(), 1u);
@@ -326,56 +363,19 @@ TEST(LearnerServiceTest, GapsAndDuplicatesAreCountedPerIncarnation) {
 // Incarnations that went quiet are forgotten after forget_after: their receipts leave the
 // weights messages (which would otherwise grow by one per actor restart, for ever).
 TEST(LearnerServiceTest, QuietIncarnationsLeaveTheReceipts) {
-  const TrainConfig config = SmallConfig();
-  learner::Learner learner(runner::GridConfigOf(config), runner::NetworkConfigOf(config),
-                           learner::LearnerConfig{}, 1);
-  zmq::context_t context;
   learner::LearnerServiceConfig service_config;
   service_config.batch_episodes = 64;
-  service_config.trajectory_endpoint = "inproc://forget-traj";
-  service_config.weights_endpoint = "inproc://forget-weights";
   service_config.forget_after = std::chrono::seconds(3);
-  learner::LearnerService service(context, service_config, &learner);
-  std::atomic<bool> stop{false};
-  std::promise<void> bound;
-  std::thread learner_thread([&] {
-    service.Run(stop, [&](const std::string&, const std::string&) { bound.set_value(); });
-  });
-  ASSERT_EQ(bound.get_future().wait_for(std::chrono::seconds(30)), std::future_status::ready);
-  zmq::socket_t push = transport::MakeSocket(context, zmq::socket_type::push);
-  push.connect("inproc://forget-traj");
-  Envelope envelope;
-  envelope.set_protocol_version(PROTOCOL_VERSION_1);
-  TrajectoryMessage* m = envelope.mutable_trajectory();
-  m->mutable_stamp()->set_actor_id(3);
-  m->mutable_stamp()->set_incarnation(33);
-  *m->mutable_trajectory() = testing::PacingTrajectory(6);
-  m->mutable_behaviour_log_probs()->Swap(m->mutable_trajectory()->mutable_behaviour_log_probs());
-  ASSERT_TRUE(transport::SendFrame(push, envelope.SerializeAsString()));
-
-  zmq::socket_t sub = transport::MakeSocket(context, zmq::socket_type::sub);
-  sub.set(zmq::sockopt::subscribe, "");
-  sub.connect("inproc://forget-weights");
-  // The receipts of the newest weights message, read for up to `seconds`.
-  const auto receipts_within = [&](double seconds, int want) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    int receipts = -1;
-    while (receipts != want && std::chrono::steady_clock::now() < until) {
-      transport::ReceiveCounters receive;
-      if (std::optional<zmq::message_t> frame = transport::ReceiveFrame(sub, &receive)) {
-        Envelope update;
-        if (update.ParseFromArray(frame->data(), static_cast<int>(frame->size()))) {
-          receipts = update.policy_update().receipts_size();
-        }
-      }
-    }
-    return receipts;
+  RunningLearnerService service("forget", service_config);
+  service.Send(3, 33, 0);
+  const auto receipts = [](int want) {
+    return [want](const PolicyUpdate& u) { return u.receipts_size() == want; };
   };
-  EXPECT_EQ(receipts_within(2.5, 1), 1) << "no receipt for the incarnation heard from";
+  EXPECT_EQ(service.NextWeights(2.5, receipts(1)).receipts_size(), 1)
+      << "no receipt for the incarnation heard from";
   // Re-published every second; after 3 s of quiet the receipt is gone.
-  EXPECT_EQ(receipts_within(6.0, 0), 0) << "a quiet incarnation still has a receipt";
-  stop = true;
-  learner_thread.join();
+  EXPECT_EQ(service.NextWeights(6, receipts(0)).receipts_size(), 0)
+      << "a quiet incarnation still has a receipt";
 }
 
 INSTANTIATE_TEST_SUITE_P(Transports, PipelineTest, ::testing::Values("inproc", "tcp"),
