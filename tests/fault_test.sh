@@ -7,7 +7,10 @@
 #  2. the discriminator stopped (SIGSTOP) for 10 s: the learner's and the actor's memory stay
 #     bounded, and after SIGCONT the job drains and learns on;
 #  3. the learner killed with SIGKILL three times while it checkpoints after every update:
-#     each time it resumes from a whole checkpoint, and the run reaches its budget.
+#     each time it resumes from a whole checkpoint, and the run reaches its budget;
+#  4. a random actor of three killed with SIGKILL every 3 s for a minute under
+#     deploy/launch.sh: every kill is a counted restart, the job learns on, and nothing more is
+#     accepted from an incarnation once it is dead (its receipt stands still).
 # Loopback (ipc) only; every wait has a deadline.
 # usage: fault_test.sh RILO_BINARY FLOOD_PEER_BINARY
 set -u
@@ -173,5 +176,55 @@ echo "learner kills: 3, of them $mid_write left a half-written checkpoint behind
 ls "$run/checkpoints/"*.tmp.* >/dev/null 2>&1 && bad "temporary checkpoint files left: $(ls "$run/checkpoints")" || ok
 kill -TERM "$actor"
 finishes "$actor" 30
+
+# 4. Actor churn under the launcher.
+# shellcheck source=tests/testing/small_job.sh
+. "$here/testing/small_job.sh"
+small_config "$tmp/churn.pbtxt"
+run="$tmp/churn"
+"$here/../deploy/launch.sh" "$tmp/churn.pbtxt" --out "$run" --actors 3 --rilo "$rilo" \
+  -- --steps 100000000 >"$tmp/churn.log" 2>&1 &
+launcher=$!
+pids+=("$launcher")
+extra_cleanup() { pkill -KILL -f "rilo .*--out $tmp/churn" 2>/dev/null; }
+wait_version "$run" learner 5 60 || bad "the churn job did not start: $(cat "$tmp/churn.log")"
+steps_before=$(counter "$run" learner env_steps)
+kills=0
+dead=() # incarnations killed
+end=$((SECONDS + 60))
+while [ "$SECONDS" -lt "$end" ]; do
+  id=$((RANDOM % 3))
+  victim=$(pgrep -f "rilo actor --out $run .*--id $id\$" | head -1)
+  incarnation=$("$rilo" status "$run" | awk -v id="$id" '$1 == "actor" && $2 == id' |
+    grep -o "incarnation [0-9a-f]*" | awk '{print $2}')
+  if [ -n "$victim" ] && kill -KILL "$victim" 2>/dev/null; then
+    kills=$((kills + 1))
+    [ -n "$incarnation" ] && dead+=("$incarnation")
+  fi
+  sleep 3
+done
+sleep 2
+steps_after=$(counter "$run" learner env_steps)
+[ "$steps_after" -gt "$steps_before" ] && ok || bad "no learning under churn ($steps_before, $steps_after)"
+restarts=$(grep -c "died (exit 137)" "$run/logs/launch.log")
+[ "$restarts" -eq "$kills" ] && ok || bad "$kills kills, $restarts restarts counted: $(cat "$tmp/churn.log")"
+# A dead incarnation's receipt (what the learner took from it) does not move any more.
+first=$("$rilo" status --endpoint "ipc://$run/sockets/weights" 2>&1)
+sleep 3
+second=$("$rilo" status --endpoint "ipc://$run/sockets/weights" 2>&1)
+moved=0 heard=0
+for incarnation in "${dead[@]}"; do
+  grep -q "incarnation $incarnation " <<<"$first" && heard=$((heard + 1))
+  [ "$(grep "incarnation $incarnation " <<<"$first")" = "$(grep "incarnation $incarnation " <<<"$second")" ] ||
+    moved=$((moved + 1))
+done
+[ "$moved" -eq 0 ] && ok || bad "$moved dead incarnations still delivered: $first / $second"
+# The check means something only for incarnations the learner had heard from.
+[ "$heard" -gt 0 ] && ok || bad "no dead incarnation in the learner's receipts: $first"
+echo "actor churn: $kills kills in 60 s, $restarts restarts counted; env steps $steps_before -> $steps_after;" \
+  "$heard of ${#dead[@]} dead incarnations in the receipts, none delivered after death"
+kill -TERM "$launcher"
+finishes "$launcher" 60
+[ "$code" -eq 130 ] && ok || bad "the churn launcher exited $code on SIGTERM"
 
 finish
