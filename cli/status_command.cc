@@ -37,8 +37,15 @@ void PrintStatus(const std::string& run) {
   }
   const int64_t now = runner::NowUnixMs();
   const std::vector<runner::ObservedRole> roles = runner::ReadRoleStatuses(run, now);
-  std::printf("%-14s %-12s %-8s %-16s %-8s %-7s %-8s %-6s %-9s %s\n", "role", "state", "pid",
-              "host", "up", "beat", "version", "v", "states/s", "counters");
+  // An actor's lag: how many versions its policy is behind the learner's, as both last said.
+  int64_t learner_version = -1;
+  for (const runner::ObservedRole& r : roles) {
+    if (r.problem.empty() && r.status.role() == "learner") {
+      learner_version = r.status.policy_version();
+    }
+  }
+  std::printf("%-14s %-12s %-8s %-16s %-8s %-7s %-8s %-5s %-6s %-9s %s\n", "role", "state", "pid",
+              "host", "up", "beat", "version", "lag", "v", "states/s", "counters");
   for (const runner::ObservedRole& r : roles) {
     if (!r.problem.empty()) {
       std::printf("%s: %s\n", r.file.c_str(), r.problem.c_str());
@@ -58,10 +65,14 @@ void PrintStatus(const std::string& run) {
     const double up = 1e-3 * static_cast<double>(s.heartbeat_unix_ms() - s.started_unix_ms());
     char beat[32];
     std::snprintf(beat, sizeof beat, "%.1fs", r.heartbeat_age_s);
-    std::printf("%-14s %-12s %-8d %-16s %-8s %-7s %-8lld %-6.3f %-9.0f %s\n", RoleName(s).c_str(),
-                runner::RoleStateName(r.state), s.pid(), s.host().c_str(),
+    std::string lag = "-";
+    if (s.role() == "actor" && learner_version >= 0 && s.policy_version() >= 0) {
+      lag = std::to_string(learner_version - s.policy_version());
+    }
+    std::printf("%-14s %-12s %-8d %-16s %-8s %-7s %-8lld %-5s %-6.3f %-9.0f %s\n",
+                RoleName(s).c_str(), runner::RoleStateName(r.state), s.pid(), s.host().c_str(),
                 FormatDuration(up).c_str(), beat, static_cast<long long>(s.policy_version()),
-                s.success_rate(), s.states_per_s(), counters.c_str());
+                lag.c_str(), s.success_rate(), s.states_per_s(), counters.c_str());
   }
   if (roles.empty()) std::printf("(no role status in %s/status)\n", run.c_str());
 }
@@ -149,7 +160,8 @@ void AddStatusCommand(CLI::App& app) {
       "Each role process rewrites RUN/status/ROLE.pb every second. A role is live while its "
       "heartbeat is younger than three intervals and a second, UNRESPONSIVE after that (a "
       "stopped process or a hung host), exited when it ended by itself, and KILLED when its "
-      "pid on this host is gone without a last status. Uptime and v are the role's own. "
+      "pid on this host is gone without a last status. Uptime and v are the role's own; an "
+      "actor's lag is the learner's version less its own, as both last wrote them. "
       "--endpoint shows what the learner's weights say instead: its version and v, and the "
       "episodes it has received from each actor incarnation (exit 3 when none come).");
   cmd->callback([run, endpoint] {

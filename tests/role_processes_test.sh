@@ -125,6 +125,12 @@ out=$("$rilo" status "$run" 2>&1)
 grep -q "^learner  *live  *$learner .*received [1-9]" <<<"$out" && ok || bad "learner not live: $out"
 grep -q "^actor 0  *live  *$actor .*incarnation .*episodes_sent [1-9]" <<<"$out" && ok ||
   bad "actor not live: $out"
+# The actor's lag: the learner's version less its own, both as the status files say.
+learner_v=$(grep "^learner " <<<"$out" | awk '{print $7}')
+actor_line=$(grep "^actor 0 " <<<"$out")
+actor_v=$(awk '{print $8}' <<<"$actor_line")
+actor_lag=$(awk '{print $9}' <<<"$actor_line")
+[ "$actor_lag" = "$((learner_v - actor_v))" ] && ok || bad "actor lag $actor_lag, versions $learner_v and $actor_v: $out"
 # --endpoint: the same job as the learner's weights stream shows it, without the folder.
 out=$("$rilo" status --endpoint "ipc://$run/sockets/weights" 2>&1)
 grep -q "^learner at ipc://$run/sockets/weights: version [1-9]" <<<"$out" && ok ||
