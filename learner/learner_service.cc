@@ -29,26 +29,25 @@ void LearnerService::Publish(zmq::socket_t& weights) {
   Envelope envelope;
   envelope.set_protocol_version(PROTOCOL_VERSION_1);
   learner_->MakePolicyUpdate(envelope.mutable_policy_update());
+  // One pass: forget the incarnations quiet too long, write a receipt for the others, and
+  // count those heard from lately for the share of the in-flight bound.
   const auto now = std::chrono::steady_clock::now();
-  for (auto it = last_heard_.begin(); it != last_heard_.end();) {
-    if (now - it->second > config_.forget_after) {
-      next_sequence_.erase(it->first);
-      it = last_heard_.erase(it);
-    } else {
-      ++it;
+  int active = 0;
+  for (auto it = incarnations_.begin(); it != incarnations_.end();) {
+    if (now - it->second.last_heard > config_.forget_after) {
+      it = incarnations_.erase(it);
+      continue;
     }
-  }
-  for (const auto& [key, next] : next_sequence_) {
+    active += it->second.last_heard >= now - config_.active_window;
     Receipt* r = envelope.mutable_policy_update()->add_receipts();
-    r->set_actor_id(key.first);
-    r->set_incarnation(key.second);
-    r->set_next_sequence(next);
+    r->set_actor_id(it->first.first);
+    r->set_incarnation(it->first.second);
+    r->set_next_sequence(it->second.next_sequence);
+    ++it;
   }
   if (config_.in_flight_episodes > 0) {
-    const auto since = now - config_.active_window;
-    int active = 0;
-    for (const auto& [key, heard] : last_heard_) active += heard >= since;
-    const int share = (config_.in_flight_episodes + std::max(active, 1) - 1) / std::max(active, 1);
+    const int sharers = std::max(active, 1);
+    const int share = (config_.in_flight_episodes + sharers - 1) / sharers;
     envelope.mutable_policy_update()->set_in_flight_per_actor(
         static_cast<uint32_t>(std::max(share, 1)));
   }
@@ -74,21 +73,22 @@ bool LearnerService::TakeSubscriptions(zmq::socket_t& weights) {
 
 LearnerService::Verdict LearnerService::Admit(const TrajectoryMessage& m, std::string* why) {
   const auto key = std::make_pair(m.stamp().actor_id(), m.stamp().incarnation());
-  const auto [it, fresh] = next_sequence_.try_emplace(key, 0);
-  last_heard_[key] = std::chrono::steady_clock::now();
+  const auto [it, fresh] = incarnations_.try_emplace(key);
+  Incarnation& known = it->second;
+  known.last_heard = std::chrono::steady_clock::now();
   const uint64_t sequence = m.stamp().sequence();
   // One incarnation's episodes arrive in order (one connection, one path), so a number below
   // the next expected one has been taken already: learning from it twice would weigh it double.
-  if (!fresh && sequence < it->second) {
+  if (!fresh && sequence < known.next_sequence) {
     ++counters_.duplicates;
     *why = "a duplicate (sequence " + std::to_string(sequence) + " taken already, next " +
-           std::to_string(it->second) + ")";
+           std::to_string(known.next_sequence) + ")";
     return Verdict::kDuplicate;
   }
   // A gap after an incarnation's first episode is lost on the way. Before its first one
   // nothing is known: a learner that resumed cannot tell what its predecessor took.
-  if (!fresh) counters_.lost += sequence - it->second;
-  it->second = sequence + 1;
+  if (!fresh) counters_.lost += sequence - known.next_sequence;
+  known.next_sequence = sequence + 1;
   try {
     learner_->CheckTrajectory(m);
   } catch (const InputError& e) {

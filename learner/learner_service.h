@@ -110,9 +110,13 @@ class LearnerService {
   UpdateCallback on_update_;
   LearnerServiceCounters counters_;
   std::atomic<bool> stop_requested_{false};
-  // Next expected sequence number per (actor id, incarnation), and when it was last heard from.
-  std::map<std::pair<int, uint64_t>, uint64_t> next_sequence_;
-  std::map<std::pair<int, uint64_t>, std::chrono::steady_clock::time_point> last_heard_;
+  // What the learner knows of one actor incarnation: the next sequence number it expects, and
+  // when it last heard from it.
+  struct Incarnation {
+    uint64_t next_sequence = 0;
+    std::chrono::steady_clock::time_point last_heard;
+  };
+  std::map<std::pair<int, uint64_t>, Incarnation> incarnations_;  // by (actor id, incarnation)
 };
 
 }  // namespace rilo::learner

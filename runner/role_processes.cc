@@ -80,9 +80,10 @@ void AddCounters(
 }
 
 // What a receiving role (learner, discriminator) counts at its trajectory socket: all that
-// arrived, and what it dropped by kind.
+// arrived, and what it dropped by kind; with CURVE (`auth` not null), the clients refused.
 template <typename ServiceCounters>
-void AddIntakeCounters(RoleStatus* status, const ServiceCounters& c) {
+void AddIntakeCounters(RoleStatus* status, const ServiceCounters& c,
+                       const transport::ZapAuthenticator* auth) {
   AddCounters(status, {{"received", &c.received},
                        {"malformed", &c.malformed},
                        {"not_protobuf", &c.faults.not_protobuf},
@@ -91,6 +92,7 @@ void AddIntakeCounters(RoleStatus* status, const ServiceCounters& c) {
                        {"multipart", &c.receive.multipart},
                        {"oversized", &c.receive.oversized},
                        {"rejected", &c.rejected}});
+  if (auth != nullptr) AddCounters(status, {{"curve_refused", &auth->refused_counter()}});
 }
 
 }  // namespace
@@ -119,9 +121,7 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
     const Heartbeat heartbeat(options.out, "learner", Identity("learner"),
                               [&c, auth](RoleStatus* s) {
                                 s->clear_counters();
-                                AddIntakeCounters(s, c);
-                                if (auth != nullptr)
-                                  AddCounters(s, {{"curve_refused", &auth->refused_counter()}});
+                                AddIntakeCounters(s, c, auth);
                                 AddCounters(s, {{"stale", &c.stale},
                                                 {"lost", &c.lost},
                                                 {"duplicates", &c.duplicates},
@@ -166,10 +166,7 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
     const Heartbeat heartbeat(options.out, "discriminator", Identity("discriminator"),
                               [&c, auth = zap.get()](RoleStatus* s) {
                                 s->clear_counters();
-                                AddIntakeCounters(s, c);
-                                if (auth != nullptr) {
-                                  AddCounters(s, {{"curve_refused", &auth->refused_counter()}});
-                                }
+                                AddIntakeCounters(s, c, auth);
                                 AddCounters(s, {{"scored", &c.scored},
                                                 {"passed", &c.passed},
                                                 {"forwarded", &c.forwarded},

@@ -22,9 +22,9 @@ here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
 
-small=(--env grid-f --moves king --size 7 --channels 4 --hidden 16 --batch 8 --envs 8)
-"$rilo" demos --size 7 --episodes 200 --out "$tmp/demos.tfrecord" --quiet >/dev/null 2>&1 ||
-  bad "demos"
+# shellcheck source=tests/testing/small_job.sh
+. "$here/testing/small_job.sh"
+small_demos "$tmp/demos.tfrecord" 200 || bad "demos"
 
 rss_kb() { awk '/^VmRSS/ {print $2}' "/proc/$1/status" 2>/dev/null || echo 0; }
 # memory_bound WHAT BEFORE AFTER LIMIT_KB: RSS may grow by less than LIMIT_KB. Under the
@@ -178,8 +178,6 @@ kill -TERM "$actor"
 finishes "$actor" 30
 
 # 4. Actor churn under the launcher.
-# shellcheck source=tests/testing/small_job.sh
-. "$here/testing/small_job.sh"
 small_config "$tmp/churn.pbtxt"
 run="$tmp/churn"
 "$here/../deploy/launch.sh" "$tmp/churn.pbtxt" --out "$run" --actors 3 --rilo "$rilo" \

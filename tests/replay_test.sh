@@ -14,9 +14,9 @@ here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
 
-small=(--env grid-f --moves king --size 7 --channels 4 --hidden 16 --batch 8 --envs 8)
-"$rilo" demos --size 7 --episodes 200 --out "$tmp/demos.tfrecord" --quiet >/dev/null 2>&1 ||
-  bad "demos"
+# shellcheck source=tests/testing/small_job.sh
+. "$here/testing/small_job.sh"
+small_demos "$tmp/demos.tfrecord" 200 || bad "demos"
 
 # stat_field LOG FIELD: a line of `rilo log stat`.
 stat_line() { "$rilo" log stat "$1" 2>&1 | grep "^$2:"; }

@@ -14,7 +14,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
 
-small=(--env grid-f --moves king --size 7 --channels 4 --hidden 16 --batch 8 --envs 8)
+# shellcheck source=tests/testing/small_job.sh
+. "$here/testing/small_job.sh"
 
 # Actor first, learner second: the actor waits for the weights, then both work.
 run="$tmp/rl"
