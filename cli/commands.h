@@ -19,7 +19,7 @@ void AddLogCommand(CLI::App& app);     // rilo log stat | cat
 void AddTrainCommand(CLI::App& app);   // rilo train
 void AddEvalCommand(CLI::App& app);    // rilo eval
 void AddRewardCommand(CLI::App& app);  // rilo reward
-void AddRoleCommands(CLI::App& app);   // rilo learner | discriminator | actor
+void AddRoleCommands(CLI::App& app);   // rilo learner | discriminator | scorer | actor
 void AddReplayCommand(CLI::App& app);  // rilo replay
 void AddStatusCommand(CLI::App& app);  // rilo status
 void AddKeysCommand(CLI::App& app);    // rilo keys

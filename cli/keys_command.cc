@@ -39,7 +39,7 @@ void MakeKeys(const KeysFlags& f) {
     transport::WriteKeyPair(keys.dir / "server", transport::NewCurveKeyPair());
     std::printf("server pair:  %s (secret: the learner's and discriminator's hosts only), %s\n",
                 keys.server_key().c_str(), keys.server_public().c_str());
-    if (clients.empty()) clients = {"actor", "discriminator", "replay"};
+    if (clients.empty()) clients = {"actor", "discriminator", "scorer", "replay"};
   } else if (clients.empty()) {
     throw InputError(f.dir + " holds a server pair already; add clients with --client NAME");
   }
@@ -72,10 +72,12 @@ void AddKeysCommand(CLI::App& app) {
   cmd->add_option("dir", f->dir, "the key folder (made if missing)")->required();
   cmd->add_option("--client", f->clients,
                   "a kind of client to add (default for a new folder: actor, discriminator, "
-                  "replay)");
+                  "scorer, replay)");
   cmd->footer(
-      "Roles connect as clients/actor, clients/discriminator (to the learner) and "
-      "clients/replay (rilo replay). Remove a client's allowed/NAME.pub and restart the servers "
+      "Roles connect as clients/actor, clients/discriminator (to the learner), "
+      "clients/scorer (to the discriminator and the learner) and clients/replay (rilo replay). "
+      "A folder made before scorers existed takes one with --client scorer. Remove a client's "
+      "allowed/NAME.pub and restart the servers "
       "to shut it out. A key is never replaced.");
   cmd->callback([f] { MakeKeys(*f); });
 }

@@ -1,4 +1,4 @@
-// rilo learner, rilo discriminator, rilo actor: one role of a training run per process
+// rilo learner, rilo discriminator, rilo scorer, rilo actor: one role of a training run per process
 // (runner/role_processes.h), from the same run config as rilo train plus its deployment
 // section. deploy/launch.sh starts them on one machine; deploy/slurm/ on a cluster.
 #include <cstdio>
@@ -48,6 +48,7 @@ runner::RoleProcessOptions OptionsOf(const RoleFlags& f) {
   o.overwrite = f.force;
   o.progress = !f.quiet;
   o.actor_id = f.id;
+  o.scorer_id = f.id;
   return o;
 }
 
@@ -78,6 +79,21 @@ void RunDiscriminator(const RoleFlags& f) {
       static_cast<unsigned long long>(s.passed), static_cast<unsigned long long>(s.forwarded),
       static_cast<unsigned long long>(s.unsent), static_cast<unsigned long long>(s.updates));
   ThrowIfInterrupted(stop, "discriminator");
+}
+
+void RunScorer(const RoleFlags& f) {
+  const TrainConfig config = LoadConfig(f.config);
+  const std::atomic<bool>& stop = StopOnSignals();
+  const runner::ScorerProcessSummary s = runner::RunScorerProcess(config, OptionsOf(f), stop);
+  std::printf(
+      "scorer %d: %llu received, %llu malformed, %llu rejected; %llu scored, %llu passed "
+      "(tau = 0), %llu forwarded, %llu unsent; %llu D weights applied, the last of update %lld\n",
+      f.id, static_cast<unsigned long long>(s.received),
+      static_cast<unsigned long long>(s.malformed), static_cast<unsigned long long>(s.rejected),
+      static_cast<unsigned long long>(s.scored), static_cast<unsigned long long>(s.passed),
+      static_cast<unsigned long long>(s.forwarded), static_cast<unsigned long long>(s.unsent),
+      static_cast<unsigned long long>(s.weights_applied), static_cast<long long>(s.d_version));
+  ThrowIfInterrupted(stop, "scorer");
 }
 
 void RunActor(const RoleFlags& f) {
@@ -119,6 +135,18 @@ void AddRoleCommands(CLI::App& app) {
     cmd->add_flag("--resume", f->resume,
                   "restore D from the newest checkpoints/disc-*.pt in --out that loads");
     cmd->callback([f] { RunDiscriminator(*f); });
+  }
+  {
+    CLI::App* cmd = app.add_subcommand(
+        "scorer",
+        "one scorer as a process: scores episodes with the discriminator's broadcast D "
+        "(discriminator_scorers > 0)");
+    auto f = std::make_shared<RoleFlags>();
+    AddRoleFlags(cmd, f.get(), /*owns_folder=*/false);
+    cmd->add_option("--id", f->id, "the scorer's id (0-15999)")
+        ->required()
+        ->check(CLI::Range(0, 15999));
+    cmd->callback([f] { RunScorer(*f); });
   }
   {
     CLI::App* cmd =

@@ -10,11 +10,11 @@ void PrintLearnerSummary(const runner::TrainingSummary& s, const std::string& pr
               static_cast<long long>(s.version), s.success_rate);
   std::printf(
       "messages: %llu received, %llu malformed, %llu rejected, %llu stale, %llu lost, %llu "
-      "duplicates; %llu weight updates published\n",
+      "duplicates, %llu reordered; %llu weight updates published\n",
       static_cast<unsigned long long>(s.received), static_cast<unsigned long long>(s.malformed),
       static_cast<unsigned long long>(s.rejected), static_cast<unsigned long long>(s.stale),
       static_cast<unsigned long long>(s.lost), static_cast<unsigned long long>(s.duplicates),
-      static_cast<unsigned long long>(s.published));
+      static_cast<unsigned long long>(s.reordered), static_cast<unsigned long long>(s.published));
 }
 
 }  // namespace rilo::cli

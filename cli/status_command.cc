@@ -26,23 +26,25 @@ namespace rilo::cli {
 namespace {
 
 std::string RoleName(const RoleStatus& s) {
-  return s.role() == "actor" ? "actor " + std::to_string(s.actor_id()) : s.role();
+  return s.role() == "actor" || s.role() == "scorer" ? s.role() + " " + std::to_string(s.actor_id())
+                                                     : s.role();
 }
 
 void PrintStatus(const std::string& run) {
   if (!std::filesystem::is_directory(std::filesystem::path(run) / "status")) {
     throw InputError(run +
                      " has no status/ folder: no role process (rilo learner, "
-                     "discriminator, actor; deploy/launch.sh) has run there");
+                     "discriminator, scorer, actor; deploy/launch.sh) has run there");
   }
   const int64_t now = runner::NowUnixMs();
   const std::vector<runner::ObservedRole> roles = runner::ReadRoleStatuses(run, now);
-  // An actor's lag: how many versions its policy is behind the learner's, as both last said.
-  int64_t learner_version = -1;
+  // An actor's lag: how many versions its policy is behind the learner's, as both last said;
+  // a scorer's, how many D updates its copy of D is behind the discriminator's.
+  int64_t learner_version = -1, discriminator_version = -1;
   for (const runner::ObservedRole& r : roles) {
-    if (r.problem.empty() && r.status.role() == "learner") {
-      learner_version = r.status.policy_version();
-    }
+    if (!r.problem.empty()) continue;
+    if (r.status.role() == "learner") learner_version = r.status.policy_version();
+    if (r.status.role() == "discriminator") discriminator_version = r.status.policy_version();
   }
   std::printf("%-14s %-12s %-8s %-16s %-8s %-7s %-8s %-5s %-6s %-9s %s\n", "role", "state", "pid",
               "host", "up", "beat", "version", "lag", "v", "states/s", "counters");
@@ -66,9 +68,10 @@ void PrintStatus(const std::string& run) {
     char beat[32];
     std::snprintf(beat, sizeof beat, "%.1fs", r.heartbeat_age_s);
     std::string lag = "-";
-    if (s.role() == "actor" && learner_version >= 0 && s.policy_version() >= 0) {
-      lag = std::to_string(learner_version - s.policy_version());
-    }
+    const int64_t ahead = s.role() == "actor"    ? learner_version
+                          : s.role() == "scorer" ? discriminator_version
+                                                 : -1;
+    if (ahead >= 0 && s.policy_version() >= 0) lag = std::to_string(ahead - s.policy_version());
     std::printf("%-14s %-12s %-8d %-16s %-8s %-7s %-8lld %-5s %-6.3f %-9.0f %s\n",
                 RoleName(s).c_str(), runner::RoleStateName(r.state), s.pid(), s.host().c_str(),
                 FormatDuration(up).c_str(), beat, static_cast<long long>(s.policy_version()),
@@ -161,7 +164,8 @@ void AddStatusCommand(CLI::App& app) {
       "heartbeat is younger than three intervals and a second, UNRESPONSIVE after that (a "
       "stopped process or a hung host), exited when it ended by itself, and KILLED when its "
       "pid on this host is gone without a last status. Uptime and v are the role's own; an "
-      "actor's lag is the learner's version less its own, as both last wrote them. "
+      "actor's lag is the learner's version less its own, as both last wrote them; a scorer's "
+      "version is that of its copy of D, its lag the discriminator's D updates less it. "
       "--endpoint shows what the learner's weights say instead: its version and v, and the "
       "episodes it has received from each actor incarnation (exit 3 when none come).");
   cmd->callback([run, endpoint] {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs one training job as processes on this machine: the learner, the discriminator (when the
-# config has demos) and N actors, each `rilo ROLE`, over ipc:// sockets in the run folder (or
-# the endpoints of the config's deployment section).
+# config has demos), its scorers (when the config has discriminator_scorers, --scorers) and N
+# actors, each `rilo ROLE`, over ipc:// sockets in the run folder (or the endpoints of the
+# config's deployment section).
 #
 #   deploy/launch.sh CONFIG --out RUN [--actors N] [--force] [-- FLAGS...]
 #   deploy/launch.sh --resume RUN [--actors N] [-- FLAGS...]
@@ -10,8 +11,9 @@
 # CONFIG is a TrainConfig text file (rilo train --print-config shows every field); FLAGS are
 # rilo train's config flags (--steps, --moves, ...), applied over it. The learner starts
 # first and owns RUN; the others start once it has written RUN/config.pbtxt, and take their
-# config from there, so every role runs the same one. An actor that dies is started again as a
-# new incarnation after a back-off (1, 2, 4 ... 30 s; counted); the discriminator or the
+# config from there, so every role runs the same one. An actor or a scorer that dies is
+# started again (an actor as a new incarnation) after a back-off (1, 2, 4 ... 30 s; counted);
+# the discriminator or the
 # learner dying stops the job. The job ends when the learner reaches its budget (exit 0), on
 # Ctrl-C / SIGTERM (every role saves its state; exit 130), or when a role fails (its exit
 # code). Progress and what happened go to stdout and RUN/logs/launch.log; each role logs to
@@ -26,10 +28,11 @@
 #                         docs/deployment.md); 0 runs the learner and discriminator only
 #          --first-id K   the first actor id (default 0; ids must differ across a job)
 #          --rilo PATH    the rilo binary (default build/bin/rilo)
+# Scorers come from the config: discriminator_scorers in CONFIG, or `-- --scorers N`.
 set -uo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 
-usage() { sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,/^set -uo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'; }
 die() {
   echo "launch: $*" >&2
   exit 2
@@ -84,6 +87,11 @@ else
 fi
 imitates=0
 grep -q '^demos: "..*"' <<<"$effective" && imitates=1
+scorers=0
+if [ "$imitates" -eq 1 ]; then
+  scorers=$(sed -n 's/^discriminator_scorers: \([0-9]*\)$/\1/p' <<<"$effective")
+  scorers=${scorers:-0}
+fi
 
 mkdir -p "$out/logs" || die "cannot make $out/logs"
 launch_log="$out/logs/launch.log"
@@ -91,10 +99,10 @@ launch_log="$out/logs/launch.log"
 say() { echo "[$(date '+%F %T')] launch: $*" | tee -a "$launch_log"; }
 
 declare -A pid_of   # role name -> pid
-declare -A restarts # actor id -> restarts so far
-declare -A streak   # actor id -> restarts since it last lived a minute (sets the back-off)
-declare -A due      # actor id -> SECONDS at which to restart it
-declare -A born     # actor id -> SECONDS it was started at
+declare -A restarts # worker (actor-I, scorer-J) -> restarts so far
+declare -A streak   # worker -> restarts since it last lived a minute (sets the back-off)
+declare -A due      # worker -> SECONDS at which to restart it
+declare -A born     # worker -> SECONDS it was started at
 
 start_role() { # NAME ARGS...
   local name=$1
@@ -135,9 +143,15 @@ on_signal() {
 trap on_signal INT TERM
 
 report() {
-  local total=0
-  for id in "${!restarts[@]}"; do total=$((total + restarts[$id])); done
-  say "actor restarts: $total"
+  local actor_total=0 scorer_total=0
+  for name in "${!restarts[@]}"; do
+    case "$name" in
+      actor-*) actor_total=$((actor_total + restarts[$name])) ;;
+      scorer-*) scorer_total=$((scorer_total + restarts[$name])) ;;
+    esac
+  done
+  say "actor restarts: $actor_total"
+  [ "$scorers" -gt 0 ] && say "scorer restarts: $scorer_total"
   say "logs: $out/logs/; metrics: $out/metrics.csv (TensorBoard: $out/events.out.tfevents.*);" \
     "checkpoints: $out/checkpoints/; policy: $out/policy.pb"
 }
@@ -191,19 +205,25 @@ if [ "$imitates" -eq 1 ]; then
   say "discriminator pid ${pid_of[discriminator]} (log $out/logs/discriminator.log)"
 fi
 
-# 3. The actors.
-start_actor() { # ID
-  start_role "actor-$1" actor --out "$out" --config "$run_config" --id "$1"
+# 3. The scorers (when the discriminator has them) and the actors: the workers, restarted when
+# they die.
+start_worker() { # NAME: actor-I or scorer-J
+  start_role "$1" "${1%%-*}" --out "$out" --config "$run_config" --id "${1#*-}"
   born[$1]=$SECONDS
 }
-declare -A lost # actor id -> 1 once it stopped because it lost the learner (joined actors only)
-ids=()
-for ((i = first_id; i < first_id + actors; i++)); do ids+=("$i"); done
-for i in "${ids[@]}"; do
-  restarts[$i]=0
-  streak[$i]=0
-  start_actor "$i"
+declare -A lost # worker -> 1 once it stopped because it lost the learner (joined actors only)
+workers=()
+if [ "$join" -eq 0 ]; then
+  for ((j = 0; j < scorers; j++)); do workers+=("scorer-$j"); done
+fi
+for ((i = first_id; i < first_id + actors; i++)); do workers+=("actor-$i"); done
+for name in "${workers[@]}"; do
+  restarts[$name]=0
+  streak[$name]=0
+  start_worker "$name"
 done
+[ "$scorers" -gt 0 ] && [ "$join" -eq 0 ] &&
+  say "$scorers scorers started (logs $out/logs/scorer-*.log)"
 [ "$actors" -gt 0 ] && say "$actors actors started (logs $out/logs/actor-*.log)"
 
 # 4. Watch: the learner's end ends the job; a dead actor comes back after a back-off.
@@ -232,8 +252,8 @@ while :; do
     report
     exit "$([ "$code" -eq 0 ] && echo 1 || echo "$code")"
   fi
-  for i in "${ids[@]}"; do
-    name="actor-$i"
+  for name in "${workers[@]}"; do
+    label="${name%%-*} ${name#*-}" # actor 3, scorer 0
     if [ -n "${pid_of[$name]:-}" ] && ! kill -0 "${pid_of[$name]}" 2>/dev/null; then
       wait "${pid_of[$name]}"
       code=$?
@@ -241,8 +261,8 @@ while :; do
       # Joined actors that lost the learner (exit 3) are not restarted: the job is over, or
       # its learner is down for longer than the run allows.
       if [ "$join" -eq 1 ] && [ "$code" -eq 3 ]; then
-        lost[$i]=1
-        say "actor $i lost the learner (exit 3): $(tail -1 "$out/logs/$name.out")"
+        lost[$name]=1
+        say "$label lost the learner (exit 3): $(tail -1 "$out/logs/$name.out")"
         if [ "${#lost[@]}" -eq "$actors" ]; then
           report
           say "every actor here lost the learner; stopping"
@@ -251,18 +271,18 @@ while :; do
         continue
       fi
       # A life of a minute or more resets the back-off.
-      [ $((SECONDS - born[$i])) -ge 60 ] && streak[$i]=0
-      backoff=$((1 << (streak[$i] < 5 ? streak[$i] : 5)))
+      [ $((SECONDS - born[$name])) -ge 60 ] && streak[$name]=0
+      backoff=$((1 << (streak[$name] < 5 ? streak[$name] : 5)))
       [ "$backoff" -gt 30 ] && backoff=30
-      streak[$i]=$((streak[$i] + 1))
-      restarts[$i]=$((restarts[$i] + 1))
-      due[$i]=$((SECONDS + backoff))
-      say "actor $i died (exit $code); restart ${restarts[$i]} in ${backoff} s"
+      streak[$name]=$((streak[$name] + 1))
+      restarts[$name]=$((restarts[$name] + 1))
+      due[$name]=$((SECONDS + backoff))
+      say "$label died (exit $code); restart ${restarts[$name]} in ${backoff} s"
     fi
-    if [ -z "${pid_of[$name]:-}" ] && [ -n "${due[$i]:-}" ] && [ "$SECONDS" -ge "${due[$i]}" ]; then
-      unset "due[$i]"
-      start_actor "$i"
-      say "actor $i started again (pid ${pid_of[$name]})"
+    if [ -z "${pid_of[$name]:-}" ] && [ -n "${due[$name]:-}" ] && [ "$SECONDS" -ge "${due[$name]}" ]; then
+      unset "due[$name]"
+      start_worker "$name"
+      say "$label started again (pid ${pid_of[$name]})"
     fi
   done
   sleep 0.5

@@ -209,11 +209,36 @@ Discriminator::Discriminator(const env::GridConfig& env, const DiscriminatorConf
   impl_ = std::make_unique<Impl>(env, config_);
 }
 
+Discriminator::Discriminator(const env::GridConfig& env, const DiscriminatorConfig& config,
+                             ScoringOnly)
+    : config_(config), rng_(DeriveSeed(config.seed, 0)) {
+  ValidateDiscriminatorConfig(config_);
+  impl_ = std::make_unique<Impl>(env, config_);
+}
+
+std::unique_ptr<Discriminator> Discriminator::ForScoring(const env::GridConfig& env,
+                                                         const DiscriminatorConfig& config) {
+  return std::unique_ptr<Discriminator>(new Discriminator(env, config, ScoringOnly{}));
+}
+
 Discriminator::~Discriminator() = default;
 
 void Discriminator::CheckTrajectory(const Trajectory& t) const { CheckStates(t, impl_->env); }
 
 ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch) {
+  return Update(batch, /*score=*/true, /*train=*/true);
+}
+
+ScoreMetrics Discriminator::Score(std::vector<TrajectoryMessage>* batch) {
+  return Update(batch, /*score=*/true, /*train=*/false);
+}
+
+ScoreMetrics Discriminator::Train(std::vector<TrajectoryMessage>* batch) {
+  if (demos_.empty()) throw InputError("a discriminator made for scoring only cannot train");
+  return Update(batch, /*score=*/false, /*train=*/true);
+}
+
+ScoreMetrics Discriminator::Update(std::vector<TrajectoryMessage>* batch, bool score, bool train) {
   ScoreMetrics metrics;
   for (const TrajectoryMessage& m : *batch) {
     if (m.trajectory().tau()) CheckTrajectory(m.trajectory());
@@ -221,31 +246,41 @@ ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch)
   std::vector<Trajectory*> learner;
   for (TrajectoryMessage& m : *batch) {
     Trajectory* t = m.mutable_trajectory();
-    t->clear_imitation_rewards();
+    if (score) t->clear_imitation_rewards();
     if (!t->tau()) {
       ++metrics.passed;
       continue;
     }
     learner.push_back(t);
   }
-  metrics.scored = static_cast<int64_t>(learner.size());
   if (learner.empty()) return metrics;
 
-  // The learner episodes D trains on: all of them, or a random minibatch of train_episodes.
-  const size_t n = learner.size();
-  std::vector<bool> trains(n, true);
-  size_t train_count = n;
+  // The learner episodes D trains on: all of them, a random minibatch of train_episodes, or
+  // none (scoring only). Training only, the others are not looked at.
+  std::vector<bool> trains(learner.size(), train);
+  size_t train_count = train ? learner.size() : 0;
   const auto minibatch = static_cast<size_t>(config_.train_episodes);
-  if (minibatch > 0 && minibatch < n) {
+  if (train && minibatch > 0 && minibatch < learner.size()) {
+    const size_t all = learner.size();
     train_count = minibatch;
-    trains.assign(n, false);
-    std::vector<size_t> order(n);
-    for (size_t i = 0; i < n; ++i) order[i] = i;
+    trains.assign(all, false);
+    std::vector<size_t> order(all);
+    for (size_t i = 0; i < all; ++i) order[i] = i;
     for (size_t i = 0; i < train_count; ++i) {  // the first train_count of a random shuffle
-      std::swap(order[i], order[i + rng_.Uniform(static_cast<uint32_t>(n - i))]);
+      std::swap(order[i], order[i + rng_.Uniform(static_cast<uint32_t>(all - i))]);
       trains[order[i]] = true;
     }
+    if (!score) {
+      std::vector<Trajectory*> trained;
+      for (size_t i = 0; i < all; ++i) {
+        if (trains[i]) trained.push_back(learner[i]);
+      }
+      learner = std::move(trained);
+      trains.assign(learner.size(), true);
+    }
   }
+  const size_t n = learner.size();
+  metrics.scored = score ? static_cast<int64_t>(n) : 0;
   metrics.trained = static_cast<int64_t>(train_count);
   // One sampled expert demo per trained learner episode; then every episode's pairs.
   std::vector<const Trajectory*> experts;
@@ -355,7 +390,7 @@ ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch)
   double reward_sum = 0;
   for (size_t i = 0; i < n; ++i) {
     for (double r : rewards[i]) {
-      learner[i]->add_imitation_rewards(static_cast<float>(r));
+      if (score) learner[i]->add_imitation_rewards(static_cast<float>(r));
       reward_sum += r;
     }
   }
@@ -400,6 +435,20 @@ std::vector<double> Discriminator::PairProbabilities(const Trajectory& trajector
                               .to(torch::kFloat64)
                               .contiguous();
   return {p.data_ptr<double>(), p.data_ptr<double>() + p.numel()};
+}
+
+void Discriminator::WriteUpdate(DiscriminatorUpdate* update) const {
+  update->set_version(updates_);
+  model::SaveWeights(*impl_->net, update);
+}
+
+void Discriminator::ApplyUpdate(const DiscriminatorUpdate& update) {
+  if (update.version() < 0) {
+    throw InputError("discriminator update version " + std::to_string(update.version()) +
+                     " is negative");
+  }
+  model::LoadWeights(update, impl_->net.get());
+  updates_ = update.version();
 }
 
 std::string Discriminator::SaveCheckpoint() const {

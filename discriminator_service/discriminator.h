@@ -57,6 +57,21 @@ class Discriminator {
   // Scores and trains on `batch` in place (see the top of this file). Throws InputError (and
   // changes nothing) when a tau = 1 member fails CheckTrajectory.
   ScoreMetrics ScoreAndTrain(std::vector<TrajectoryMessage>* batch);
+  // The two halves apart, for scorers that hold a copy of D (scorer_service.h): Score
+  // attaches the rewards and leaves D as it is; Train takes the step on the batch's learner
+  // episodes (train_episodes of them at random when set) and attaches nothing (metrics.scored
+  // stays 0; the other figures are of the trained episodes). Same errors as ScoreAndTrain.
+  ScoreMetrics Score(std::vector<TrajectoryMessage>* batch);
+  ScoreMetrics Train(std::vector<TrajectoryMessage>* batch);
+
+  // A discriminator without demos that can only Score, with weights from ApplyUpdate.
+  static std::unique_ptr<Discriminator> ForScoring(const env::GridConfig& env,
+                                                   const DiscriminatorConfig& config);
+  // D's weights, versioned by its update count; ApplyUpdate takes them (and the version) and
+  // throws InputError, changing nothing, for weights of another shape, NaN, or a negative
+  // version.
+  void WriteUpdate(DiscriminatorUpdate* update) const;
+  void ApplyUpdate(const DiscriminatorUpdate& update);
 
   // D's probabilities for the method's pairs of one trajectory's states, without training
   // (for tests and evaluation). Pairs are drawn from `rng`.
@@ -71,6 +86,10 @@ class Discriminator {
   const DiscriminatorConfig& config() const { return config_; }
 
  private:
+  struct ScoringOnly {};
+  Discriminator(const env::GridConfig& env, const DiscriminatorConfig& config, ScoringOnly);
+  ScoreMetrics Update(std::vector<TrajectoryMessage>* batch, bool score, bool train);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   DiscriminatorConfig config_;

@@ -4,6 +4,10 @@
 // trajectory on to the learner with its stamp unchanged, so the learner's sequence and lag
 // checks still see the actor. A message that cannot be used is counted and dropped, never
 // forwarded half-scored. The same code runs over inproc://, ipc:// or tcp://.
+// With a scoring endpoint it only trains D: every usable episode goes on, unscored, to the
+// scorers that connect there (round robin, scorer_service.h), D trains on each batch of them,
+// and its weights go out on the weights endpoint after every step (and every second, for
+// scorers that joined since).
 // Thread safety: Run is called on one thread, which creates, uses and closes the sockets;
 // counters() may be read from any thread.
 #ifndef RILO_DISCRIMINATOR_SERVICE_DISCRIMINATOR_SERVICE_H_
@@ -32,6 +36,12 @@ struct DiscriminatorServiceConfig {
   // Episodes scored together (one D step, and the batch of dynamic normalization). A partial
   // batch is scored when no episode arrived within the receive timeout.
   int score_batch = 16;
+  // With scorers: bound here, the actors' episodes go to the scorers instead of the learner
+  // (learner_endpoint unused), and D's weights are published on weights_endpoint (bound).
+  // Empty: the service scores itself.
+  std::string scoring_endpoint;
+  std::string weights_endpoint;
+  std::chrono::milliseconds republish_every{1000};
   transport::SocketOptions sockets;
   // While no trajectory arrives, a log line this often says so; after peer_timeout without
   // one, or with the learner's queue full that long, Run throws PeerLost (0: wait forever).
@@ -50,7 +60,8 @@ struct DiscriminatorServiceCounters {
   std::atomic<uint64_t> rejected{0};        // a trajectory D cannot score (another map size...)
   std::atomic<uint64_t> scored{0};          // tau = 1 episodes scored
   std::atomic<uint64_t> passed{0};          // tau = 0 episodes passed through
-  std::atomic<uint64_t> forwarded{0};       // sent to the learner
+  std::atomic<uint64_t> forwarded{0};       // sent to the learner (or to the scorers)
+  std::atomic<uint64_t> published{0};       // D's weights sent to the scorers
   std::atomic<uint64_t> unsent{0};          // still unsent when the service stopped
   std::atomic<uint64_t> updates{0};         // D steps
 };
@@ -64,14 +75,24 @@ class DiscriminatorService {
   DiscriminatorService(zmq::context_t& context, DiscriminatorServiceConfig config,
                        Discriminator* discriminator, ScoreCallback on_score = {});
 
-  // Binds the actor-facing endpoint, connects to the learner, then scores and forwards until
-  // `stop` is set. `on_bound` (may be empty) gets the bound endpoint before any message.
+  // Binds the actor-facing endpoint (and with scorers the scoring and weights endpoints),
+  // connects to the learner, then scores and forwards (or trains and hands on) until `stop`
+  // is set. `on_bound` (may be empty) gets the bound actor endpoint before any message.
   void Run(const std::atomic<bool>& stop,
            const std::function<void(const std::string&)>& on_bound = {});
 
   const DiscriminatorServiceCounters& counters() const { return counters_; }
 
  private:
+  // The actors' episodes, parsed, checked and recorded; one at a time through `take`.
+  void Receive(zmq::socket_t& actors, const std::atomic<bool>& stop, PeerWatch* actors_watch,
+               const std::function<void(zmq::message_t&, Envelope&)>& take,
+               const std::function<void()>& idle);
+  void RunScoring(zmq::socket_t& actors, const std::atomic<bool>& stop, PeerWatch* actors_watch);
+  void RunTraining(zmq::socket_t& actors, const std::atomic<bool>& stop, PeerWatch* actors_watch,
+                   const std::function<void()>& on_bound);
+  void Train(std::vector<TrajectoryMessage>* batch, zmq::socket_t& weights);
+  void Publish(zmq::socket_t& weights);
   void ScoreAndForward(std::vector<TrajectoryMessage>* batch, zmq::socket_t& learner,
                        const std::atomic<bool>& stop, PeerWatch* learner_watch);
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 #include "common/error.h"
 #include "env/grid_world.h"
@@ -332,6 +333,76 @@ TEST(DiscriminatorTest, ShardedUpdatesMatchTheOneThreadUpdate) {
       }
     }
   }
+}
+
+// The halves a scorer pipeline uses: Score attaches the rewards ScoreAndTrain would (D before
+// its step) and leaves D as it is; Train takes the step ScoreAndTrain takes and attaches
+// nothing; a scoring-only copy given Train's weights scores as the trained D does.
+TEST(DiscriminatorTest, ScoreAndTrainApartAreScoreAndTrainTogether) {
+  model::UseOneComputeThread();
+  const env::GridConfig env = SmallGridF();
+  const std::vector<Trajectory> demos = PlannerDemos(env, 20, "halves.tfrecord");
+  for (int train_episodes : {0, 3}) {
+    const std::string what = "train_episodes " + std::to_string(train_episodes);
+    DiscriminatorConfig config = SmallConfig(ImitationMethod::kCsd);  // pairs without draws
+    config.train_episodes = train_episodes;
+    Discriminator together(env, config, demos);
+    Discriminator trainer(env, config, demos);
+    std::unique_ptr<Discriminator> scorer = Discriminator::ForScoring(env, config);
+    DiscriminatorUpdate update;
+    trainer.WriteUpdate(&update);
+    EXPECT_EQ(update.version(), 0) << what;
+    scorer->ApplyUpdate(update);
+
+    const std::vector<TrajectoryMessage> batch = RandomEpisodes(env, 8, true, 51);
+    std::vector<TrajectoryMessage> a = batch, scored = batch, trained = batch;
+    together.ScoreAndTrain(&a);
+    scorer->Score(&scored);
+    const ScoreMetrics m = trainer.Train(&trained);
+    EXPECT_EQ(m.scored, 0) << what;
+    EXPECT_EQ(m.trained, train_episodes == 0 ? 8 : train_episodes) << what;
+    EXPECT_EQ(trainer.updates(), 1) << what;
+    EXPECT_EQ(scorer->updates(), 0) << what;
+    // The same rewards up to float rounding (a forward without gradients takes other kernels).
+    for (size_t i = 0; i < batch.size(); ++i) {
+      const auto& ra = a[i].trajectory().imitation_rewards();
+      const auto& rb = scored[i].trajectory().imitation_rewards();
+      ASSERT_EQ(ra.size(), a[i].trajectory().actions_size()) << what << " " << i;
+      ASSERT_EQ(ra.size(), rb.size()) << what << " " << i;
+      for (int k = 0; k < ra.size(); ++k) EXPECT_NEAR(ra[k], rb[k], 1e-5) << what << " " << i;
+      EXPECT_EQ(trained[i].trajectory().imitation_rewards_size(), 0) << what << " " << i;
+    }
+    // The scorer's D did not move; given the trainer's weights it is the trained D.
+    const Trajectory probe = RandomEpisodes(env, 1, true, 52)[0].trajectory();
+    const std::vector<double> before = Probe(*scorer, probe);
+    trainer.WriteUpdate(&update);
+    EXPECT_EQ(update.version(), 1) << what;
+    scorer->ApplyUpdate(update);
+    EXPECT_EQ(scorer->updates(), 1) << what;
+    ExpectNear(Probe(*scorer, probe), Probe(together, probe), 0.0, what + ", after the step");
+    EXPECT_GT(MaxDifference(before, Probe(*scorer, probe)), 1e-6) << what << ": D did not move";
+  }
+}
+
+TEST(DiscriminatorTest, AScorersCopyRefusesWeightsOfAnotherShapeAndCannotTrain) {
+  model::UseOneComputeThread();
+  const env::GridConfig env = SmallGridF();
+  DiscriminatorConfig config = SmallConfig(ImitationMethod::kAtd);
+  DiscriminatorConfig wider = config;
+  wider.channels = 8;
+  std::unique_ptr<Discriminator> scorer = Discriminator::ForScoring(env, config);
+  std::unique_ptr<Discriminator> other = Discriminator::ForScoring(env, wider);
+  const Trajectory probe = RandomEpisodes(env, 1, true, 61)[0].trajectory();
+  const std::vector<double> before = Probe(*scorer, probe);
+  DiscriminatorUpdate update;
+  other->WriteUpdate(&update);
+  EXPECT_THROW(scorer->ApplyUpdate(update), InputError);
+  scorer->WriteUpdate(&update);
+  update.set_version(-3);
+  EXPECT_THROW(scorer->ApplyUpdate(update), InputError);
+  ExpectNear(Probe(*scorer, probe), before, 0.0, "after refused weights");
+  std::vector<TrajectoryMessage> batch = RandomEpisodes(env, 2, true, 62);
+  EXPECT_THROW(scorer->Train(&batch), InputError);
 }
 
 TEST(DiscriminatorTest, CheckpointRoundTripRestoresScores) {

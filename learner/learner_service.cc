@@ -25,6 +25,18 @@ LearnerService::LearnerService(zmq::context_t& context, LearnerServiceConfig con
   }
 }
 
+void LearnerService::ExpireMissing(Incarnation* known, std::chrono::steady_clock::time_point now,
+                                   bool all) {
+  for (auto it = known->missing.begin(); it != known->missing.end();) {
+    if (!all && now - it->second.since <= config_.reorder_wait) {
+      ++it;
+      continue;
+    }
+    counters_.lost += it->second.counts;
+    it = known->missing.erase(it);
+  }
+}
+
 void LearnerService::Publish(zmq::socket_t& weights) {
   Envelope envelope;
   envelope.set_protocol_version(PROTOCOL_VERSION_1);
@@ -34,7 +46,9 @@ void LearnerService::Publish(zmq::socket_t& weights) {
   const auto now = std::chrono::steady_clock::now();
   int active = 0;
   for (auto it = incarnations_.begin(); it != incarnations_.end();) {
-    if (now - it->second.last_heard > config_.forget_after) {
+    const bool forget = now - it->second.last_heard > config_.forget_after;
+    ExpireMissing(&it->second, now, forget);
+    if (forget) {
       it = incarnations_.erase(it);
       continue;
     }
@@ -77,18 +91,35 @@ LearnerService::Verdict LearnerService::Admit(const TrajectoryMessage& m, std::s
   Incarnation& known = it->second;
   known.last_heard = std::chrono::steady_clock::now();
   const uint64_t sequence = m.stamp().sequence();
-  // One incarnation's episodes arrive in order (one connection, one path), so a number below
-  // the next expected one has been taken already: learning from it twice would weigh it double.
   if (!fresh && sequence < known.next_sequence) {
-    ++counters_.duplicates;
-    *why = "a duplicate (sequence " + std::to_string(sequence) + " taken already, next " +
-           std::to_string(known.next_sequence) + ")";
-    return Verdict::kDuplicate;
+    // Below the highest number received: one that overtaken episodes left missing, or one
+    // taken already (learning from it twice would weigh it double).
+    const auto gap = known.missing.find(sequence);
+    if (gap == known.missing.end()) {
+      ++counters_.duplicates;
+      *why = "a duplicate (sequence " + std::to_string(sequence) + " taken already, next " +
+             std::to_string(known.next_sequence) + ")";
+      return Verdict::kDuplicate;
+    }
+    ++counters_.reordered;
+    known.missing.erase(gap);
+  } else {
+    // A gap after an incarnation's first episode is lost on the way unless it still comes
+    // (ExpireMissing decides). Before its first one nothing is known: a learner that resumed
+    // cannot tell what its predecessor took.
+    const uint64_t from = fresh ? 0 : known.next_sequence;
+    const uint64_t window = std::min<uint64_t>(sequence - from, kReorderWindow);
+    if (!fresh) counters_.lost += sequence - from - window;  // too far back to wait for
+    for (uint64_t s = sequence - window; s < sequence; ++s) {
+      known.missing.emplace(s, Missing{known.last_heard, !fresh});
+    }
+    known.next_sequence = sequence + 1;
+    while (known.missing.size() > kReorderWindow) {
+      counters_.lost += known.missing.begin()->second.counts;
+      known.missing.erase(known.missing.begin());
+    }
+    if (config_.reorder_wait.count() == 0) ExpireMissing(&known, known.last_heard, /*all=*/true);
   }
-  // A gap after an incarnation's first episode is lost on the way. Before its first one
-  // nothing is known: a learner that resumed cannot tell what its predecessor took.
-  if (!fresh) counters_.lost += sequence - known.next_sequence;
-  known.next_sequence = sequence + 1;
   try {
     learner_->CheckTrajectory(m);
   } catch (const InputError& e) {

@@ -44,6 +44,9 @@ struct LearnerServiceConfig {
   // should it come back it starts afresh (nothing counted lost). Without it, a job whose
   // actors are restarted for days would grow every weights message by a receipt per restart.
   std::chrono::milliseconds forget_after{std::chrono::minutes(10)};
+  // How long an episode may trail a later one of its incarnation and still be taken (it may
+  // have come through another scorer) before it counts lost; 0 counts it lost at once.
+  std::chrono::milliseconds reorder_wait{5000};
   // While only stale trajectories arrive, the weights are re-published at most this often;
   // after `stale_warning` of nothing but stale traffic the learner logs a warning.
   std::chrono::milliseconds stale_republish_interval{100};
@@ -60,6 +63,10 @@ struct LearnerServiceConfig {
   std::function<void(const TrajectoryMessage&)> record;
 };
 
+// The most missing sequence numbers the learner waits for per incarnation (scorers in
+// parallel reorder a batch or two of episodes); older ones count lost at once.
+inline constexpr size_t kReorderWindow = 256;
+
 struct LearnerServiceCounters {
   std::atomic<uint64_t> received{0};        // envelopes
   std::atomic<uint64_t> malformed{0};       // not an Envelope, other protocol, not a trajectory
@@ -67,13 +74,18 @@ struct LearnerServiceCounters {
   transport::ReceiveCounters receive;       // the trajectory socket's (multipart, oversized)
   std::atomic<uint64_t> rejected{0};        // a trajectory the learner cannot use
   std::atomic<uint64_t> stale{0};           // beyond max_policy_lag
-  std::atomic<uint64_t> lost{0};            // sequence numbers that never arrived
-  std::atomic<uint64_t> duplicates{0};      // a sequence number taken already: dropped
-  std::atomic<uint64_t> published{0};       // weight updates sent
-  std::atomic<uint64_t> subscribers{0};     // subscriptions seen (each answered with weights)
-  std::atomic<uint64_t> env_steps{0};       // steps learned from
-  std::atomic<int64_t> version{0};          // of the weights last published
-  std::atomic<double> success_rate{0};      // v, as last published
+  // Sequence numbers that never arrived: an incarnation's episode still missing reorder_wait
+  // after a later one came (or when it falls out of the kReorderWindow newest missing ones).
+  std::atomic<uint64_t> lost{0};
+  std::atomic<uint64_t> duplicates{0};  // a sequence number taken already: dropped
+  // Arrived after a later one of its incarnation, within reorder_wait, and taken (scorers in
+  // parallel overtake each other).
+  std::atomic<uint64_t> reordered{0};
+  std::atomic<uint64_t> published{0};    // weight updates sent
+  std::atomic<uint64_t> subscribers{0};  // subscriptions seen (each answered with weights)
+  std::atomic<uint64_t> env_steps{0};    // steps learned from
+  std::atomic<int64_t> version{0};       // of the weights last published
+  std::atomic<double> success_rate{0};   // v, as last published
 };
 
 class LearnerService {
@@ -110,12 +122,23 @@ class LearnerService {
   UpdateCallback on_update_;
   LearnerServiceCounters counters_;
   std::atomic<bool> stop_requested_{false};
-  // What the learner knows of one actor incarnation: the next sequence number it expects, and
-  // when it last heard from it.
+  // A sequence number below the highest received that has not arrived: since when, and
+  // whether it counts lost should it not come (not for those before an incarnation's first
+  // episode heard, which a resumed learner cannot judge).
+  struct Missing {
+    std::chrono::steady_clock::time_point since;
+    bool counts = true;
+  };
+  // What the learner knows of one actor incarnation: the next sequence number past the
+  // highest received, when it last heard from it, and what is missing below it.
   struct Incarnation {
     uint64_t next_sequence = 0;
     std::chrono::steady_clock::time_point last_heard;
+    std::map<uint64_t, Missing> missing;
   };
+  // Counts lost and forgets the missing numbers of `known` waited for longer than
+  // reorder_wait (all of them with `all`).
+  void ExpireMissing(Incarnation* known, std::chrono::steady_clock::time_point now, bool all);
   std::map<std::pair<int, uint64_t>, Incarnation> incarnations_;  // by (actor id, incarnation)
 };
 

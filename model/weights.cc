@@ -23,9 +23,9 @@ std::string ShapeString(const std::vector<int64_t>& shape) {
   return s + "]";
 }
 
-}  // namespace
-
-void SaveWeights(const torch::nn::Module& module, PolicyUpdate* update) {
+// The message's names and tensors (PolicyUpdate and DiscriminatorUpdate have both fields).
+template <typename Update>
+void SaveWeightsTo(const torch::nn::Module& module, Update* update) {
   update->clear_names();
   update->clear_tensors();
   for (const auto& [name, value] : NamedTensors(module)) {
@@ -38,14 +38,15 @@ void SaveWeights(const torch::nn::Module& module, PolicyUpdate* update) {
   }
 }
 
-void LoadWeights(const PolicyUpdate& update, torch::nn::Module* module) {
+template <typename Update>
+void LoadWeightsFrom(const Update& update, const std::string& what, torch::nn::Module* module) {
   const auto named = NamedTensors(*module);
   if (update.names_size() != update.tensors_size()) {
-    throw InputError("policy update has " + std::to_string(update.names_size()) + " names for " +
+    throw InputError(what + " has " + std::to_string(update.names_size()) + " names for " +
                      std::to_string(update.tensors_size()) + " tensors");
   }
   if (static_cast<size_t>(update.names_size()) != named.size()) {
-    throw InputError("policy update has " + std::to_string(update.names_size()) +
+    throw InputError(what + " has " + std::to_string(update.names_size()) +
                      " tensors, the network " + std::to_string(named.size()));
   }
   // Check everything before changing anything.
@@ -53,14 +54,14 @@ void LoadWeights(const PolicyUpdate& update, torch::nn::Module* module) {
     const std::string& name = named[i].first;
     const Tensor& t = update.tensors(static_cast<int>(i));
     if (update.names(static_cast<int>(i)) != name) {
-      throw InputError("policy update tensor " + std::to_string(i) + " is '" +
+      throw InputError(what + " tensor " + std::to_string(i) + " is '" +
                        update.names(static_cast<int>(i)) + "', the network expects '" + name + "'");
     }
     const std::vector<int64_t> want = named[i].second.sizes().vec();
     const std::vector<int64_t> got(t.shape().begin(), t.shape().end());
     if (t.dtype() != Tensor::DTYPE_FLOAT32 || got != want ||
         t.data().size() != static_cast<size_t>(named[i].second.numel()) * sizeof(float)) {
-      throw InputError("policy update tensor '" + name + "' is " + ShapeString(got) +
+      throw InputError(what + " tensor '" + name + "' is " + ShapeString(got) +
                        ", the network expects float32 " + ShapeString(want));
     }
   }
@@ -70,7 +71,7 @@ void LoadWeights(const PolicyUpdate& update, torch::nn::Module* module) {
     const torch::Tensor source = torch::from_blob(const_cast<char*>(t.data().data()),
                                                   named[i].second.sizes(), torch::kFloat32);
     if (!torch::isfinite(source).all().item<bool>()) {
-      throw InputError("policy update tensor '" + named[i].first + "' holds NaN or infinity");
+      throw InputError(what + " tensor '" + named[i].first + "' holds NaN or infinity");
     }
   }
   for (size_t i = 0; i < named.size(); ++i) {
@@ -78,6 +79,21 @@ void LoadWeights(const PolicyUpdate& update, torch::nn::Module* module) {
     torch::Tensor target = named[i].second;
     std::memcpy(target.data_ptr(), t.data().data(), t.data().size());
   }
+}
+
+}  // namespace
+
+void SaveWeights(const torch::nn::Module& module, PolicyUpdate* update) {
+  SaveWeightsTo(module, update);
+}
+void SaveWeights(const torch::nn::Module& module, DiscriminatorUpdate* update) {
+  SaveWeightsTo(module, update);
+}
+void LoadWeights(const PolicyUpdate& update, torch::nn::Module* module) {
+  LoadWeightsFrom(update, "policy update", module);
+}
+void LoadWeights(const DiscriminatorUpdate& update, torch::nn::Module* module) {
+  LoadWeightsFrom(update, "discriminator update", module);
 }
 
 void CopyParametersChecked(const torch::nn::Module& from, torch::nn::Module* to,

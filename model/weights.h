@@ -14,12 +14,15 @@
 
 namespace rilo::model {
 
-// Fills update's names and tensors (version and success rate are the caller's).
+// Fills update's names and tensors (version and success rate are the caller's). The same for
+// the discriminator's weights (DiscriminatorUpdate).
 void SaveWeights(const torch::nn::Module& module, PolicyUpdate* update);
+void SaveWeights(const torch::nn::Module& module, DiscriminatorUpdate* update);
 
 // Copies the update's tensors into the module. Throws InputError naming the first parameter
 // that is missing, extra, of another shape or not float32, or holds NaN / infinity.
 void LoadWeights(const PolicyUpdate& update, torch::nn::Module* module);
+void LoadWeights(const DiscriminatorUpdate& update, torch::nn::Module* module);
 
 // Copies every parameter of `from` into the same-named parameter of `to` (checkpoint loading:
 // `from` is a fresh module that a checkpoint was read into, since Module::load would take

@@ -2,6 +2,7 @@
 # Binaries and integration tests use it; the roles never include it.
 rilo_library(rilo_runner
   SRCS actor_fleet.cc checkpoint_files.cc deployment.cc discriminator_stage.cc learner_stage.cc
+       role_threads.cc scorer_pool.cc
        heartbeat.cc metrics_writer.cc role_processes.cc run_folder.cc stream_recorder.cc
        train_config.cc
        training_run.cc

@@ -1,11 +1,10 @@
 #include "runner/actor_fleet.h"
 
 #include <cstdio>
-#include <exception>
+#include <string>
 
 #include "common/logging.h"
 #include "common/rng.h"
-#include "common/thread_name.h"
 #include "runner/train_config.h"
 
 namespace rilo::runner {
@@ -23,7 +22,7 @@ ActorFleet::~ActorFleet() { Stop(); }
 
 void ActorFleet::Stop() {
   if (stop_ != nullptr) stop_->store(true);
-  JoinThreads();
+  threads_.JoinThreads();
 }
 
 void ActorFleet::Start(zmq::context_t& context, const transport::SocketOptions& sockets,
@@ -40,34 +39,13 @@ void ActorFleet::Start(zmq::context_t& context, const transport::SocketOptions& 
     services_.push_back(std::make_unique<actor::ActorService>(context, service_config, a.get()));
   }
   for (size_t i = 0; i < services_.size(); ++i) {
-    threads_.emplace_back([this, &stop, on_failure, i] {
-      const int id = actors_[i]->actor_id();
-      NameThisThread("rilo-actor-" + std::to_string(id));
-      try {
-        services_[i]->Run(stop);
-      } catch (const std::exception& e) {
-        RoleLogger("actor")->error("actor {} failed: {}", id, e.what());
-        {
-          const std::lock_guard<std::mutex> lock(mutex_);
-          if (!failure_) failure_ = std::current_exception();
-        }
-        stop.store(true);
-        if (on_failure) on_failure();
-      }
-    });
+    const std::string id = std::to_string(actors_[i]->actor_id());
+    threads_.Spawn(
+        "rilo-actor-" + id, "actor", "actor " + id, stop,
+        [this, &stop, i] { services_[i]->Run(stop); }, on_failure);
   }
 }
 
-void ActorFleet::JoinThreads() {
-  for (std::thread& t : threads_) {
-    if (t.joinable()) t.join();
-  }
-}
-
-void ActorFleet::Join() {
-  JoinThreads();
-  const std::lock_guard<std::mutex> lock(mutex_);
-  if (failure_) std::rethrow_exception(failure_);
-}
+void ActorFleet::Join() { threads_.Join(); }
 
 }  // namespace rilo::runner

@@ -10,12 +10,9 @@
 
 #include <atomic>
 #include <cstdint>
-#include <exception>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <zmq.hpp>
@@ -24,6 +21,7 @@
 #include "actor/actor_service.h"
 #include "rilo/train_config.pb.h"
 #include "runner/deployment.h"
+#include "runner/role_threads.h"
 #include "transport/socket.h"
 
 namespace rilo::runner {
@@ -54,11 +52,8 @@ class ActorFleet {
  private:
   std::vector<std::unique_ptr<actor::Actor>> actors_;
   std::vector<std::unique_ptr<actor::ActorService>> services_;
-  std::vector<std::thread> threads_;
   std::atomic<bool>* stop_ = nullptr;
-  std::mutex mutex_;
-  std::exception_ptr failure_;
-  void JoinThreads();
+  RoleThreads threads_;  // last: joined before the services go
 };
 
 }  // namespace rilo::runner

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <vector>
 
 #include "common/error.h"
 #include "transport/endpoint.h"
@@ -33,9 +34,12 @@ std::string RoleEndpoints::BindAddress(const std::string& endpoint) const {
   return std::string(kTcp) + bind_host + endpoint.substr(colon);
 }
 
-RoleEndpoints InprocEndpoints(bool imitation) {
+RoleEndpoints InprocEndpoints(bool imitation, int scorers) {
   RoleEndpoints e;
   e.imitation = imitation;
+  e.scorers = imitation ? scorers : 0;
+  e.scoring = "inproc://rilo-scoring";
+  e.discriminator_weights = "inproc://rilo-discriminator-weights";
   e.trajectories = imitation ? "inproc://rilo-actor-trajectories" : "inproc://rilo-trajectories";
   e.scored_trajectories = "inproc://rilo-trajectories";
   e.weights = "inproc://rilo-weights";
@@ -54,12 +58,21 @@ RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out
   e.scored_trajectories =
       Resolve(d.scored_trajectories(), "scored_trajectories", out, "scored_trajectories");
   e.weights = Resolve(d.weights(), "weights", out, "weights");
-  if (e.trajectories == e.weights || (e.imitation && (e.scored_trajectories == e.trajectories ||
-                                                      e.scored_trajectories == e.weights))) {
-    throw InputError(
-        "deployment: trajectories, scored_trajectories and weights must be three "
-        "different endpoints (they are " +
-        e.trajectories + ", " + e.scored_trajectories + ", " + e.weights + ")");
+  e.scorers = e.imitation ? config.discriminator_scorers() : 0;
+  e.scoring = Resolve(d.scoring(), "scoring", out, "scoring");
+  e.discriminator_weights =
+      Resolve(d.discriminator_weights(), "discriminator_weights", out, "discriminator_weights");
+  std::vector<std::string> used = {e.trajectories, e.weights};
+  if (e.imitation) used.push_back(e.scored_trajectories);
+  if (e.scorers > 0) used.insert(used.end(), {e.scoring, e.discriminator_weights});
+  std::vector<std::string> sorted = used;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    std::string list;
+    for (const std::string& u : used) list += (list.empty() ? "" : ", ") + u;
+    throw InputError("deployment: the endpoints in use must all differ (they are " + list +
+                     ": trajectories, weights" + (e.imitation ? ", scored_trajectories" : "") +
+                     (e.scorers > 0 ? ", scoring, discriminator_weights" : "") + ")");
   }
   if (d.bind_host().find_first_of(":/ \t[]") != std::string::npos) {
     throw InputError("deployment.bind_host = \"" + d.bind_host() +

@@ -4,6 +4,9 @@
 // ipc:// and tcp:// endpoints the config names.
 //   actors --trajectories--> [discriminator --scored_trajectories-->] learner
 //   learner --weights (and v)--> actors
+// With scorers (discriminator_scorers), the discriminator only trains D:
+//   discriminator --scoring--> scorers --scored_trajectories--> learner
+//   discriminator --discriminator_weights--> scorers
 // Thread safety: pure functions.
 #ifndef RILO_RUNNER_DEPLOYMENT_H_
 #define RILO_RUNNER_DEPLOYMENT_H_
@@ -20,9 +23,12 @@ namespace rilo::runner {
 
 struct RoleEndpoints {
   bool imitation = false;
-  std::string trajectories;         // actors connect; the discriminator binds, else the learner
-  std::string scored_trajectories;  // the discriminator connects; the learner binds (imitation)
-  std::string weights;              // the learner binds; actors connect
+  std::string trajectories;           // actors connect; the discriminator binds, else the learner
+  std::string scored_trajectories;    // the discriminator connects; the learner binds (imitation)
+  std::string weights;                // the learner binds; actors connect
+  int scorers = 0;                    // scorer roles (0: the discriminator scores)
+  std::string scoring;                // the discriminator binds; scorers connect (scorers > 0)
+  std::string discriminator_weights;  // the same
   std::chrono::milliseconds peer_timeout{0};  // 0: wait forever
   // Actors: episodes sent and not yet received by the learner before an actor waits
   // (actor_service.h; 0: no bound, as inproc's queue bounds itself). The learner shares the
@@ -44,7 +50,7 @@ struct RoleEndpoints {
 
 // The embedded run's endpoints: inproc://, no peer deadline (the roles are threads of one
 // process and stop together).
-RoleEndpoints InprocEndpoints(bool imitation);
+RoleEndpoints InprocEndpoints(bool imitation, int scorers = 0);
 
 // The deployment's endpoints for role processes, with the run folder `out` for the default
 // ipc:// sockets (<out>/sockets/NAME). The actors keep at most two batches in flight, all
@@ -59,10 +65,11 @@ RoleEndpoints ProcessEndpoints(const TrainConfig& config, const std::string& out
 // (RoleEndpoints::max_episodes_in_flight).
 transport::SocketOptions RoleSocketOptions(const TrainConfig& config);
 
-// The CURVE keys of `role` ("learner", "discriminator", "actor" or "replay") under the
-// deployment's curve_keys folder, or null when it is empty: servers (learner,
-// discriminator) get server.key, clients (discriminator, actor, replay) clients/ROLE.key and
-// server.pub. Throws InputError naming a key file that is missing or malformed.
+// The CURVE keys of `role` ("learner", "discriminator", "scorer", "actor" or "replay") under
+// the deployment's curve_keys folder, or null when it is empty: servers (learner,
+// discriminator) get server.key, clients (discriminator, scorer, actor, replay)
+// clients/ROLE.key and server.pub. Throws InputError naming a key file that is missing or
+// malformed.
 std::shared_ptr<const transport::CurveSecurity> RoleSecurity(const TrainConfig& config,
                                                              const std::string& role);
 

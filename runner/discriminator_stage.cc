@@ -68,6 +68,12 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
   service_config.learner_endpoint = endpoints.scored_trajectories;
   service_config.peer_timeout = endpoints.peer_timeout;
   PrepareToBind(service_config.trajectory_endpoint);
+  if (endpoints.scorers > 0) {  // the scorers score; this stage trains D
+    service_config.scoring_endpoint = endpoints.BindAddress(endpoints.scoring);
+    service_config.weights_endpoint = endpoints.BindAddress(endpoints.discriminator_weights);
+    PrepareToBind(service_config.scoring_endpoint);
+    PrepareToBind(service_config.weights_endpoint);
+  }
   service_config.score_batch = config.discriminator_batch();
   service_config.sockets = sockets;
   service_config.record = [this](const TrajectoryMessage& m) {

@@ -36,7 +36,9 @@ class DiscriminatorStage {
  public:
   // Throws InputError for demos of another env, a damaged demo log, or (resume) no usable
   // D checkpoint when D checkpoints exist.
-  // It binds endpoints.trajectories (the actors') and pushes to endpoints.scored_trajectories.
+  // It binds endpoints.trajectories (the actors') and pushes to endpoints.scored_trajectories;
+  // with endpoints.scorers it only trains D, and binds endpoints.scoring and
+  // endpoints.discriminator_weights for the scorers (scorer_stage.h) instead.
   // With a `metrics_dir` (a discriminator process: RUN/discriminator) it writes a row per D
   // update there (metrics.csv and TensorBoard events; see MetricsColumns in the .cc), since
   // the learner's rows cannot hold its figures then.

@@ -176,7 +176,8 @@ void LearnerStage::Start(zmq::context_t& context, const transport::SocketOptions
       context, service_config, learner_.get(),
       [this](const learner::UpdateMetrics& m) { OnUpdate(m); });
   const learner::LearnerServiceCounters& c = service_->counters();
-  message_columns_.Bind({&c.received, &c.malformed, &c.rejected, &c.stale, &c.lost, &c.duplicates});
+  message_columns_.Bind(
+      {&c.received, &c.malformed, &c.rejected, &c.stale, &c.lost, &c.duplicates, &c.reordered});
 
   // true once bound; false when the service failed before binding.
   auto bound = std::make_shared<std::promise<bool>>();
@@ -224,6 +225,7 @@ void LearnerStage::Summarize(const std::atomic<bool>& stop, TrainingSummary* sum
   summary->stale = c.stale.load();
   summary->lost = c.lost.load();
   summary->duplicates = c.duplicates.load();
+  summary->reordered = c.reordered.load();
   summary->published = c.published.load();
 }
 

@@ -103,7 +103,7 @@ class LearnerStage {
   ExtraMetrics extra_;
   // The service's intake counters, per row (bound once the service exists).
   CounterColumns message_columns_{
-      {"received", "malformed", "rejected", "stale", "lost", "duplicates"}};
+      {"received", "malformed", "rejected", "stale", "lost", "duplicates", "reordered"}};
   std::unique_ptr<MetricsWriter> metrics_;
   std::unique_ptr<ProgressReporter> progress_;
   std::unique_ptr<StreamRecorder> recorder_;  // what the learner learns from, when recorded

@@ -17,6 +17,7 @@
 #include "runner/heartbeat.h"
 #include "runner/learner_stage.h"
 #include "runner/run_folder.h"
+#include "runner/scorer_pool.h"
 #include "runner/train_config.h"
 
 namespace rilo::runner {
@@ -125,6 +126,7 @@ TrainingSummary RunLearnerProcess(const TrainConfig& requested, const RoleProces
                                 AddCounters(s, {{"stale", &c.stale},
                                                 {"lost", &c.lost},
                                                 {"duplicates", &c.duplicates},
+                                                {"reordered", &c.reordered},
                                                 {"published", &c.published},
                                                 {"subscribers", &c.subscribers},
                                                 {"env_steps", &c.env_steps}});
@@ -156,10 +158,20 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
   const transport::SocketOptions sockets = SecuredSockets(config, "discriminator", context, &zap);
   DiscriminatorStage stage(config, context, sockets, endpoints, fs::path(options.out),
                            options.resume, options.log, fs::path(options.out) / "discriminator");
-  RoleLogger("discriminator")
-      ->info("pid {}: {} expert demos from {}, method {}; trajectories at {}, scored to {}",
-             ::getpid(), stage.demos(), config.demos(), config.imitation_method(),
-             endpoints.trajectories, endpoints.scored_trajectories);
+  if (endpoints.scorers > 0) {
+    RoleLogger("discriminator")
+        ->info(
+            "pid {}: {} expert demos from {}, method {}; trajectories at {}, training D only: "
+            "episodes to {} scorers at {}, D's weights at {}",
+            ::getpid(), stage.demos(), config.demos(), config.imitation_method(),
+            endpoints.trajectories, endpoints.scorers, endpoints.scoring,
+            endpoints.discriminator_weights);
+  } else {
+    RoleLogger("discriminator")
+        ->info("pid {}: {} expert demos from {}, method {}; trajectories at {}, scored to {}",
+               ::getpid(), stage.demos(), config.demos(), config.imitation_method(),
+               endpoints.trajectories, endpoints.scored_trajectories);
+  }
   stage.Start(stop, {});
   {
     const discriminator::DiscriminatorServiceCounters& c = stage.counters();
@@ -171,7 +183,9 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
                                                 {"passed", &c.passed},
                                                 {"forwarded", &c.forwarded},
                                                 {"unsent", &c.unsent},
+                                                {"published", &c.published},
                                                 {"d_updates", &c.updates}});
+                                s->set_policy_version(static_cast<int64_t>(c.updates.load()));
                               });
     stage.Join();
   }
@@ -185,6 +199,65 @@ DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& requested
   s.forwarded = c.forwarded.load();
   s.unsent = c.unsent.load();
   s.updates = c.updates.load();
+  return s;
+}
+
+ScorerProcessSummary RunScorerProcess(const TrainConfig& requested,
+                                      const RoleProcessOptions& options,
+                                      const std::atomic<bool>& stop) {
+  const TrainConfig config = Checked(requested, options);
+  if (config.discriminator_scorers() < 1) {
+    throw InputError(
+        "the config has discriminator_scorers = 0: its discriminator scores itself (set "
+        "discriminator_scorers, --scorers, to the number of scorers)");
+  }
+  if (options.scorer_id < 0 || options.scorer_id >= kMaxScorers * 1000) {
+    throw InputError("scorer id " + std::to_string(options.scorer_id) +
+                     " is invalid; accepted: 0 to " + std::to_string(kMaxScorers * 1000 - 1));
+  }
+  const RoleEndpoints endpoints = ProcessEndpoints(config, options.out);
+  const std::string name = "scorer-" + std::to_string(options.scorer_id);
+  LogTo(options, name);
+  ScorerPool pool(config, options.scorer_id, 1);
+  RoleLogger("scorer")->info(
+      "scorer {}, pid {}: episodes from {}, D's weights from {}, scored to {}", options.scorer_id,
+      ::getpid(), endpoints.scoring, endpoints.discriminator_weights,
+      endpoints.scored_trajectories);
+  zmq::context_t context;
+  std::atomic<bool> pool_stop{false};
+  std::unique_ptr<transport::ZapAuthenticator> zap;  // stays null: a scorer only connects
+  pool.Start(context, SecuredSockets(config, "scorer", context, &zap), endpoints, pool_stop, {});
+  const discriminator::ScorerServiceCounters& c = pool.services().front()->counters();
+  {
+    RoleStatus identity = Identity("scorer");
+    identity.set_actor_id(options.scorer_id);
+    const Heartbeat heartbeat(options.out, name, identity, [&c](RoleStatus* s) {
+      s->clear_counters();
+      AddIntakeCounters(s, c, nullptr);
+      AddCounters(s, {{"scored", &c.scored},
+                      {"passed", &c.passed},
+                      {"forwarded", &c.forwarded},
+                      {"unsent", &c.unsent},
+                      {"weights_applied", &c.weights_applied},
+                      {"weights_ignored", &c.weights_ignored},
+                      {"weights_malformed", &c.weights_malformed}});
+      s->set_policy_version(c.d_version.load());
+    });
+    while (!stop.load() && !pool_stop.load())
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    pool_stop.store(true);
+    pool.Join();  // rethrows the scorer's failure (a lost peer)
+  }
+  ScorerProcessSummary s;
+  s.received = c.received.load();
+  s.malformed = c.malformed.load();
+  s.rejected = c.rejected.load();
+  s.scored = c.scored.load();
+  s.passed = c.passed.load();
+  s.forwarded = c.forwarded.load();
+  s.unsent = c.unsent.load();
+  s.weights_applied = c.weights_applied.load();
+  s.d_version = c.d_version.load();
   return s;
 }
 

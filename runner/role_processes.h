@@ -1,5 +1,5 @@
 // One role of a training run as a process of its own (rilo learner, rilo discriminator,
-// rilo actor; deploy/launch.sh starts them): the same stages as the embedded run
+// rilo scorer, rilo actor; deploy/launch.sh starts them): the same stages as the embedded run
 // (learner_stage.h, discriminator_stage.h, actor_fleet.h), joined over the deployment's
 // ipc:// or tcp:// endpoints (deployment.h) instead of inproc://. The learner owns the run
 // folder (run_folder.h); the discriminator writes only its own checkpoints there, under a lock
@@ -24,7 +24,8 @@ struct RoleProcessOptions {
   bool overwrite = false;  // learner: start over in a folder that holds a run (--force)
   bool progress = true;    // learner: a progress line on stderr
   std::FILE* log = stdout;
-  int actor_id = 0;  // actor: its stable id (the incarnation changes with every start)
+  int actor_id = 0;   // actor: its stable id (the incarnation changes with every start)
+  int scorer_id = 0;  // scorer: its id
 };
 
 // The learner: binds its trajectory endpoint and the weights; trains to the budget.
@@ -41,6 +42,17 @@ struct DiscriminatorProcessSummary {
 DiscriminatorProcessSummary RunDiscriminatorProcess(const TrainConfig& config,
                                                     const RoleProcessOptions& options,
                                                     const std::atomic<bool>& stop);
+
+struct ScorerProcessSummary {
+  uint64_t received = 0, malformed = 0, rejected = 0, scored = 0, passed = 0, forwarded = 0,
+           unsent = 0, weights_applied = 0;
+  int64_t d_version = -1;
+};
+
+// One scorer (config.discriminator_scorers > 0): takes episodes and D's weights from the
+// discriminator's scoring endpoints and pushes scored episodes to the learner's.
+ScorerProcessSummary RunScorerProcess(const TrainConfig& config, const RoleProcessOptions& options,
+                                      const std::atomic<bool>& stop);
 
 struct ActorProcessSummary {
   uint64_t episodes_sent = 0, env_steps = 0, updates_applied = 0, updates_malformed = 0,

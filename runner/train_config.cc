@@ -262,6 +262,11 @@ void ValidateTrainConfig(const TrainConfig& c) {
           "discriminator_train_episodes", std::to_string(c.discriminator_train_episodes()),
           "0 (every scored episode) to discriminator_batch (" +
               std::to_string(c.discriminator_batch()) + ")");
+  Require(c.discriminator_scorers() >= 0 && c.discriminator_scorers() <= kMaxScorers,
+          "discriminator_scorers", std::to_string(c.discriminator_scorers()),
+          "0 (the discriminator scores) to " + std::to_string(kMaxScorers));
+  Require(c.discriminator_scorers() == 0 || !c.demos().empty(), "discriminator_scorers",
+          std::to_string(c.discriminator_scorers()), "0 without demos (nothing to score)");
   Require(!c.self_explore() || !c.demos().empty(), "self_explore", "true",
           "only with demos (self-exploration switches the imitation reward on and off)");
   Require(c.env_reward_weight() > 0 || !c.demos().empty(), "env_reward_weight",

@@ -45,6 +45,9 @@ inline constexpr const char* kRecordScoredTrajectories = "scored_trajectories";
 // Checks every field (through each component's validation); throws InputError.
 void ValidateTrainConfig(const TrainConfig& config);
 
+// The most scorers a run may have (discriminator_scorers).
+inline constexpr int kMaxScorers = 16;
+
 }  // namespace rilo::runner
 
 #endif  // RILO_RUNNER_TRAIN_CONFIG_H_

@@ -12,6 +12,7 @@
 #include "runner/discriminator_stage.h"
 #include "runner/learner_stage.h"
 #include "runner/run_folder.h"
+#include "runner/scorer_pool.h"
 #include "runner/train_config.h"
 
 namespace rilo::runner {
@@ -32,7 +33,8 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   // before the stages that watch it; the stages go actors first, learner last, so that no
   // role's failure callback outlives the learner it stops.
   std::atomic<bool> roles_stop{false};
-  const RoleEndpoints endpoints = InprocEndpoints(!config.demos().empty());
+  const RoleEndpoints endpoints =
+      InprocEndpoints(!config.demos().empty(), config.discriminator_scorers());
   LearnerStage learner(config, out, options.resume, options.log);  // reads, writes nothing
   std::unique_ptr<DiscriminatorStage> discriminator;
   if (!config.demos().empty()) {
@@ -40,10 +42,12 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
     // damaged log) leave no half-made run behind.
     discriminator = std::make_unique<DiscriminatorStage>(config, context, sockets, endpoints, out,
                                                          options.resume, options.log);
-    std::fprintf(options.log,
-                 "discriminator: %zu expert demos from %s, method %s, %s normalization%s\n",
-                 discriminator->demos(), config.demos().c_str(), config.imitation_method().c_str(),
-                 config.normalize().c_str(), config.self_explore() ? ", self-exploration" : "");
+    std::fprintf(
+        options.log, "discriminator: %zu expert demos from %s, method %s, %s normalization%s%s\n",
+        discriminator->demos(), config.demos().c_str(), config.imitation_method().c_str(),
+        config.normalize().c_str(), config.self_explore() ? ", self-exploration" : "",
+        endpoints.scorers > 0 ? (", " + std::to_string(endpoints.scorers) + " scorers").c_str()
+                              : "");
   }
 
   session.ClearOldRun();  // --force: the old run goes whole
@@ -59,14 +63,17 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
   ExtraMetrics discriminator_metrics;
   if (discriminator) discriminator_metrics = discriminator->Metrics();
   ActorFleet actors(config, static_cast<uint64_t>(learner.version()), 0, config.actors());
+  ScorerPool scorers(config, 0, endpoints.scorers);
   // The learner binds before any actor connects; a failing role stops the others.
   learner.Start(context, sockets, endpoints, stop, options.progress,
                 std::move(discriminator_metrics), [&roles_stop] { roles_stop.store(true); });
   // Actors push to the discriminator, which forwards to the learner.
   if (discriminator) discriminator->Start(roles_stop, [&learner] { learner.RequestStop(); });
+  scorers.Start(context, sockets, endpoints, roles_stop, [&learner] { learner.RequestStop(); });
   actors.Start(context, sockets, endpoints, roles_stop, [&learner] { learner.RequestStop(); });
   learner.Join();  // rethrows a failure (the fleet and the discriminator stage stop on unwind)
   actors.Join();
+  scorers.Join();
   if (discriminator) discriminator->Join();
 
   learner.Summarize(stop, &summary);
@@ -74,6 +81,10 @@ TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptio
     const discriminator::DiscriminatorServiceCounters& d = discriminator->counters();
     summary.scored = d.scored.load();
     summary.passed = d.passed.load();
+    for (const auto& scorer : scorers.services()) {
+      summary.scored += scorer->counters().scored.load();
+      summary.passed += scorer->counters().passed.load();
+    }
     summary.discriminator_malformed = d.malformed.load();
     summary.discriminator_rejected = d.rejected.load();
     summary.discriminator_updates = d.updates.load();

@@ -45,7 +45,8 @@ struct TrainingSummary {
   double success_rate = 0;   // v
   bool stopped = false;      // by `stop`, before the budget
   std::string resumed_from;  // the checkpoint a resumed run started from
-  uint64_t received = 0, malformed = 0, rejected = 0, stale = 0, lost = 0, duplicates = 0;
+  uint64_t received = 0, malformed = 0, rejected = 0, stale = 0, lost = 0, duplicates = 0,
+           reordered = 0;
   uint64_t published = 0;
   // The discriminator's counters, when the run imitates (config.demos set).
   bool discriminator = false;

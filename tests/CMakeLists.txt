@@ -71,5 +71,8 @@ rilo_test(pipeline_test SRCS pipeline_test.cc DEPS rilo_runner TIMEOUT 600)
 rilo_test(three_role_pipeline_test SRCS three_role_pipeline_test.cc
           DEPS rilo_runner rilo_expert TIMEOUT 600)
 
+# The discriminator training D while scorers score, and a scorer alone against bad input.
+rilo_test(scorer_pipeline_test SRCS scorer_pipeline_test.cc DEPS rilo_runner TIMEOUT 300)
+
 # Training runs as a user drives them: resumes, the run folder's rules.
 rilo_test(training_run_test SRCS training_run_test.cc DEPS rilo_runner TIMEOUT 600)

@@ -334,6 +334,7 @@ TEST(LearnerServiceTest, GapsAndDuplicatesAreCountedPerIncarnation) {
   learner::LearnerServiceConfig service_config;
   service_config.batch_episodes = 64;      // no update: every episode stays in the batch
   service_config.in_flight_episodes = 10;  // shared by the incarnations heard from
+  service_config.reorder_wait = std::chrono::milliseconds(0);  // a gap is lost at once
   RunningLearnerService service("sequence", service_config);
   service.Send(1, 11, 0);
   service.Send(1, 11, 1);
@@ -358,6 +359,45 @@ TEST(LearnerServiceTest, GapsAndDuplicatesAreCountedPerIncarnation) {
   EXPECT_EQ(c.lost.load(), 1u);
   EXPECT_EQ(c.rejected.load(), 0u);
   EXPECT_EQ(c.env_steps.load(), 0u);  // nothing learned yet: 6 episodes wait for a batch of 64
+}
+
+// Episodes of one incarnation that overtook each other (through two scorers) are all taken
+// while the late one comes within reorder_wait; one missing for longer counts lost, and should
+// it still come it is dropped as a duplicate.
+TEST(LearnerServiceTest, AnEpisodeOvertakenWithinTheReorderWaitIsTakenNotLost) {
+  learner::LearnerServiceConfig service_config;
+  service_config.batch_episodes = 64;
+  service_config.reorder_wait = std::chrono::milliseconds(1500);
+  RunningLearnerService service("reorder", service_config);
+  const learner::LearnerServiceCounters& c = service.counters();
+  const auto received = [&c](uint64_t n) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (c.received.load() < n && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return c.received.load();
+  };
+  service.Send(5, 55, 0);
+  service.Send(5, 55, 2);
+  service.Send(5, 55, 1);  // overtaken by 2: taken
+  service.Send(5, 55, 1);  // now a duplicate
+  service.Send(5, 55, 4);  // 3 missing ...
+  ASSERT_EQ(received(5), 5u);
+  EXPECT_EQ(c.reordered.load(), 1u);
+  EXPECT_EQ(c.duplicates.load(), 1u);
+  EXPECT_EQ(c.lost.load(), 0u) << "a gap counted lost before the reorder wait ended";
+  // ... for longer than the wait (the weights go out every second, and the count with them).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (c.lost.load() == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_EQ(c.lost.load(), 1u);
+  service.Send(5, 55, 3);  // too late now
+  ASSERT_EQ(received(6), 6u);
+  service.Stop();
+  EXPECT_EQ(c.duplicates.load(), 2u);
+  EXPECT_EQ(c.reordered.load(), 1u);
+  EXPECT_EQ(c.lost.load(), 1u);
 }
 
 // Incarnations that went quiet are forgotten after forget_after: their receipts leave the

@@ -349,7 +349,7 @@ TEST(DeploymentTest, BadEndpointsAreRefusedNamingTheField) {
         d->set_weights("tcp://h:5000");
         d->set_trajectories("tcp://h:5000");
       },
-      "three different endpoints");
+      "the endpoints in use must all differ");
   refused([](Deployment* d) { d->set_peer_timeout_s(-1); }, "peer_timeout_s = -1");
   refused([](Deployment* d) { d->set_bind_host("tcp://*"); }, "deployment.bind_host");
   refused([](Deployment* d) { d->set_bind_host("eth0:5000"); }, "no port");

@@ -13,6 +13,8 @@ std::string BodyName(Envelope::BodyCase body) {
       return "trajectory";
     case Envelope::kPolicyUpdate:
       return "policy_update";
+    case Envelope::kDiscriminatorUpdate:
+      return "discriminator_update";
     case Envelope::BODY_NOT_SET:
       return "no body";
   }
