@@ -9,6 +9,8 @@
 // tight-loop train step on the same states per update (64 such episodes); `ratio` = states /
 // learner: above 1, D keeps up with the learner when each has a core.
 //
+// BM_DiscriminatorRoles: the same work split between a trainer and scorers (below).
+//
 // BM_EndToEndImitation: the embedded three-role pipeline (actor, discriminator, learner over
 // inproc://, grid-f 4-way learner imitating 4-way planner demos with ATD) against the bound the
 // three tight loops set on two cores: the actor is one thread, so the pipeline can go no
@@ -81,12 +83,15 @@ int64_t StatesIn(const std::vector<TrajectoryMessage>& batch) {
   return n;
 }
 
-// Learner states/s of D's ScoreAndTrain on batches drawn from `learner_episodes`.
-double DiscriminatorStatesPerSecond(const env::GridConfig& env,
-                                    const discriminator::DiscriminatorConfig& config,
-                                    std::vector<Trajectory> demos,
-                                    const std::vector<Trajectory>& learner_episodes, int max_states,
-                                    double* trajectories_per_second) {
+using DiscriminatorOp =
+    discriminator::ScoreMetrics (discriminator::Discriminator::*)(std::vector<TrajectoryMessage>*);
+
+// Learner states/s of D's ScoreAndTrain (or `op`) on batches drawn from `learner_episodes`.
+double DiscriminatorStatesPerSecond(
+    const env::GridConfig& env, const discriminator::DiscriminatorConfig& config,
+    std::vector<Trajectory> demos, const std::vector<Trajectory>& learner_episodes, int max_states,
+    double* trajectories_per_second,
+    DiscriminatorOp op = &discriminator::Discriminator::ScoreAndTrain) {
   discriminator::Discriminator d(env, config, std::move(demos));
   size_t from = 0;
   int64_t states = 0, trajectories = 0;
@@ -95,7 +100,7 @@ double DiscriminatorStatesPerSecond(const env::GridConfig& env,
     from += kDiscBatch;
     states += StatesIn(batch);
     trajectories += kDiscBatch;
-    benchmark::DoNotOptimize(d.ScoreAndTrain(&batch));
+    benchmark::DoNotOptimize((d.*op)(&batch));
   });
   // CallsPerSecond ran the body once more (warm-up) than it timed; the per-call means cover it.
   const double calls_made = static_cast<double>(trajectories) / kDiscBatch;
@@ -149,6 +154,53 @@ BENCHMARK(DiscriminatorThroughput)
     ->Name("BM_Discriminator")
     ->ArgNames({"csd_ssd_rtgd_atd", "channels", "train_episodes"})
     ->ArgsProduct({{0, 1, 2, 3}, {8, 16}, {0, 4}})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+// BM_DiscriminatorRoles/train_episodes: D's work split as scorers split it (ATD, 16
+// channels, one thread each, the batches of BM_Discriminator). `together` = learner states/s
+// of ScoreAndTrain (one discriminator that scores and trains); `trainer` = of Train alone
+// (the discriminator with scorers: the step on train_episodes of every 16); `scorer` = of
+// Score alone (one scorer). With a core for the trainer and one for each of k scorers, D's
+// part of the pipeline runs at min(trainer, k * scorer) states/s: `with_1`, `with_2`, `with_4`.
+void DiscriminatorRoles(benchmark::State& state) {
+  model::UseOneComputeThread();
+  const env::GridConfig learner_env = GridF(env::MoveStyle::kKnight);
+  const std::vector<Trajectory> demos = PlannerEpisodes(GridF(env::MoveStyle::kFourWay), 2000, 1);
+  const std::vector<Trajectory> learner = PlannerEpisodes(learner_env, 2000, 2);
+  TrainConfig train = runner::DefaultTrainConfig();
+  train.set_env("grid-f");
+  train.set_moves("knight");
+  discriminator::DiscriminatorConfig config = runner::DiscriminatorConfigOf(train);
+  config.method = discriminator::ImitationMethod::kAtd;
+  config.channels = 16;
+  config.train_episodes = static_cast<int>(state.range(0));
+  config.compute_threads = 1;
+  for (auto _ : state) {
+    double trajectories = 0;
+    const auto rate = [&](DiscriminatorOp op) {
+      return DiscriminatorStatesPerSecond(learner_env, config, demos, learner, 0, &trajectories,
+                                          op);
+    };
+    const double together = rate(&discriminator::Discriminator::ScoreAndTrain);
+    const double trainer = rate(&discriminator::Discriminator::Train);
+    const double scorer = rate(&discriminator::Discriminator::Score);
+    state.counters["together"] = together;
+    state.counters["trainer"] = trainer;
+    state.counters["scorer"] = scorer;
+    for (int k : {1, 2, 4}) {
+      state.counters["with_" + std::to_string(k)] = std::min(trainer, k * scorer);
+    }
+  }
+}
+
+BENCHMARK(DiscriminatorRoles)
+    ->Name("BM_DiscriminatorRoles")
+    ->ArgNames({"train_episodes"})
+    ->Arg(0)
+    ->Arg(4)
+    ->Arg(2)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

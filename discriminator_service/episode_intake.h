@@ -9,6 +9,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <zmq.hpp>
 
@@ -64,6 +65,25 @@ inline bool SendWaiting(zmq::socket_t& socket, std::string_view bytes,
     if (while_waiting) while_waiting();
   }
   return true;
+}
+
+// Sends each episode of `batch` on in a trajectory envelope, waiting for room; counts each
+// sent as forwarded and, when `stop` cut it short, the rest as unsent. Clears `batch`.
+// `Counters` has forwarded and unsent.
+template <typename Counters>
+void ForwardAll(std::vector<TrajectoryMessage>* batch, zmq::socket_t& socket,
+                const std::atomic<bool>& stop, PeerWatch* watch, Counters* counters) {
+  Envelope envelope;
+  envelope.set_protocol_version(PROTOCOL_VERSION_1);
+  for (size_t i = 0; i < batch->size(); ++i) {
+    *envelope.mutable_trajectory() = std::move((*batch)[i]);
+    if (!SendWaiting(socket, envelope.SerializeAsString(), stop, watch)) {
+      counters->unsent += batch->size() - i;
+      break;
+    }
+    ++counters->forwarded;
+  }
+  batch->clear();
 }
 
 }  // namespace rilo::discriminator

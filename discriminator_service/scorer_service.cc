@@ -69,17 +69,7 @@ void ScorerService::ScoreAndForward(std::vector<TrajectoryMessage>* batch, zmq::
   const ScoreMetrics metrics = discriminator_->Score(batch);
   counters_.scored += static_cast<uint64_t>(metrics.scored);
   counters_.passed += static_cast<uint64_t>(metrics.passed);
-  Envelope envelope;
-  envelope.set_protocol_version(PROTOCOL_VERSION_1);
-  for (size_t i = 0; i < batch->size(); ++i) {
-    *envelope.mutable_trajectory() = std::move((*batch)[i]);
-    if (!SendWaiting(learner, envelope.SerializeAsString(), stop, learner_watch)) {
-      counters_.unsent += batch->size() - i;
-      break;
-    }
-    ++counters_.forwarded;
-  }
-  batch->clear();
+  ForwardAll(batch, learner, stop, learner_watch, &counters_);
 }
 
 void ScorerService::Run(const std::atomic<bool>& stop) {

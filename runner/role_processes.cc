@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <initializer_list>
 #include <random>
 
@@ -94,6 +95,28 @@ void AddIntakeCounters(RoleStatus* status, const ServiceCounters& c,
                        {"oversized", &c.receive.oversized},
                        {"rejected", &c.rejected}});
   if (auth != nullptr) AddCounters(status, {{"curve_refused", &auth->refused_counter()}});
+}
+
+// A worker role's process (actor, scorer) once its workers are built: starts them with the
+// role's client sockets, keeps the heartbeat `identity` + `fill` (the counters of the first
+// service) while they work, and stops them on `stop` or their own failure, then joins
+// (rethrowing the failure, a lost peer).
+template <typename Workers>
+void RunWorkers(const TrainConfig& config, const RoleProcessOptions& options,
+                const std::string& role, const std::string& name, const RoleEndpoints& endpoints,
+                Workers& workers, const RoleStatus& identity,
+                const std::function<Heartbeat::Fill(const Workers&)>& fill,
+                const std::atomic<bool>& stop) {
+  zmq::context_t context;
+  std::atomic<bool> workers_stop{false};
+  std::unique_ptr<transport::ZapAuthenticator> zap;  // stays null: a worker only connects
+  workers.Start(context, SecuredSockets(config, role, context, &zap), endpoints, workers_stop, {});
+  const Heartbeat heartbeat(options.out, name, identity, fill(workers));
+  while (!stop.load() && !workers_stop.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  workers_stop.store(true);
+  workers.Join();
 }
 
 }  // namespace
@@ -223,31 +246,27 @@ ScorerProcessSummary RunScorerProcess(const TrainConfig& requested,
       "scorer {}, pid {}: episodes from {}, D's weights from {}, scored to {}", options.scorer_id,
       ::getpid(), endpoints.scoring, endpoints.discriminator_weights,
       endpoints.scored_trajectories);
-  zmq::context_t context;
-  std::atomic<bool> pool_stop{false};
-  std::unique_ptr<transport::ZapAuthenticator> zap;  // stays null: a scorer only connects
-  pool.Start(context, SecuredSockets(config, "scorer", context, &zap), endpoints, pool_stop, {});
+  RoleStatus identity = Identity("scorer");
+  identity.set_actor_id(options.scorer_id);
+  RunWorkers<ScorerPool>(
+      config, options, "scorer", name, endpoints, pool, identity,
+      [](const ScorerPool& p) -> Heartbeat::Fill {
+        const discriminator::ScorerServiceCounters& c = p.services().front()->counters();
+        return [&c](RoleStatus* s) {
+          s->clear_counters();
+          AddIntakeCounters(s, c, nullptr);
+          AddCounters(s, {{"scored", &c.scored},
+                          {"passed", &c.passed},
+                          {"forwarded", &c.forwarded},
+                          {"unsent", &c.unsent},
+                          {"weights_applied", &c.weights_applied},
+                          {"weights_ignored", &c.weights_ignored},
+                          {"weights_malformed", &c.weights_malformed}});
+          s->set_policy_version(c.d_version.load());
+        };
+      },
+      stop);
   const discriminator::ScorerServiceCounters& c = pool.services().front()->counters();
-  {
-    RoleStatus identity = Identity("scorer");
-    identity.set_actor_id(options.scorer_id);
-    const Heartbeat heartbeat(options.out, name, identity, [&c](RoleStatus* s) {
-      s->clear_counters();
-      AddIntakeCounters(s, c, nullptr);
-      AddCounters(s, {{"scored", &c.scored},
-                      {"passed", &c.passed},
-                      {"forwarded", &c.forwarded},
-                      {"unsent", &c.unsent},
-                      {"weights_applied", &c.weights_applied},
-                      {"weights_ignored", &c.weights_ignored},
-                      {"weights_malformed", &c.weights_malformed}});
-      s->set_policy_version(c.d_version.load());
-    });
-    while (!stop.load() && !pool_stop.load())
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    pool_stop.store(true);
-    pool.Join();  // rethrows the scorer's failure (a lost peer)
-  }
   ScorerProcessSummary s;
   s.received = c.received.load();
   s.malformed = c.malformed.load();
@@ -277,34 +296,29 @@ ActorProcessSummary RunActorProcess(const TrainConfig& requested, const RoleProc
   RoleLogger("actor")->info("actor {}, pid {}: trajectories to {}, weights from {}",
                             options.actor_id, ::getpid(), endpoints.trajectories,
                             endpoints.weights);
-  zmq::context_t context;
-  // The fleet stops on the caller's flag or on its own failure.
-  std::atomic<bool> fleet_stop{false};
-  std::unique_ptr<transport::ZapAuthenticator> zap;  // stays null: an actor only connects
-  fleet.Start(context, SecuredSockets(config, "actor", context, &zap), endpoints, fleet_stop, {});
+  RoleStatus identity = Identity("actor");
+  identity.set_actor_id(options.actor_id);
+  identity.set_incarnation(fleet.actors().front()->incarnation());
+  RunWorkers<ActorFleet>(
+      config, options, "actor", "actor-" + std::to_string(options.actor_id), endpoints, fleet,
+      identity,
+      [](const ActorFleet& f) -> Heartbeat::Fill {
+        const actor::ActorServiceCounters& c = f.services().front()->counters();
+        return [&c](RoleStatus* s) {
+          s->clear_counters();
+          AddCounters(s, {{"episodes_sent", &c.episodes_sent},
+                          {"send_retries", &c.send_retries},
+                          {"paced", &c.paced},
+                          {"updates_applied", &c.updates_applied},
+                          {"updates_ignored", &c.updates_ignored},
+                          {"updates_malformed", &c.updates_malformed},
+                          {"unconfirmed", &c.unconfirmed},
+                          {"env_steps", &c.env_steps}});
+          s->set_policy_version(c.policy_version.load());
+        };
+      },
+      stop);
   const actor::ActorServiceCounters& c = fleet.services().front()->counters();
-  {
-    RoleStatus identity = Identity("actor");
-    identity.set_actor_id(options.actor_id);
-    identity.set_incarnation(fleet.actors().front()->incarnation());
-    const Heartbeat heartbeat(options.out, "actor-" + std::to_string(options.actor_id), identity,
-                              [&c](RoleStatus* s) {
-                                s->clear_counters();
-                                AddCounters(s, {{"episodes_sent", &c.episodes_sent},
-                                                {"send_retries", &c.send_retries},
-                                                {"paced", &c.paced},
-                                                {"updates_applied", &c.updates_applied},
-                                                {"updates_ignored", &c.updates_ignored},
-                                                {"updates_malformed", &c.updates_malformed},
-                                                {"unconfirmed", &c.unconfirmed},
-                                                {"env_steps", &c.env_steps}});
-                                s->set_policy_version(c.policy_version.load());
-                              });
-    while (!stop.load() && !fleet_stop.load())
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    fleet_stop.store(true);
-    fleet.Join();  // rethrows the actor's failure (a lost peer)
-  }
   ActorProcessSummary s;
   s.episodes_sent = c.episodes_sent.load();
   s.env_steps = c.env_steps.load();

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # deploy/launch.sh as a user drives it: a job of processes reaches its budget, with a
-# discriminator when it imitates; an actor killed with SIGKILL comes back as a new
-# incarnation (counted) and the job still finishes; Ctrl-C stops every role with exit 130 and
+# discriminator when it imitates, and with scorers (one killed comes back, counted); an actor
+# killed with SIGKILL comes back as a new incarnation (counted) and the job still finishes; Ctrl-C stops every role with exit 130 and
 # --resume continues; a second launch on the same folder and bad arguments are refused. Every
 # wait has a deadline.
 # usage: launch_test.sh RILO_BINARY
@@ -44,6 +44,43 @@ grep -q "discriminator pid" "$tmp/imit.log" && ok || bad "no discriminator start
 grep -q "[1-9][0-9]* scored" "$tmp/imit/logs/discriminator.out" && ok \
   || bad "the discriminator scored nothing: $(cat "$tmp/imit/logs/discriminator.out")"
 ls "$tmp/imit/checkpoints" | grep -q "^disc-" && ok || bad "no discriminator checkpoint"
+
+# Scorers: the discriminator trains D while two scorer processes score with its weights; one
+# killed with SIGKILL comes back (counted), and the job finishes.
+"$launch" "$tmp/small.pbtxt" --out "$tmp/scorers" --actors 2 --rilo "$rilo" -- --steps 20000 \
+  --demos "$tmp/demos.tfrecord" --scorers 2 --disc-train-episodes 4 >"$tmp/scorers.log" 2>&1 &
+pid=$!
+pids+=("$pid")
+for _ in $(seq 1 300); do
+  grep -qs "scoring with D's weights" "$tmp/scorers/logs/scorer-0.log" && break
+  sleep 0.1
+done
+sleep 1
+victim=$(pgrep -f "rilo scorer --out $tmp/scorers .*--id 0" | head -1)
+[ -n "$victim" ] && ok || bad "no scorer 0 to kill: $(cat "$tmp/scorers.log")"
+[ -n "$victim" ] && kill -KILL "$victim"
+finishes "$pid" 300
+[ "$code" -eq 0 ] && ok || bad "a launch with scorers exited $code: $(tail -5 "$tmp/scorers.log")"
+grep -q "2 scorers started" "$tmp/scorers.log" && ok || bad "no scorers started: $(cat "$tmp/scorers.log")"
+grep -q "scorer 0 died (exit 137); restart 1" "$tmp/scorers.log" && ok \
+  || bad "the scorer's restart not counted: $(cat "$tmp/scorers.log")"
+grep -q "scorer restarts: 1" "$tmp/scorers.log" && ok || bad "no scorer restart total: $(tail -4 "$tmp/scorers.log")"
+grep -q "training D only" "$tmp/scorers/logs/discriminator.log" && ok || bad "the discriminator scored itself"
+grep -q " 0 scored" "$tmp/scorers/logs/discriminator.out" && ok \
+  || bad "the training discriminator scored: $(cat "$tmp/scorers/logs/discriminator.out")"
+for j in 0 1; do
+  grep -q "scorer $j: [0-9]* received, .* [1-9][0-9]* scored" "$tmp/scorers/logs/scorer-$j.out" && ok \
+    || bad "scorer $j scored nothing: $(cat "$tmp/scorers/logs/scorer-$j.out")"
+done
+# Episodes through two scorers overtake each other; the learner takes them, not drops them.
+grep -q " 0 duplicates, [1-9][0-9]* reordered" "$tmp/scorers.log" && ok \
+  || bad "no reordered episodes taken: $(grep messages "$tmp/scorers.log")"
+"$rilo" status "$tmp/scorers" >"$tmp/scorers-status.txt" 2>&1
+grep -q "^scorer 1 " "$tmp/scorers-status.txt" && ok || bad "no scorer in status: $(cat "$tmp/scorers-status.txt")"
+# Without demos there is nothing to score: refused before anything starts.
+"$launch" "$tmp/small.pbtxt" --out "$tmp/noscore" --rilo "$rilo" -- --scorers 1 >"$tmp/noscore.log" 2>&1
+[ $? -eq 2 ] && grep -q "discriminator_scorers" "$tmp/noscore.log" && ok \
+  || bad "scorers without demos not refused: $(cat "$tmp/noscore.log")"
 
 # A longer job: SIGKILL an actor twice; it is started again (counted) and the job finishes.
 "$launch" "$tmp/small.pbtxt" --out "$tmp/kill" --actors 2 --rilo "$rilo" -- --steps 60000 >"$tmp/kill.log" 2>&1 &

@@ -328,6 +328,30 @@ TEST(DeploymentTest, EmptyEndpointsAreIpcSocketsInTheRunFolder) {
   EXPECT_EQ(imitation.learner_trajectories(), "ipc:///tmp/run-a/sockets/scored_trajectories");
 }
 
+// With scorers the discriminator binds two endpoints more; they must differ from the others,
+// and are not looked at without scorers.
+TEST(DeploymentTest, TheScorersEndpointsDifferFromTheOthers) {
+  TrainConfig c = SmallConfig();
+  c.set_demos("/tmp/demos.tfrecord");
+  c.set_discriminator_scorers(2);
+  const runner::RoleEndpoints e = runner::ProcessEndpoints(c, "/tmp/run-s");
+  EXPECT_EQ(e.scorers, 2);
+  EXPECT_EQ(e.scoring, "ipc:///tmp/run-s/sockets/scoring");
+  EXPECT_EQ(e.discriminator_weights, "ipc:///tmp/run-s/sockets/discriminator_weights");
+  c.mutable_deployment()->set_discriminator_weights("ipc:///tmp/run-s/sockets/weights");
+  try {
+    runner::ProcessEndpoints(c, "/tmp/run-s");
+    ADD_FAILURE() << "accepted D's weights on the learner's";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("must all differ"), std::string::npos) << error.what();
+  }
+  c.set_discriminator_scorers(0);
+  EXPECT_EQ(runner::ProcessEndpoints(c, "/tmp/run-s").scorers, 0);
+  c.clear_demos();
+  c.set_discriminator_scorers(1);
+  EXPECT_THROW(runner::ValidateTrainConfig(c), InputError);  // nothing to score
+}
+
 TEST(DeploymentTest, BadEndpointsAreRefusedNamingTheField) {
   auto refused = [](const std::function<void(Deployment*)>& set, const std::string& needle) {
     TrainConfig c = SmallConfig();
