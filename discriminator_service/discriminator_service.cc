@@ -120,10 +120,12 @@ void DiscriminatorService::RunTraining(zmq::socket_t& actors, const std::atomic<
   batch.reserve(static_cast<size_t>(config_.score_batch));
   Receive(
       actors, stop, actors_watch,
-      [&](zmq::message_t& frame, Envelope& envelope) {
-        // Scorers connect for episodes once they hold weights: keep sending them meanwhile.
-        if (!SendWaiting(scorers, {static_cast<const char*>(frame.data()), frame.size()}, stop,
-                         &scorers_watch, republish)) {
+      [&](zmq::message_t&, Envelope& envelope) {
+        // Tagged with D's version now: the scorer scores it with D before the step that will
+        // train on it. Scorers connect for episodes once they hold weights: keep sending them
+        // meanwhile.
+        envelope.mutable_trajectory()->set_discriminator_version(discriminator_->updates());
+        if (!SendWaiting(scorers, envelope.SerializeAsString(), stop, &scorers_watch, republish)) {
           ++counters_.unsent;  // stopping
           return;
         }

@@ -12,8 +12,11 @@
 namespace rilo::discriminator {
 
 ScorerService::ScorerService(zmq::context_t& context, ScorerServiceConfig config,
-                             Discriminator* discriminator)
-    : context_(context), config_(std::move(config)), discriminator_(discriminator) {
+                             Discriminator* discriminator, Discriminator* previous)
+    : context_(context),
+      config_(std::move(config)),
+      discriminator_(discriminator),
+      previous_(previous) {
   if (config_.score_batch < 1) {
     throw InputError("scorer: score_batch = " + std::to_string(config_.score_batch) +
                      " is invalid; accepted: >= 1");
@@ -47,29 +50,55 @@ bool ScorerService::TakeWeights(zmq::socket_t& weights) {
       continue;
     }
     const DiscriminatorUpdate& update = envelope.discriminator_update();
-    if (update.version() < counters_.d_version.load()) {
+    const int64_t held = counters_.d_version.load();
+    if (update.version() == held) continue;  // sent again: what it holds
+    if (update.version() < held) {
       ++counters_.weights_ignored;
       continue;
     }
+    // The newest becomes the previous copy; the new weights go into the other one.
+    const bool keep_previous = previous_ != nullptr && held >= 0;
+    if (keep_previous) std::swap(discriminator_, previous_);
     try {
       discriminator_->ApplyUpdate(update);
     } catch (const InputError& e) {
+      if (keep_previous) std::swap(discriminator_, previous_);
       ++counters_.weights_malformed;
       RoleLogger("scorer")->warn("scorer {}: dropped D's weights: {}", config_.scorer_id, e.what());
       continue;
     }
+    if (previous_ != nullptr && held < 0) previous_->ApplyUpdate(update);
     ++counters_.weights_applied;
     counters_.d_version.store(update.version());
   }
   return heard;
 }
 
+Discriminator* ScorerService::CopyFor(const TrajectoryMessage& m) {
+  if (!m.has_discriminator_version() || discriminator_->updates() <= m.discriminator_version()) {
+    return discriminator_;
+  }
+  if (previous_ == nullptr) return discriminator_;
+  if (previous_->updates() > m.discriminator_version()) ++counters_.scored_late;
+  return previous_;
+}
+
 void ScorerService::ScoreAndForward(std::vector<TrajectoryMessage>* batch, zmq::socket_t& learner,
                                     const std::atomic<bool>& stop, PeerWatch* learner_watch) {
-  const ScoreMetrics metrics = discriminator_->Score(batch);
-  counters_.scored += static_cast<uint64_t>(metrics.scored);
-  counters_.passed += static_cast<uint64_t>(metrics.passed);
-  ForwardAll(batch, learner, stop, learner_watch, &counters_);
+  // Each episode with the copy of D it is due, in two groups.
+  std::vector<TrajectoryMessage> older;
+  std::vector<TrajectoryMessage> newest;
+  for (TrajectoryMessage& m : *batch) {
+    (CopyFor(m) == discriminator_ ? newest : older).push_back(std::move(m));
+  }
+  batch->clear();
+  for (auto [group, d] : {std::pair{&newest, discriminator_}, std::pair{&older, previous_}}) {
+    if (group->empty()) continue;
+    const ScoreMetrics metrics = d->Score(group);
+    counters_.scored += static_cast<uint64_t>(metrics.scored);
+    counters_.passed += static_cast<uint64_t>(metrics.passed);
+    ForwardAll(group, learner, stop, learner_watch, &counters_);
+  }
 }
 
 void ScorerService::Run(const std::atomic<bool>& stop) {

@@ -2,11 +2,12 @@
 // so that scoring scales with processes while one discriminator trains D
 // (discriminator_service.h with a scoring endpoint). It pulls episodes from the
 // discriminator's scoring endpoint, scores them a batch at a time with the newest weights it
-// has (never an older version than one it applied), and pushes each on to the learner with
-// its stamp unchanged, so the learner's sequence and lag checks still see the actor. Like an
-// actor it keeps nothing: a restarted scorer takes the weights again. It scores nothing before
-// its first weights; the discriminator's weights (sent at least every second) are how it knows
-// the discriminator is alive. Bad input at either socket is counted and dropped.
+// has that is not past the episode's discriminator_version (D before the step that trains on
+// it, as Algorithm 1 has it: it keeps the copy before the newest for that), and pushes each on
+// to the learner with its stamp unchanged, so the learner's sequence and lag checks still see the
+// actor. Like an actor it keeps nothing: a restarted scorer takes the weights again. It scores
+// nothing before its first weights; the discriminator's weights (sent at least every second) are
+// how it knows the discriminator is alive. Bad input at either socket is counted and dropped.
 // Thread safety: Run on one thread, which creates, uses and closes the sockets; counters()
 // from any thread.
 #ifndef RILO_DISCRIMINATOR_SERVICE_SCORER_SERVICE_H_
@@ -55,13 +56,18 @@ struct ScorerServiceCounters {
   std::atomic<uint64_t> weights_applied{0};
   std::atomic<uint64_t> weights_ignored{0};    // older than the version held
   std::atomic<uint64_t> weights_malformed{0};  // not an update, or of another shape
-  std::atomic<int64_t> d_version{-1};          // the weights' update count; -1 before any
+  std::atomic<int64_t> d_version{-1};          // the newest weights' update count; -1 before any
+  // Scored by a D that had already trained past the episode's version (both copies newer):
+  // the scorer fell more than one D step behind.
+  std::atomic<uint64_t> scored_late{0};
 };
 
 class ScorerService {
  public:
-  // `discriminator` (Discriminator::ForScoring) must outlive the service.
-  ScorerService(zmq::context_t& context, ScorerServiceConfig config, Discriminator* discriminator);
+  // `discriminator` and `previous` (Discriminator::ForScoring; `previous` may be null: then
+  // the newest weights score everything) must outlive the service.
+  ScorerService(zmq::context_t& context, ScorerServiceConfig config, Discriminator* discriminator,
+                Discriminator* previous = nullptr);
 
   // Connects, waits for D's first weights, then scores and forwards until `stop` is set.
   void Run(const std::atomic<bool>& stop);
@@ -74,9 +80,13 @@ class ScorerService {
   void ScoreAndForward(std::vector<TrajectoryMessage>* batch, zmq::socket_t& learner,
                        const std::atomic<bool>& stop, PeerWatch* learner_watch);
 
+  // The copy of D to score `m` with: the newest whose version is not past the episode's.
+  Discriminator* CopyFor(const TrajectoryMessage& m);
+
   zmq::context_t& context_;
   ScorerServiceConfig config_;
-  Discriminator* discriminator_;
+  Discriminator* discriminator_;  // the newest weights
+  Discriminator* previous_;       // the weights before them (null: not kept)
   ScorerServiceCounters counters_;
 };
 

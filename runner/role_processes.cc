@@ -261,7 +261,8 @@ ScorerProcessSummary RunScorerProcess(const TrainConfig& requested,
                           {"unsent", &c.unsent},
                           {"weights_applied", &c.weights_applied},
                           {"weights_ignored", &c.weights_ignored},
-                          {"weights_malformed", &c.weights_malformed}});
+                          {"weights_malformed", &c.weights_malformed},
+                          {"scored_late", &c.scored_late}});
           s->set_policy_version(c.d_version.load());
         };
       },

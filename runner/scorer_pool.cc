@@ -14,6 +14,7 @@ ScorerPool::ScorerPool(const TrainConfig& config, int first_id, int count)
     discriminator::DiscriminatorConfig d = DiscriminatorConfigOf(config);
     d.seed = DeriveSeed(d.seed, 1000 + static_cast<uint64_t>(i));
     copies_.push_back(discriminator::Discriminator::ForScoring(grid, d));
+    previous_.push_back(discriminator::Discriminator::ForScoring(grid, d));
   }
 }
 
@@ -37,8 +38,8 @@ void ScorerPool::Start(zmq::context_t& context, const transport::SocketOptions& 
     c.scorer_id = first_id_ + static_cast<int>(i);
     c.sockets = sockets;
     c.peer_timeout = endpoints.peer_timeout;
-    services_.push_back(
-        std::make_unique<discriminator::ScorerService>(context, c, copies_[i].get()));
+    services_.push_back(std::make_unique<discriminator::ScorerService>(context, c, copies_[i].get(),
+                                                                       previous_[i].get()));
   }
   for (size_t i = 0; i < services_.size(); ++i) {
     const std::string id = std::to_string(first_id_ + static_cast<int>(i));

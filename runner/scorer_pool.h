@@ -47,7 +47,8 @@ class ScorerPool {
  private:
   int first_id_;
   int score_batch_;
-  std::vector<std::unique_ptr<discriminator::Discriminator>> copies_;
+  // Each scorer's two copies of D: the newest weights and the ones before.
+  std::vector<std::unique_ptr<discriminator::Discriminator>> copies_, previous_;
   std::vector<std::unique_ptr<discriminator::ScorerService>> services_;
   std::atomic<bool>* stop_ = nullptr;
   RoleThreads threads_;  // last: joined before the services go

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <memory>
@@ -173,6 +174,89 @@ TEST(ScorerServiceTest, BadInputIsCountedAndDroppedAndGoodEpisodesAreScoredAndFo
   EXPECT_EQ(c.rejected.load(), 1u);
   EXPECT_EQ(c.scored.load(), 4u);
   EXPECT_EQ(c.forwarded.load(), 4u);
+}
+
+// The rewards `d` gives one episode.
+std::vector<float> RewardsBy(discriminator::Discriminator& d, const std::string& episode) {
+  Envelope envelope;
+  envelope.ParseFromString(episode);
+  std::vector<TrajectoryMessage> one = {envelope.trajectory()};
+  d.Score(&one);
+  const auto& r = one[0].trajectory().imitation_rewards();
+  return {r.begin(), r.end()};
+}
+
+// An episode tagged with D's version when it reached the discriminator is scored by D of that
+// version (the copy before the newest), not by D after the step that trains on it; one tagged
+// older than both copies is scored by the older and counted late.
+TEST(ScorerServiceTest, EachEpisodeIsScoredByTheVersionOfDItWasTaggedWith) {
+  model::UseOneComputeThread();
+  const env::GridConfig grid = PacingGrid();
+  // Three versions of D with weights of their own.
+  std::vector<std::unique_ptr<discriminator::Discriminator>> versions;
+  for (int v = 0; v < 3; ++v)
+    versions.push_back(discriminator::Discriminator::ForScoring(grid, SmallD()));
+  zmq::context_t context;
+  zmq::socket_t episodes = transport::MakeSocket(context, zmq::socket_type::push);
+  zmq::socket_t weights = transport::MakeSocket(context, zmq::socket_type::pub);
+  zmq::socket_t learner = transport::MakeSocket(context, zmq::socket_type::pull);
+  transport::Bind(episodes, "inproc://scorer-versions-episodes");
+  transport::Bind(weights, "inproc://scorer-versions-weights");
+  transport::Bind(learner, "inproc://scorer-versions-learner");
+  std::unique_ptr<discriminator::Discriminator> newest =
+      discriminator::Discriminator::ForScoring(grid, SmallD());
+  std::unique_ptr<discriminator::Discriminator> previous =
+      discriminator::Discriminator::ForScoring(grid, SmallD());
+  discriminator::ScorerServiceConfig config;
+  config.episodes_endpoint = "inproc://scorer-versions-episodes";
+  config.weights_endpoint = "inproc://scorer-versions-weights";
+  config.learner_endpoint = "inproc://scorer-versions-learner";
+  discriminator::ScorerService scorer(context, config, newest.get(), previous.get());
+  std::atomic<bool> stop{false};
+  std::thread thread([&] { scorer.Run(stop); });
+  const discriminator::ScorerServiceCounters& c = scorer.counters();
+  const auto publish = [&](int64_t v) {
+    return WaitFor(30, [&] {
+      transport::SendFrame(weights, Weights(*versions[static_cast<size_t>(v)], v));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      return c.d_version.load() == v;
+    });
+  };
+  const auto tagged = [](uint64_t sequence, int64_t version) {
+    Envelope envelope;
+    envelope.ParseFromString(Episode(4, sequence, 6));
+    envelope.mutable_trajectory()->set_discriminator_version(version);
+    return envelope.SerializeAsString();
+  };
+  ASSERT_TRUE(publish(0));
+  ASSERT_TRUE(publish(1));
+  ASSERT_TRUE(transport::SendFrame(episodes, tagged(0, 0)));      // due version 0: the previous
+  ASSERT_TRUE(transport::SendFrame(episodes, tagged(1, 1)));      // due version 1: the newest
+  ASSERT_TRUE(transport::SendFrame(episodes, Episode(4, 2, 6)));  // untagged: the newest
+  std::map<uint64_t, TrajectoryMessage> got = Drain(learner, 3, 30);
+  ASSERT_TRUE(publish(2));
+  ASSERT_TRUE(transport::SendFrame(episodes, tagged(3, 0)));  // older than both: version 1
+  std::map<uint64_t, TrajectoryMessage> late = Drain(learner, 1, 30);
+  stop = true;
+  thread.join();
+
+  got.merge(late);
+  ASSERT_EQ(got.size(), 4u);
+  const std::string episode = Episode(4, 0, 6);
+  const std::vector<int> due = {0, 1, 1, 1};
+  for (const auto& [sequence, m] : got) {
+    const std::vector<float> want =
+        RewardsBy(*versions[static_cast<size_t>(due[sequence])], episode);
+    ASSERT_EQ(m.trajectory().imitation_rewards_size(), static_cast<int>(want.size()));
+    for (size_t k = 0; k < want.size(); ++k) {
+      EXPECT_NEAR(m.trajectory().imitation_rewards(static_cast<int>(k)), want[k], 1e-6)
+          << "sequence " << sequence << " not scored by version " << due[sequence];
+    }
+  }
+  // The versions' rewards differ, so the check above tells them apart.
+  EXPECT_GT(std::abs(RewardsBy(*versions[0], episode)[0] - RewardsBy(*versions[1], episode)[0]),
+            1e-4);
+  EXPECT_EQ(c.scored_late.load(), 1u);
 }
 
 TEST(ScorerPipelineTest, TwoScorersScoreEveryEpisodeOnceWhileTheDiscriminatorTrains) {
