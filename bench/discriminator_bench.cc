@@ -121,14 +121,32 @@ discriminator::ImitationMethod MethodOf(int64_t index) {
   }
 }
 
+// The discriminator benchmarks' case: a grid-f 13x13 knight learner's planner episodes
+// against 4-way planner demos (the paper's disjoint-action pair), with its train config.
+struct KnightCase {
+  env::GridConfig learner_env;
+  std::vector<Trajectory> demos, learner;
+  TrainConfig train;
+};
+
+KnightCase KnightAgainstFourWay() {
+  KnightCase c;
+  c.learner_env = GridF(env::MoveStyle::kKnight);
+  c.demos = PlannerEpisodes(GridF(env::MoveStyle::kFourWay), 2000, 1);
+  c.learner = PlannerEpisodes(c.learner_env, 2000, 2);
+  c.train = runner::DefaultTrainConfig();
+  c.train.set_env("grid-f");
+  c.train.set_moves("knight");
+  return c;
+}
+
 void DiscriminatorThroughput(benchmark::State& state) {
   model::UseOneComputeThread();
-  const env::GridConfig learner_env = GridF(env::MoveStyle::kKnight);
-  const std::vector<Trajectory> demos = PlannerEpisodes(GridF(env::MoveStyle::kFourWay), 2000, 1);
-  const std::vector<Trajectory> learner = PlannerEpisodes(learner_env, 2000, 2);
-  TrainConfig train = runner::DefaultTrainConfig();
-  train.set_env("grid-f");
-  train.set_moves("knight");
+  const KnightCase c = KnightAgainstFourWay();
+  const env::GridConfig& learner_env = c.learner_env;
+  const std::vector<Trajectory>& demos = c.demos;
+  const std::vector<Trajectory>& learner = c.learner;
+  const TrainConfig& train = c.train;
   discriminator::DiscriminatorConfig config = runner::DiscriminatorConfigOf(train);
   config.method = MethodOf(state.range(0));
   config.channels = static_cast<int>(state.range(1));
@@ -166,12 +184,11 @@ BENCHMARK(DiscriminatorThroughput)
 // part of the pipeline runs at min(trainer, k * scorer) states/s: `with_1`, `with_2`, `with_4`.
 void DiscriminatorRoles(benchmark::State& state) {
   model::UseOneComputeThread();
-  const env::GridConfig learner_env = GridF(env::MoveStyle::kKnight);
-  const std::vector<Trajectory> demos = PlannerEpisodes(GridF(env::MoveStyle::kFourWay), 2000, 1);
-  const std::vector<Trajectory> learner = PlannerEpisodes(learner_env, 2000, 2);
-  TrainConfig train = runner::DefaultTrainConfig();
-  train.set_env("grid-f");
-  train.set_moves("knight");
+  const KnightCase c = KnightAgainstFourWay();
+  const env::GridConfig& learner_env = c.learner_env;
+  const std::vector<Trajectory>& demos = c.demos;
+  const std::vector<Trajectory>& learner = c.learner;
+  const TrainConfig& train = c.train;
   discriminator::DiscriminatorConfig config = runner::DiscriminatorConfigOf(train);
   config.method = discriminator::ImitationMethod::kAtd;
   config.channels = 16;
