@@ -40,7 +40,7 @@ void DiscriminatorService::ScoreAndForward(std::vector<TrajectoryMessage>* batch
 
 void DiscriminatorService::Receive(zmq::socket_t& actors, const std::atomic<bool>& stop,
                                    PeerWatch* actors_watch,
-                                   const std::function<void(zmq::message_t&, Envelope&)>& take,
+                                   const std::function<void(Envelope&)>& take,
                                    const std::function<void()>& idle) {
   RateLimitedLog dropped(RoleLogger("discriminator"));
   Envelope envelope;
@@ -54,7 +54,7 @@ void DiscriminatorService::Receive(zmq::socket_t& actors, const std::atomic<bool
     if (!TakeEpisode(*frame, *discriminator_, &counters_, &dropped, &envelope)) continue;
     actors_watch->Heard();
     if (config_.record) config_.record(envelope.trajectory());
-    take(*frame, envelope);
+    take(envelope);
   }
 }
 
@@ -69,7 +69,7 @@ void DiscriminatorService::RunScoring(zmq::socket_t& actors, const std::atomic<b
   batch.reserve(static_cast<size_t>(config_.score_batch));
   Receive(
       actors, stop, actors_watch,
-      [&](zmq::message_t&, Envelope& envelope) {
+      [&](Envelope& envelope) {
         batch.push_back(std::move(*envelope.mutable_trajectory()));
         if (static_cast<int>(batch.size()) >= config_.score_batch) {
           ScoreAndForward(&batch, learner, stop, &learner_watch);
@@ -120,7 +120,7 @@ void DiscriminatorService::RunTraining(zmq::socket_t& actors, const std::atomic<
   batch.reserve(static_cast<size_t>(config_.score_batch));
   Receive(
       actors, stop, actors_watch,
-      [&](zmq::message_t&, Envelope& envelope) {
+      [&](Envelope& envelope) {
         // Tagged with D's version now: the scorer scores it with D before the step that will
         // train on it. Scorers connect for episodes once they hold weights: keep sending them
         // meanwhile.

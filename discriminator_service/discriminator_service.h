@@ -86,8 +86,7 @@ class DiscriminatorService {
  private:
   // The actors' episodes, parsed, checked and recorded; one at a time through `take`.
   void Receive(zmq::socket_t& actors, const std::atomic<bool>& stop, PeerWatch* actors_watch,
-               const std::function<void(zmq::message_t&, Envelope&)>& take,
-               const std::function<void()>& idle);
+               const std::function<void(Envelope&)>& take, const std::function<void()>& idle);
   void RunScoring(zmq::socket_t& actors, const std::atomic<bool>& stop, PeerWatch* actors_watch);
   void RunTraining(zmq::socket_t& actors, const std::atomic<bool>& stop, PeerWatch* actors_watch,
                    const std::function<void()>& on_bound);
