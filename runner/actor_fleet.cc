@@ -46,6 +46,9 @@ void ActorFleet::Start(zmq::context_t& context, const transport::SocketOptions& 
   }
 }
 
-void ActorFleet::Join() { threads_.Join(); }
+void ActorFleet::Join() {
+  stop_ = nullptr;  // the flag given to Start may end before this object does
+  threads_.Join();
+}
 
 }  // namespace rilo::runner

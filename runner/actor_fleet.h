@@ -43,7 +43,8 @@ class ActorFleet {
              std::function<void()> on_failure);
   // Sets the stop flag given to Start and joins (what the destructor does; no rethrow).
   void Stop();
-  // Waits for every actor; rethrows the first failure.
+  // Waits for every thread; rethrows the first failure. From here on the stop flag given to
+  // Start is not touched (it may end before this object).
   void Join();
 
   const std::vector<std::unique_ptr<actor::Actor>>& actors() const { return actors_; }

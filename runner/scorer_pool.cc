@@ -49,6 +49,9 @@ void ScorerPool::Start(zmq::context_t& context, const transport::SocketOptions& 
   }
 }
 
-void ScorerPool::Join() { threads_.Join(); }
+void ScorerPool::Join() {
+  stop_ = nullptr;  // the flag given to Start may end before this object does
+  threads_.Join();
+}
 
 }  // namespace rilo::runner

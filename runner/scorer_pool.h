@@ -38,6 +38,8 @@ class ScorerPool {
              const RoleEndpoints& endpoints, std::atomic<bool>& stop,
              std::function<void()> on_failure);
   void Stop();
+  // Waits for every thread; rethrows the first failure. From here on the stop flag given to
+  // Start is not touched (it may end before this object).
   void Join();
 
   const std::vector<std::unique_ptr<discriminator::ScorerService>>& services() const {
