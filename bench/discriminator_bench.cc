@@ -122,11 +122,13 @@ discriminator::ImitationMethod MethodOf(int64_t index) {
 }
 
 // The discriminator benchmarks' case: a grid-f 13x13 knight learner's planner episodes
-// against 4-way planner demos (the paper's disjoint-action pair), with its train config.
+// against 4-way planner demos (the paper's disjoint-action pair), with its train config and
+// D's config from it, on one thread (against the learner's one-thread loop).
 struct KnightCase {
   env::GridConfig learner_env;
   std::vector<Trajectory> demos, learner;
   TrainConfig train;
+  discriminator::DiscriminatorConfig config;
 };
 
 KnightCase KnightAgainstFourWay() {
@@ -137,30 +139,26 @@ KnightCase KnightAgainstFourWay() {
   c.train = runner::DefaultTrainConfig();
   c.train.set_env("grid-f");
   c.train.set_moves("knight");
+  c.config = runner::DiscriminatorConfigOf(c.train);
+  c.config.compute_threads = 1;
   return c;
 }
 
 void DiscriminatorThroughput(benchmark::State& state) {
   model::UseOneComputeThread();
-  const KnightCase c = KnightAgainstFourWay();
-  const env::GridConfig& learner_env = c.learner_env;
-  const std::vector<Trajectory>& demos = c.demos;
-  const std::vector<Trajectory>& learner = c.learner;
-  const TrainConfig& train = c.train;
-  discriminator::DiscriminatorConfig config = runner::DiscriminatorConfigOf(train);
-  config.method = MethodOf(state.range(0));
-  config.channels = static_cast<int>(state.range(1));
-  config.train_episodes = static_cast<int>(state.range(2));
-  config.compute_threads = 1;  // against the learner's one-thread loop
+  KnightCase c = KnightAgainstFourWay();
+  c.config.method = MethodOf(state.range(0));
+  c.config.channels = static_cast<int>(state.range(1));
+  c.config.train_episodes = static_cast<int>(state.range(2));
   for (auto _ : state) {
     double trajectories = 0;
     const double states =
-        DiscriminatorStatesPerSecond(learner_env, config, demos, learner, 0, &trajectories);
+        DiscriminatorStatesPerSecond(c.learner_env, c.config, c.demos, c.learner, 0, &trajectories);
     int64_t learner_states = 0;
-    for (const Trajectory& t : learner) learner_states += t.positions_size();
+    for (const Trajectory& t : c.learner) learner_states += t.positions_size();
     const auto per_update = static_cast<int64_t>(64.0 * static_cast<double>(learner_states) /
-                                                 static_cast<double>(learner.size()));
-    const double learn = TrainStatesPerSecond(runner::NetworkConfigOf(train), per_update);
+                                                 static_cast<double>(c.learner.size()));
+    const double learn = TrainStatesPerSecond(runner::NetworkConfigOf(c.train), per_update);
     state.counters["trajectories"] = trajectories;
     state.counters["states"] = states;
     state.counters["learner"] = learn;
@@ -184,21 +182,15 @@ BENCHMARK(DiscriminatorThroughput)
 // part of the pipeline runs at min(trainer, k * scorer) states/s: `with_1`, `with_2`, `with_4`.
 void DiscriminatorRoles(benchmark::State& state) {
   model::UseOneComputeThread();
-  const KnightCase c = KnightAgainstFourWay();
-  const env::GridConfig& learner_env = c.learner_env;
-  const std::vector<Trajectory>& demos = c.demos;
-  const std::vector<Trajectory>& learner = c.learner;
-  const TrainConfig& train = c.train;
-  discriminator::DiscriminatorConfig config = runner::DiscriminatorConfigOf(train);
-  config.method = discriminator::ImitationMethod::kAtd;
-  config.channels = 16;
-  config.train_episodes = static_cast<int>(state.range(0));
-  config.compute_threads = 1;
+  KnightCase c = KnightAgainstFourWay();
+  c.config.method = discriminator::ImitationMethod::kAtd;
+  c.config.channels = 16;
+  c.config.train_episodes = static_cast<int>(state.range(0));
   for (auto _ : state) {
     double trajectories = 0;
     const auto rate = [&](DiscriminatorOp op) {
-      return DiscriminatorStatesPerSecond(learner_env, config, demos, learner, 0, &trajectories,
-                                          op);
+      return DiscriminatorStatesPerSecond(c.learner_env, c.config, c.demos, c.learner, 0,
+                                          &trajectories, op);
     };
     const double together = rate(&discriminator::Discriminator::ScoreAndTrain);
     const double trainer = rate(&discriminator::Discriminator::Train);
