@@ -150,6 +150,8 @@ void DiscriminatorThroughput(benchmark::State& state) {
   c.config.method = MethodOf(state.range(0));
   c.config.channels = static_cast<int>(state.range(1));
   c.config.train_episodes = static_cast<int>(state.range(2));
+  const ConvChoice conv(state.range(3) != 0 ? model::Conv3x3Kernel::kKernel
+                                            : model::Conv3x3Kernel::kLibTorch);
   for (auto _ : state) {
     double trajectories = 0;
     const double states =
@@ -168,8 +170,8 @@ void DiscriminatorThroughput(benchmark::State& state) {
 
 BENCHMARK(DiscriminatorThroughput)
     ->Name("BM_Discriminator")
-    ->ArgNames({"csd_ssd_rtgd_atd", "channels", "train_episodes"})
-    ->ArgsProduct({{0, 1, 2, 3}, {8, 16}, {0, 4}})
+    ->ArgNames({"csd_ssd_rtgd_atd", "channels", "train_episodes", "conv"})
+    ->ArgsProduct({{0, 1, 2, 3}, {8, 16}, {0, 4}, {0, 1}})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
@@ -221,6 +223,8 @@ void EndToEndImitation(benchmark::State& state) {
   const int disc_train = static_cast<int>(state.range(3));
   const bool bf16 = state.range(4) != 0;
   const int disc_threads = static_cast<int>(state.range(5));
+  const ConvChoice conv(state.range(6) != 0 ? model::Conv3x3Kernel::kDefault
+                                            : model::Conv3x3Kernel::kLibTorch);
   if (bf16 && !model::CpuHasBf16Compute()) {  // before NetworkConfigOf, which refuses bf16 here
     state.SkipWithError("this CPU has no bf16 arithmetic");
     return;
@@ -289,20 +293,23 @@ void EndToEndImitation(benchmark::State& state) {
 }
 
 // {env-step budget, learner threads, discriminator channels, episodes D trains on per step
-// (0: all), bf16 convolutions, discriminator threads}
+// (0: all), bf16 convolutions, discriminator threads, convolutions (0: LibTorch's everywhere,
+// 1: rilo's default, model/conv3x3.h)}
 BENCHMARK(EndToEndImitation)
     ->Name("BM_EndToEndImitation")
-    ->ArgNames({"steps", "learner_threads", "disc_channels", "disc_train", "bf16", "disc_threads"})
-    ->Args({100000, 1, 8, 0, 0, 1})
-    ->Args({100000, 2, 8, 0, 0, 1})
-    ->Args({100000, 2, 8, 0, 0, 2})
-    ->Args({100000, 2, 16, 0, 0, 1})
-    ->Args({100000, 2, 16, 0, 0, 2})
-    ->Args({100000, 1, 16, 0, 0, 2})
-    ->Args({100000, 2, 16, 0, 1, 2})
-    ->Args({100000, 2, 16, 4, 0, 2})
-    ->Args({100000, 2, 16, 2, 0, 2})
-    ->Args({100000, 2, 16, 2, 1, 2})
+    ->ArgNames({"steps", "learner_threads", "disc_channels", "disc_train", "bf16", "disc_threads",
+                "conv"})
+    ->Args({100000, 1, 8, 0, 0, 1, 1})
+    ->Args({100000, 2, 8, 0, 0, 1, 1})
+    ->Args({100000, 2, 8, 0, 0, 2, 0})
+    ->Args({100000, 2, 8, 0, 0, 2, 1})
+    ->Args({100000, 2, 16, 0, 0, 1, 1})
+    ->Args({100000, 2, 16, 0, 0, 2, 1})
+    ->Args({100000, 1, 16, 0, 0, 2, 1})
+    ->Args({100000, 2, 16, 0, 1, 2, 1})
+    ->Args({100000, 2, 16, 4, 0, 2, 1})
+    ->Args({100000, 2, 16, 2, 0, 2, 1})
+    ->Args({100000, 2, 16, 2, 1, 2, 1})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <string>
 
+#include "model/conv3x3.h"
 #include "model/policy_network.h"
 #include "rilo/train_config.pb.h"
 #include "runner/training_run.h"
@@ -34,6 +35,16 @@ double CallsPerSecond(double min_seconds, Body body) {
   }
   return static_cast<double>(calls) / Seconds(start);
 }
+
+// Selects the encoder's convolution for one benchmark (model::SetConv3x3Kernel) and restores
+// rilo's default after it.
+class ConvChoice {
+ public:
+  explicit ConvChoice(model::Conv3x3Kernel kernel) { model::SetConv3x3Kernel(kernel); }
+  ~ConvChoice() { model::SetConv3x3Kernel(model::Conv3x3Kernel::kDefault); }
+  ConvChoice(const ConvChoice&) = delete;
+  ConvChoice& operator=(const ConvChoice&) = delete;
+};
 
 // States/s of batched inference at `batch` states per forward (no gradient).
 double InferenceStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t batch);

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "common/check.h"
+#include "model/conv3x3.h"
 #include "model/residual_norm_relu.h"
 
 namespace rilo::model {
@@ -51,9 +52,12 @@ torch::Tensor StateEncoder::Forward(const torch::Tensor& maps, const torch::Tens
   RILO_CHECK_EQ(maps.size(2), config_.width);
   RILO_CHECK_EQ(features.size(-1), config_.num_features);
   if (config_.precision == Precision::kBFloat16) return ForwardBf16(maps, features);
-  torch::Tensor x = torch::relu(convs_[0]->forward(InputPlanes(maps)));
+  auto conv = [&](size_t i, const torch::Tensor& in) {
+    return Conv3x3(in, convs_[i]->weight, convs_[i]->bias);
+  };
+  torch::Tensor x = torch::relu(conv(0, InputPlanes(maps)));
   for (size_t i = 1; i < convs_.size(); ++i) {
-    const torch::Tensor y = convs_[i]->forward(x);
+    const torch::Tensor y = conv(i, x);
     if (norms_.empty()) {
       x = torch::relu(x + y);
     } else {

@@ -30,6 +30,14 @@ expect_fail "nonexistent" log stat "$tmp/nonexistent.tfrecord"
 expect_fail "unknown" frobnicate
 expect_fail "log level 'loud' is unknown; accepted: trace, debug" --log-level loud env show
 expect_ok --log-level warn env show --size 7
+# The convolution choice from the environment (model/conv3x3.h): a bad value stops the process.
+out=$(RILO_CONV3X3=fastest "$rilo" env show 2>&1); status=$?
+if [[ $status == 2 && $out == *"RILO_CONV3X3=fastest is not one of default, libtorch, kernel"* ]]; then
+  ok
+else
+  bad "RILO_CONV3X3=fastest: status $status, output: $out"
+fi
+if RILO_CONV3X3=libtorch "$rilo" env show --size 7 >/dev/null; then ok; else bad "RILO_CONV3X3=libtorch"; fi
 printf 'hello world, not a log at all' >"$tmp/text.tfrecord"
 expect_fail "no readable log header" log stat "$tmp/text.tfrecord"
 if "$rilo" >/dev/null 2>&1; then bad "rilo without a command exited 0"; else ok; fi
