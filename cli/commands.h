@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "env/grid_config.h"
 #include "rilo/train_config.pb.h"
 
 namespace rilo::cli {
@@ -32,6 +33,7 @@ struct GridFlags {
   std::string env = "grid-f";
   std::string moves = "4-way";
   int size = 13;
+  std::string start_cells = "paper";  // grid-f (env/grid_config.h)
   std::vector<CLI::Option*> options;  // to tell whether any was given
   bool given() const {
     for (const CLI::Option* o : options) {
@@ -41,6 +43,8 @@ struct GridFlags {
   }
 };
 void AddGridFlags(CLI::App* command, GridFlags* flags);
+// The environment the flags name (not yet validated).
+env::GridConfig GridConfigOf(const GridFlags& flags);
 
 }  // namespace rilo::cli
 

@@ -37,13 +37,11 @@ void RunDemos(const DemosFlags& flags) {
                      ": accepted: planner, or a trained run folder / policy.pb");
   }
   if (!planner && flags.grid.given()) {
-    throw InputError("--env, --moves and --size come from the policy " + flags.expert +
-                     "; drop them");
+    throw InputError("--env, --moves, --size and --start-cells come from the policy " +
+                     flags.expert + "; drop them");
   }
   expert::DemoRecording recording;
-  recording.env.kind = env::ParseGridKind(flags.grid.env);
-  recording.env.moves = env::ParseMoveStyle(flags.grid.moves);
-  recording.env.size = flags.grid.size;
+  recording.env = GridConfigOf(flags.grid);
   recording.episodes = flags.episodes;
   recording.seed = flags.seed;
   recording.out = flags.out;

@@ -19,10 +19,7 @@ struct EnvShowFlags {
 };
 
 void RunEnvShow(const EnvShowFlags& flags) {
-  env::GridConfig config;
-  config.kind = env::ParseGridKind(flags.grid.env);
-  config.moves = env::ParseMoveStyle(flags.grid.moves);
-  config.size = flags.grid.size;
+  const env::GridConfig config = GridConfigOf(flags.grid);
   env::GridWorld world(config, flags.seed);
   world.Reset();
   env::DistanceField distances;

@@ -16,6 +16,22 @@ void AddGridFlags(CLI::App* command, GridFlags* flags) {
       command->add_option("--size", flags->size, "side of the square map, border included")
           ->check(IntegerIn(1, 1000))
           ->capture_default_str());
+  flags->options.push_back(
+      command
+          ->add_option("--start-cells", flags->start_cells,
+                       "grid-f start cells: paper (the triangle of the three inner corners "
+                       "away from the goal) or left-triangle (rilo's first reading)")
+          ->check(CLI::IsMember(env::StartCellsNames()))
+          ->capture_default_str());
+}
+
+env::GridConfig GridConfigOf(const GridFlags& flags) {
+  env::GridConfig config;
+  config.kind = env::ParseGridKind(flags.env);
+  config.moves = env::ParseMoveStyle(flags.moves);
+  config.size = flags.size;
+  config.start_cells = env::ParseStartCells(flags.start_cells);
+  return config;
 }
 
 }  // namespace rilo::cli

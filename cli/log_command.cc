@@ -62,8 +62,9 @@ void RunStat(const LogFlags& flags) {
   const LogHeader& h = reader.header();
   std::printf("file:        %s\n", flags.file.c_str());
   std::printf("schema:      %d\n", static_cast<int>(h.schema_version()));
-  std::printf("env:         %s, %dx%d, %d actions allowed\n", h.env().c_str(), h.grid_size(),
-              h.grid_size(), h.max_actions());
+  std::printf("env:         %s, %dx%d, %d actions allowed%s\n", h.env().c_str(), h.grid_size(),
+              h.grid_size(), h.max_actions(),
+              h.start_cells().empty() ? "" : (", " + h.start_cells() + " start cells").c_str());
   std::printf("move style:  %s\n", h.move_style().c_str());
   std::printf("producer:    %s (seed %llu)\n", h.producer().c_str(),
               static_cast<unsigned long long>(h.seed()));

@@ -138,8 +138,10 @@ TEST(DiscriminatorTest, EveryMethodAttachesOneFiniteRewardPerAction) {
 }
 
 // D trained on every scored episode (0) or on a minibatch of 4 of the 16 (train_episodes).
-// The minibatch learns from a quarter of the episodes per update and gets twice the updates
-// (after 150 its held-out expert score was 0.69 against the full update's > 0.7).
+// The minibatch learns from a quarter of the episodes per update and gets four times the
+// updates (on the paper's start cells its held-out expert score was 0.68 after 450, 0.74 after
+// 600; the full update's 0.72 after 150). The accuracies are means over the last 30 batches:
+// one batch's few expert pairs make a single figure swing by 0.1.
 class DiscriminatorSeparationTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(DiscriminatorSeparationTest, LearnsToSeparateExpertFromRandomTrajectories) {
@@ -150,17 +152,22 @@ TEST_P(DiscriminatorSeparationTest, LearnsToSeparateExpertFromRandomTrajectories
   DiscriminatorConfig config = SmallConfig(ImitationMethod::kCsd);
   config.train_episodes = GetParam();
   Discriminator d(env, config, demos);
-  ScoreMetrics last;
-  const int updates = config.train_episodes == 0 ? 150 : 300;
+  const int updates = config.train_episodes == 0 ? 150 : 600;
+  const int averaged = 30;
+  double expert_accuracy = 0, learner_accuracy = 0;
   for (int update = 0; update < updates; ++update) {
     std::vector<TrajectoryMessage> batch =
         RandomEpisodes(env, 16, true, 100 + static_cast<uint64_t>(update));
-    last = d.ScoreAndTrain(&batch);
+    const ScoreMetrics m = d.ScoreAndTrain(&batch);
+    if (update >= updates - averaged) {
+      expert_accuracy += m.expert_accuracy / averaged;
+      learner_accuracy += m.learner_accuracy / averaged;
+    }
   }
   // A random step toward the goal looks like an expert step, so learner pairs cannot all be
   // told apart; an untrained D scores about 0.5 on both.
-  EXPECT_GT(last.expert_accuracy, 0.8);
-  EXPECT_GT(last.learner_accuracy, 0.6);
+  EXPECT_GT(expert_accuracy, 0.8);
+  EXPECT_GT(learner_accuracy, 0.6);
   // Held-out episodes: D scores expert pairs higher than random ones.
   Rng rng(9);
   double expert = 0, random = 0;

@@ -38,6 +38,26 @@ RewardKind ParseRewardKind(std::string_view name) {
   throw InputError("unknown reward '" + std::string(name) + "'; accepted: sparse, dense");
 }
 
+std::string_view StartCellsName(StartCells rule) {
+  return rule == StartCells::kPaper ? "paper" : "left-triangle";
+}
+
+StartCells ParseStartCells(std::string_view name) {
+  if (name == "paper") return StartCells::kPaper;
+  if (name == "left-triangle") return StartCells::kLeftTriangle;
+  throw InputError("unknown start cells '" + std::string(name) +
+                   "'; accepted: paper, left-triangle");
+}
+
+StartCells ParseStoredStartCells(std::string_view name) {
+  return name.empty() ? StartCells::kLeftTriangle : ParseStartCells(name);
+}
+
+const std::vector<std::string>& StartCellsNames() {
+  static const std::vector<std::string> names = {"paper", "left-triangle"};
+  return names;
+}
+
 GridConfig ValidateGridConfig(GridConfig config) {
   if (config.kind == GridKind::kFull) {
     if (config.size < 5 || config.size > kMaxSide) {

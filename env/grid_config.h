@@ -30,6 +30,30 @@ enum class RewardKind {
 std::string_view RewardKindName(RewardKind kind);
 RewardKind ParseRewardKind(std::string_view name);
 
+// Where a grid-f episode may start (appendix A: "one of the locations covered by a triangle
+// made out of the three left corners (a total of 30 possible initial locations per goal
+// position - dashed lines)"). Both are drawn uniformly; neither includes the goal's cell.
+enum class StartCells {
+  // "paper": "left" read as "remaining". Of the inner square's four corners, drop the one
+  // nearest the goal; the start is on the edges of the triangle the other three make (two
+  // sides of the square and a diagonal: 3 (size - 2) - 3 cells, 30 on 13x13). A goal on the
+  // middle row counts as nearest the top corners, on the middle column as nearest the left.
+  kPaper,
+  // "left-triangle": rilo's first reading, a fixed filled triangle over the left side that
+  // ignores the goal (inner cells with col <= min(row, size - 3 - row), counted from the
+  // inner square's top-left: 36 on 13x13). Runs and policies from before the setting existed
+  // used it.
+  kLeftTriangle,
+};
+
+std::string_view StartCellsName(StartCells rule);
+// Throws InputError naming the value and the accepted names.
+StartCells ParseStartCells(std::string_view name);
+// As ParseStartCells, for a stored config, policy or log: "" (written before the setting
+// existed) is kLeftTriangle, the rule those were made under.
+StartCells ParseStoredStartCells(std::string_view name);
+const std::vector<std::string>& StartCellsNames();
+
 // The dense reward of a non-terminal step is
 //   -step_cost + distance_scale * (min(d, cap) - min(d', cap))
 // with d, d' the planner's distance to the goal before and after the move under the agent's
@@ -55,6 +79,8 @@ struct GridConfig {
   // grid-f: chance that an inner cell other than goal and start is a trap (quantized to
   // 1/65536).
   double trap_probability = 0.15;
+  // grid-f: where an episode may start.
+  StartCells start_cells = StartCells::kPaper;
   // grid-p: side of the square window the agent sees, odd.
   int view_size = 5;
   DenseRewardParams dense;

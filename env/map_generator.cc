@@ -25,12 +25,33 @@ void SetBorder(int size, GridMap* map) {
 
 }  // namespace
 
-std::vector<int> GridFStartCells(int size) {
+std::vector<int> GridFStartCells(int size, StartCells rule, int goal) {
   const int inner = size - 2;
   std::vector<int> cells;
+  if (rule == StartCells::kLeftTriangle) {
+    for (int i = 0; i < inner; ++i) {
+      const int reach = std::min(i, inner - 1 - i);  // columns grow toward the middle row
+      for (int j = 0; j <= reach; ++j) cells.push_back((i + 1) * size + (j + 1));
+    }
+    return cells;
+  }
+  // Inner coordinates: the goal's nearest corner is in its half along each axis (Euclidean
+  // distance to a corner splits into a row and a column part), ties to the top and the left.
+  const int gi = goal / size - 1;
+  const int gj = goal % size - 1;
+  const bool near_top = 2 * gi <= inner - 1;
+  const bool near_left = 2 * gj <= inner - 1;
+  // The triangle's right angle is at the corner opposite the nearest one; its hypotenuse is
+  // the diagonal between the two corners beside the nearest one.
+  const int row = near_top ? inner - 1 : 0;
+  const int col = near_left ? inner - 1 : 0;
+  const bool anti_diagonal = near_top == near_left;  // nearest top-left or bottom-right
   for (int i = 0; i < inner; ++i) {
-    const int reach = std::min(i, inner - 1 - i);  // columns grow toward the middle row
-    for (int j = 0; j <= reach; ++j) cells.push_back((i + 1) * size + (j + 1));
+    for (int j = 0; j < inner; ++j) {
+      const bool on_diagonal = anti_diagonal ? i + j == inner - 1 : i == j;
+      const int cell = (i + 1) * size + (j + 1);
+      if ((i == row || j == col || on_diagonal) && cell != goal) cells.push_back(cell);
+    }
   }
   return cells;
 }
@@ -51,7 +72,15 @@ int GridPRoomOf(int size, int row, int col) {
 MapGenerator::MapGenerator(const GridConfig& config)
     : config_(ValidateGridConfig(config)),
       trap_threshold_(static_cast<uint32_t>(std::lround(config.trap_probability * 65536.0))) {
-  if (config_.kind == GridKind::kFull) start_cells_ = GridFStartCells(config_.size);
+  if (config_.kind == GridKind::kFull) {
+    const int size = config_.size;
+    start_cells_.resize(static_cast<size_t>(size) * size);
+    for (int r = 1; r < size - 1; ++r) {
+      for (int c = 1; c < size - 1; ++c) {
+        start_cells_[r * size + c] = GridFStartCells(size, config_.start_cells, r * size + c);
+      }
+    }
+  }
 }
 
 void MapGenerator::Generate(Rng& rng, GridMap* map) {
@@ -109,8 +138,9 @@ void MapGenerator::GenerateFull(Rng& rng, GridMap* map) {
       const int goal_row = 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(inner)));
       const int goal_col = 1 + static_cast<int>(rng.Uniform(static_cast<uint32_t>(inner)));
       map->goal = goal_row * size + goal_col;
+      const std::vector<int>& starts = start_cells_[map->goal];
       do {
-        map->start = start_cells_[rng.Uniform(static_cast<uint32_t>(start_cells_.size()))];
+        map->start = starts[rng.Uniform(static_cast<uint32_t>(starts.size()))];
       } while (map->start == map->goal);
     }
     SetBorder(size, map);

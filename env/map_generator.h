@@ -19,10 +19,10 @@
 
 namespace rilo::env {
 
-// grid-f start cells: the triangle with corners at the inner top-left cell, the inner
-// bottom-left cell and the middle of the map (36 cells on 13x13; the paper counts about 30
-// and its figure draws the triangle over the left side).
-std::vector<int> GridFStartCells(int size);
+// grid-f start cells of a map of `size` with the goal at cell `goal` (row * size + col, inside
+// the border) under `rule` (env/grid_config.h), in row-major order. kPaper leaves the goal's
+// cell out; kLeftTriangle, which ignores the goal, may hold it (the generator draws again).
+std::vector<int> GridFStartCells(int size, StartCells rule, int goal);
 
 // grid-p room r (0 top-left, 1 top-right, 2 bottom-left, 3 bottom-right) of a map of `size`:
 // the first cell, and the side of the square room.
@@ -45,7 +45,8 @@ class MapGenerator {
   // Layouts drawn again because the goal was out of reach.
   uint64_t redraws() const { return redraws_; }
   uint64_t maps() const { return maps_; }
-  const std::vector<int>& start_cells() const { return start_cells_; }
+  // grid-f: the cells an episode with its goal at `goal` may start on.
+  const std::vector<int>& start_cells(int goal) const { return start_cells_[goal]; }
 
  private:
   void GenerateFull(Rng& rng, GridMap* map);
@@ -54,8 +55,8 @@ class MapGenerator {
   void DrawInnerTraps(Rng& rng, GridMap* map) const;
 
   GridConfig config_;
-  uint32_t trap_threshold_;  // trap probability in units of 2^-16
-  std::vector<int> start_cells_;
+  uint32_t trap_threshold_;                    // trap probability in units of 2^-16
+  std::vector<std::vector<int>> start_cells_;  // grid-f, by goal cell
   uint64_t redraws_ = 0;
   uint64_t maps_ = 0;
 };

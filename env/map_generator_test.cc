@@ -7,7 +7,9 @@
 #include <queue>
 #include <set>
 #include <string>
+#include <utility>
 
+#include "common/error.h"
 #include "env/planner.h"
 
 namespace rilo::env {
@@ -95,32 +97,101 @@ TEST(MapGeneratorTest, SmallestGridFMapsGenerateForEveryStyle) {
 }
 
 TEST(MapGeneratorTest, GridFBorderIsTrapsGoalAndStartAreFreeAndDistinct) {
-  MapGenerator generator(Config(GridKind::kFull, MoveStyle::kKing));
-  const std::vector<int>& starts = generator.start_cells();
-  EXPECT_EQ(starts.size(), 36u);
-  Rng rng(3);
-  GridMap map;
-  std::set<int> starts_seen;
-  std::set<int> goals_seen;
-  for (int i = 0; i < 10000; ++i) {
-    generator.Generate(rng, &map);
-    for (int k = 0; k < 13; ++k) {
-      ASSERT_TRUE(map.traps.Test(0, k) && map.traps.Test(12, k) && map.traps.Test(k, 0) &&
-                  map.traps.Test(k, 12));
+  for (StartCells rule : {StartCells::kPaper, StartCells::kLeftTriangle}) {
+    GridConfig config = Config(GridKind::kFull, MoveStyle::kKing);
+    config.start_cells = rule;
+    MapGenerator generator(config);
+    Rng rng(3);
+    GridMap map;
+    std::set<int> starts_seen;
+    std::set<int> goals_seen;
+    for (int i = 0; i < 10000; ++i) {
+      generator.Generate(rng, &map);
+      for (int k = 0; k < 13; ++k) {
+        ASSERT_TRUE(map.traps.Test(0, k) && map.traps.Test(12, k) && map.traps.Test(k, 0) &&
+                    map.traps.Test(k, 12));
+      }
+      ASSERT_NE(map.start, map.goal);
+      ASSERT_FALSE(map.IsTrap(map.start));
+      ASSERT_FALSE(map.IsTrap(map.goal));
+      const std::vector<int>& starts = generator.start_cells(map.goal);
+      ASSERT_NE(std::find(starts.begin(), starts.end(), map.start), starts.end());
+      starts_seen.insert(map.start);
+      goals_seen.insert(map.goal);
     }
-    ASSERT_NE(map.start, map.goal);
-    ASSERT_FALSE(map.IsTrap(map.start));
-    ASSERT_FALSE(map.IsTrap(map.goal));
-    ASSERT_NE(std::find(starts.begin(), starts.end(), map.start), starts.end());
-    // Start cells lie in the left triangle: column grows at most toward the middle row.
-    const int row = map.Row(map.start);
-    const int col = map.Col(map.start);
-    ASSERT_LE(col - 1, std::min(row - 1, 11 - row));
-    starts_seen.insert(map.start);
-    goals_seen.insert(map.goal);
+    EXPECT_EQ(goals_seen.size(), 121u);  // the goal is uniform over the inner cells
+    if (rule == StartCells::kLeftTriangle) {
+      // The old rule: a filled left triangle, column growing at most toward the middle row.
+      EXPECT_EQ(starts_seen.size(), 36u);
+      for (int cell : starts_seen) {
+        ASSERT_LE(cell % 13 - 1, std::min(cell / 13 - 1, 11 - cell / 13));
+      }
+    } else {
+      // The paper's: every cell on the square's four sides and both diagonals, over goals.
+      EXPECT_EQ(starts_seen.size(), 11u * 4 - 4 + 11 * 2 - 1 - 4);
+    }
   }
-  EXPECT_EQ(starts_seen.size(), 36u);  // every start cell is used
-  EXPECT_EQ(goals_seen.size(), 121u);  // the goal is uniform over the inner cells
+}
+
+// Inner coordinates (0..inner-1) of a grid-f start-cell list.
+std::set<std::pair<int, int>> Inner(const std::vector<int>& cells, int size) {
+  std::set<std::pair<int, int>> out;
+  for (int cell : cells) out.insert({cell / size - 1, cell % size - 1});
+  return out;
+}
+
+TEST(MapGeneratorTest, PaperStartCellsAreTheTriangleOfTheThreeCornersAwayFromTheGoal) {
+  const int size = 13;  // inner 11x11, corners (0,0) (0,10) (10,0) (10,10)
+  auto starts = [&](int i, int j) {
+    return Inner(GridFStartCells(size, StartCells::kPaper, (i + 1) * size + j + 1), size);
+  };
+  // A goal near the top-right corner: the triangle of top-left, bottom-left and bottom-right
+  // is the left column, the bottom row and the main diagonal: 11 + 11 + 11 - 3 = 30 cells.
+  const auto top_right = starts(1, 8);
+  EXPECT_EQ(top_right.size(), 30u);
+  for (int k = 0; k < 11; ++k) {
+    EXPECT_TRUE(top_right.count({k, 0}) && top_right.count({10, k}) && top_right.count({k, k}))
+        << k;
+  }
+  EXPECT_FALSE(top_right.count({0, 10}));  // the dropped corner
+  EXPECT_FALSE(top_right.count({0, 5}));   // nothing of the top row but its left corner
+  // Near the top-left: the bottom row, the right column and the anti-diagonal.
+  const auto top_left = starts(2, 3);
+  EXPECT_EQ(top_left.size(), 30u);
+  EXPECT_TRUE(top_left.count({10, 0}) && top_left.count({0, 10}) && top_left.count({10, 10}));
+  EXPECT_TRUE(top_left.count({3, 7}) && top_left.count({6, 10}) && top_left.count({10, 4}));
+  EXPECT_FALSE(top_left.count({0, 0}) || top_left.count({3, 3}));
+  // Near the bottom-left and the bottom-right: the mirror images.
+  EXPECT_TRUE(starts(9, 1).count({0, 10}) && starts(9, 1).count({4, 4}) &&
+              !starts(9, 1).count({10, 0}));
+  EXPECT_TRUE(starts(8, 9).count({0, 0}) && starts(8, 9).count({2, 8}) &&
+              !starts(8, 9).count({10, 10}));
+  // Ties: the middle row counts as top, the middle column as left. The centre is nearest the
+  // top-left, so its triangle's anti-diagonal runs through the goal, which is left out.
+  EXPECT_EQ(starts(5, 8), top_right);
+  EXPECT_EQ(starts(8, 5), starts(8, 2));
+  const auto centre = starts(5, 5);
+  EXPECT_EQ(centre.size(), 29u);
+  EXPECT_FALSE(centre.count({5, 5}));
+  EXPECT_EQ(centre.size() + 1, top_left.size());
+  // A 9x9 map: 7 + 7 + 7 - 3.
+  EXPECT_EQ(GridFStartCells(9, StartCells::kPaper, 2 * 9 + 6).size(), 18u);
+}
+
+TEST(MapGeneratorTest, StartCellNamesRoundTripAndABadOneIsNamed) {
+  for (const std::string& name : StartCellsNames()) {
+    EXPECT_EQ(StartCellsName(ParseStartCells(name)), name);
+  }
+  // Stored configs, policies and logs without the field were made under the left triangle.
+  EXPECT_EQ(ParseStoredStartCells(""), StartCells::kLeftTriangle);
+  EXPECT_EQ(ParseStoredStartCells("paper"), StartCells::kPaper);
+  EXPECT_EQ(GridConfig{}.start_cells, StartCells::kPaper);
+  try {
+    ParseStartCells("left");
+    FAIL() << "accepted 'left'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("accepted: paper, left-triangle"), std::string::npos);
+  }
 }
 
 TEST(MapGeneratorTest, EveryGeneratedMapIsSolvableForItsMoveStyle) {

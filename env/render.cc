@@ -15,7 +15,7 @@ Shade ShadeOf(const GridWorld& world, int row, int col) {
   if (cell == map.goal) return Shade::kGoal;
   if (map.traps.Test(row, col)) return Shade::kTrap;
   if (world.config().kind == GridKind::kFull) {
-    const auto& starts = world.generator().start_cells();
+    const auto& starts = world.generator().start_cells(map.goal);
     if (std::find(starts.begin(), starts.end(), cell) != starts.end()) return Shade::kStart;
   } else {
     const int half = world.config().view_size / 2;

@@ -19,6 +19,9 @@ DemoSummary RecordPlannerDemos(const DemoRecording& recording,
                           std::string(env::MoveStyleName(world.config().moves)), recording.producer,
                           world.config().size, world.max_actions(), recording.seed);
   header.set_requested_trajectories(recording.episodes);
+  if (world.config().kind == env::GridKind::kFull) {
+    header.set_start_cells(std::string(env::StartCellsName(world.config().start_cells)));
+  }
   trajlog::TrajectoryLogWriter writer(recording.out, header, options);
 
   DemoSummary summary;

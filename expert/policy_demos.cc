@@ -31,6 +31,9 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
   LogHeader header = trajlog::MakeHeader(env_name, moves, "rilo demos --expert " + policy_path,
                                          policy.env.size, policy.env.max_actions, recording.seed);
   header.set_requested_trajectories(recording.episodes);
+  if (policy.env.kind == env::GridKind::kFull) {
+    header.set_start_cells(std::string(env::StartCellsName(policy.env.start_cells)));
+  }
   trajlog::TrajectoryLogWriter writer(recording.out, header, options);
   DemoSummary summary;
   summary.env = env_name;

@@ -51,6 +51,7 @@ TrainConfig DefaultTrainConfig() {
   c.set_reward("auto");
   c.set_trap_probability(grid.trap_probability);
   c.set_max_actions(0);
+  c.set_start_cells(std::string(env::StartCellsName(grid.start_cells)));
   c.set_input_encoding("planes");
   c.set_precision("fp32");
   c.set_conv_layers(net.conv_layers);
@@ -132,6 +133,7 @@ env::GridConfig GridConfigOf(const TrainConfig& c) {
                                                        : c.reward());
   g.trap_probability = c.trap_probability();
   g.max_actions = c.max_actions();
+  g.start_cells = env::ParseStoredStartCells(c.start_cells());
   return env::ValidateGridConfig(g);
 }
 

@@ -23,6 +23,7 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                              [--methods "csd ssd rtgd atd dense sparse"] [--se "off on"]
                              [--seeds "1 2 3"]
                              [--demos-f N] [--demos-p N] [--batch-p N] [--episodes N]
+                             [--start-cells paper|left-triangle]
                              [--train-flags "FLAGS"] [--runs DIR] [--rilo PATH]
                              [--slurm [--slurm-args "SBATCH OPTIONS"]] [--cell K] [--table-only]
   --steps N       env steps per learner (default 250000, the quickstart's)
@@ -39,6 +40,9 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --batch-p N     episodes per learner update on grid-p (default 64, grid-f's; its episodes
                   are longer, so 16 gives it grid-f's updates per env step: docs/learning.md)
   --episodes N    evaluation episodes per cell (default 1000)
+  --start-cells R grid-f start cells for demos and learners: paper (default) or
+                  left-triangle, the rule the tables in docs/results.md were made under
+                  (docs/environments.md)
   --train-flags F more `rilo train` flags for every new cell, e.g. "--disc-channels 16
                   --disc-train-episodes 4" (stored in each cell's config.pbtxt; give each
                   set of flags its own --runs)
@@ -70,6 +74,7 @@ episodes=1000
 runs=runs/comparison
 rilo=build/bin/rilo
 train_flags=""
+start_cells=paper
 slurm=0 slurm_args="" only_cell="" table_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -87,6 +92,7 @@ while [ $# -gt 0 ]; do
     --runs) runs=$2; shift 2 ;;
     --rilo) rilo=$2; shift 2 ;;
     --train-flags) train_flags=$2; shift 2 ;;
+    --start-cells) start_cells=$2; shift 2 ;;
     --slurm) slurm=1; shift ;;
     --slurm-args) slurm_args=$2; shift 2 ;;
     --cell) only_cell=$2; shift 2 ;;
@@ -95,6 +101,10 @@ while [ $# -gt 0 ]; do
     *) echo "comparison.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
+case "$start_cells" in
+  paper | left-triangle) ;;
+  *) echo "comparison.sh: --start-cells '$start_cells': accepted: paper, left-triangle" >&2; exit 2 ;;
+esac
 for n in "$steps" "$size" "$demos_f" "$demos_p" "$batch_p" "$episodes" ${only_cell:+"$only_cell"}; do
   [[ "$n" =~ ^[0-9]+$ ]] || { echo "comparison.sh: '$n' is not a count" >&2; exit 2; }
 done
@@ -156,7 +166,7 @@ if [ "$slurm" -eq 1 ]; then
   again=("$here/studies/comparison.sh" --steps "$steps" --size "$size" --maps "$maps"
     --learners "$learners" --methods "$methods" --se "$se_list" --seeds "$seeds"
     --demos-f "$demos_f" --demos-p "$demos_p" --batch-p "$batch_p" --episodes "$episodes"
-    --train-flags "$train_flags" --runs "$(realpath "$runs")" --rilo "$(realpath "$rilo")")
+    --start-cells "$start_cells" --train-flags "$train_flags" --runs "$(realpath "$runs")" --rilo "$(realpath "$rilo")")
   list=$(IFS=,; echo "${todo[*]}")
   # shellcheck disable=SC2086 # the sbatch options are words to split
   job=$(sbatch --parsable --job-name=rilo-comparison --array="$list" --ntasks=1 --cpus-per-task=2 \
@@ -169,14 +179,17 @@ if [ "$slurm" -eq 1 ]; then
 fi
 
 # demos MAP COUNT: the planner's demos for the map, made once (by whichever cell needs them
-# first).
+# first). grid-f demos under the paper's start cells are named for them; the left triangle's
+# keep the name they had before the setting existed, so older run folders stay whole.
 demos_of() {
-  local demos="$runs/demos-$1$size-4way-$2.tfrecord"
+  local suffix=""
+  [ "$1" = grid-f ] && [ "$start_cells" = paper ] && suffix="-paper-starts"
+  local demos="$runs/demos-$1$size-4way-$2$suffix.tfrecord"
   (
     flock 9
     if [ ! -f "$demos" ]; then
       "$rilo" demos --env "$1" --size "$size" --moves 4-way --expert planner --episodes "$2" \
-        --seed 1 --out "$demos.tmp" --force --quiet >&2
+        --start-cells "$start_cells" --seed 1 --out "$demos.tmp" --force --quiet >&2
       mv "$demos.tmp" "$demos"
     fi
   ) 9>"$demos.lock" || exit 1
@@ -202,6 +215,13 @@ for ((k = 1; k <= total; k++)); do
     # with other ones is refused, not resumed as if it were this cell.
     want=("size: $size" "batch_episodes: $batch")
     [ "$method" = dense ] || [ "$method" = sparse ] || want+=("demos: \"$demos\"")
+    # Folders from before start_cells existed have no line for it: the left triangle.
+    have_starts=$(grep -E '^start_cells: ' "$out/config.pbtxt" || echo 'start_cells: "left-triangle"')
+    if [ "$map" = grid-f ] && [ "$have_starts" != "start_cells: \"$start_cells\"" ]; then
+      echo "comparison.sh: $out was made with other settings (wants start cells $start_cells," \
+        "has '$have_starts'); give another --runs folder" >&2
+      exit 2
+    fi
     for line in "${want[@]}"; do
       if ! grep -qxF "$line" "$out/config.pbtxt"; then
         echo "comparison.sh: $out was made with other settings (wants '$line', has" \
@@ -213,7 +233,7 @@ for ((k = 1; k <= total; k++)); do
   else
     # shellcheck disable=SC2086 # the extra flags are words to split
     "$rilo" train --env "$map" --size "$size" --moves "$learner" --batch "$batch" "${flags[@]}" \
-      $train_flags --steps "$steps" --seed "$seed" --out "$out" --quiet
+      --start-cells "$start_cells" $train_flags --steps "$steps" --seed "$seed" --out "$out" --quiet
   fi
   learned=$(last_metric "$out" env_steps)
   if [ "$learned" -lt "$steps" ]; then
@@ -277,7 +297,12 @@ table() {
   echo "(studies/comparison.sh: 4-way planner expert, ${size}x${size} maps, $steps env steps per"
   echo "cell, sparse env reward + lambda 1 imitation reward, fixed normalization; dense and"
   echo "sparse: no demos, that reward alone; eval on $episodes sampled episodes, seed 12345, a"
-  echo "self-exploring policy with tau = 0${train_flags:+; train flags: $train_flags})"
+  if [ -n "$train_flags" ]; then
+    echo "self-exploring policy with tau = 0; grid-f start cells: $start_cells; train flags:"
+    echo "$train_flags)"
+  else
+    echo "self-exploring policy with tau = 0; grid-f start cells: $start_cells)"
+  fi
 }
 (
   flock 9

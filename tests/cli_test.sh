@@ -138,6 +138,11 @@ expect_fail "cannot bind tcp://nohost.invalid:5003" learner "${small[@]}" --out 
 expect_fail "learning_rate = 5" train "${small[@]}" --lr 5 --out "$run"
 expect_fail "learner_threads = 17" train "${small[@]}" --learner-threads 17 --out "$run"
 expect_fail "fp16" train "${small[@]}" --precision fp16 --out "$run"
+# grid-f start cells: the paper's by default, the old rule by name, anything else refused.
+"$rilo" train "${small[@]}" --print-config | grep -q '^start_cells: "paper"$' && ok ||
+  bad "train's default start cells are not the paper's"
+expect_fail "left-triangle" train "${small[@]}" --start-cells left --out "$run"
+expect_ok env show --start-cells left-triangle --size 9
 # "auto" trains wherever it runs: bf16 convolutions where the CPU has them, else fp32.
 expect_ok train "${small[@]}" --precision auto --steps 1000 --out "$tmp/auto-precision" --quiet
 expect_ok train "${small[@]}" --steps 3000 --out "$run"
@@ -168,7 +173,11 @@ newest=$(ls "$run/checkpoints" | sort | tail -1)
 printf 'garbage' >"$run/checkpoints/ckpt-9999999999.pt"
 # A row past the newest checkpoint, as a run killed between checkpoints leaves behind.
 tail -1 "$run/metrics.csv" | sed "s/^$last,/$((last + 1)),/" >>"$run/metrics.csv"
+# A run from before start_cells existed has none in its config; it resumes on the rule it
+# trained under (left-triangle) and keeps the field unset.
+sed -i '/^start_cells/d' "$run/config.pbtxt"
 resumed=$("$rilo" train --resume "$run" --steps 6000 --quiet 2>&1) && ok || bad "resume failed: $resumed"
+grep -q "^start_cells" "$run/config.pbtxt" && bad "resume set start_cells in an old run" || ok
 grep -q "is damaged" <<<"$resumed" && ok || bad "damaged checkpoint not reported: $resumed"
 grep -q "resuming from .*$newest" <<<"$resumed" && ok || bad "did not resume from $newest: $resumed"
 first=$(awk -F, -v last="$last" 'NR > 1 && $1 == last + 1 {print $1; exit}' "$run/metrics.csv")

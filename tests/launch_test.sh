@@ -138,8 +138,10 @@ grep -q "resuming from" "$tmp/int/logs/learner.out" && ok || bad "the learner di
 # Actors that join a job from elsewhere (as on a cluster's other nodes): the learner's
 # launcher runs no actors, a second one adds two with ids of their own; when the learner has
 # reached its budget, the joined actors lose it (peer_timeout_s) and their launcher exits 3.
+# The same timeout bounds the learner's wait for the joined actors' first episodes, which
+# under ASan on a loaded machine took more than 3 s: 10 s leaves room.
 "$launch" "$tmp/small.pbtxt" --out "$tmp/joined" --actors 0 --rilo "$rilo" -- --steps 3000 \
-  --peer-timeout 3 >"$tmp/joined.log" 2>&1 &
+  --peer-timeout 10 >"$tmp/joined.log" 2>&1 &
 head_pid=$!
 pids+=("$head_pid")
 "$launch" --join "$tmp/joined" --actors 2 --first-id 5 --rilo "$rilo" >"$tmp/joiner.log" 2>&1 &
