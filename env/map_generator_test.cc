@@ -194,10 +194,11 @@ TEST(MapGeneratorTest, StartCellNamesRoundTripAndABadOneIsNamed) {
   }
 }
 
-TEST(MapGeneratorTest, EveryGeneratedMapIsSolvableForItsMoveStyle) {
+TEST(MapGeneratorTest, EveryGeneratedMapIsSolvableForItsMoveStyleWithinItsActionLimit) {
   for (GridKind kind : {GridKind::kFull, GridKind::kPartial}) {
     for (MoveStyle style : kAllStyles) {
-      MapGenerator generator(Config(kind, style));
+      const GridConfig config = Config(kind, style);
+      MapGenerator generator(config);
       Rng rng(99);
       GridMap map;
       DistanceField d;
@@ -205,6 +206,9 @@ TEST(MapGeneratorTest, EveryGeneratedMapIsSolvableForItsMoveStyle) {
         generator.Generate(rng, &map);
         ComputeDistances(map, style, &d);
         ASSERT_TRUE(d.Reachable(map.start))
+            << GridKindName(kind) << " " << MoveStyleName(style) << " map " << i;
+        // Within the episode's action limit, not only reachable.
+        ASSERT_LE(d.At(map.start), config.max_actions)
             << GridKindName(kind) << " " << MoveStyleName(style) << " map " << i;
       }
     }
