@@ -1,6 +1,5 @@
 #include "model/conv3x3.h"
 
-#include <immintrin.h>
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
@@ -52,7 +51,8 @@ struct Geometry {
   int64_t first() const { return pitch() + 1; }
   int64_t span() const { return (h - 1) * pitch() + w; }
   int64_t vectors(int lanes) const { return (span() + lanes - 1) / lanes; }
-  // The padded map, and what the last vector's farthest tap reads, rounded to whole vectors.
+  // The padded map, what the last vector's farthest tap reads, and the last row's spill from
+  // a whole-vector row copy (CopyRow), rounded to whole vectors.
   int64_t plane(int lanes) const {
     const int64_t needed =
         std::max({(h + 2) * pitch(), first() + vectors(lanes) * lanes + pitch() + 1,
