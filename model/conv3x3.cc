@@ -369,7 +369,11 @@ bool HasAvx2() {
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
-RunFunction Widest() { return HasAvx512() ? RunAvx512 : HasAvx2() ? RunAvx2 : RunBaseline; }
+// Asked of the CPU once, not per convolution.
+RunFunction Widest() {
+  static const RunFunction widest = HasAvx512() ? RunAvx512 : HasAvx2() ? RunAvx2 : RunBaseline;
+  return widest;
+}
 
 // The widest output for which Conv3x3Kernel::kDefault uses the kernel. Measured on this
 // project's 2-core Intel Xeon (AVX-512), a training step of the policy network
@@ -467,28 +471,34 @@ class Conv3x3Function : public torch::autograd::Function<Conv3x3Function> {
   }
 };
 
+// The kernel's version for these operands under the current choice, or nullptr where the
+// kernel does not apply: one decision for Conv3x3KernelApplies and Conv3x3 alike.
+RunFunction KernelFor(const torch::Tensor& x, const torch::Tensor& weight,
+                      const torch::Tensor& bias) {
+  if (!x.defined() || !weight.defined() || !bias.defined()) return nullptr;
+  for (const torch::Tensor* t : {&x, &weight, &bias}) {
+    if (t->scalar_type() != torch::kFloat32 || !t->device().is_cpu()) return nullptr;
+  }
+  if (x.dim() != 4 || weight.dim() != 4 || bias.dim() != 1) return nullptr;
+  const int64_t cout = weight.size(0);
+  if (cout < 1 || weight.size(1) != x.size(1) || weight.size(2) != 3 || weight.size(3) != 3) {
+    return nullptr;
+  }
+  if (bias.size(0) != cout || x.size(1) < 1 || x.size(2) < 1 || x.size(3) < 1) return nullptr;
+  return RunFor(chosen.load(std::memory_order_relaxed), cout);
+}
+
 }  // namespace
 
 bool Conv3x3KernelApplies(const torch::Tensor& x, const torch::Tensor& weight,
                           const torch::Tensor& bias) {
-  if (!x.defined() || !weight.defined() || !bias.defined()) return false;
-  for (const torch::Tensor* t : {&x, &weight, &bias}) {
-    if (t->scalar_type() != torch::kFloat32 || !t->device().is_cpu()) return false;
-  }
-  if (x.dim() != 4 || weight.dim() != 4 || bias.dim() != 1) return false;
-  const int64_t cout = weight.size(0);
-  if (cout < 1 || weight.size(1) != x.size(1) || weight.size(2) != 3 || weight.size(3) != 3) {
-    return false;
-  }
-  if (bias.size(0) != cout || x.size(1) < 1 || x.size(2) < 1 || x.size(3) < 1) return false;
-  return RunFor(chosen.load(std::memory_order_relaxed), cout) != nullptr;
+  return KernelFor(x, weight, bias) != nullptr;
 }
 
 torch::Tensor Conv3x3(const torch::Tensor& x, const torch::Tensor& weight,
                       const torch::Tensor& bias) {
-  if (!Conv3x3KernelApplies(x, weight, bias)) return torch::conv2d(x, weight, bias, 1, 1);
-  const RunFunction run = RunFor(chosen.load(std::memory_order_relaxed), weight.size(0));
-  if (run == nullptr) return torch::conv2d(x, weight, bias, 1, 1);  // changed meanwhile
+  const RunFunction run = KernelFor(x, weight, bias);
+  if (run == nullptr) return torch::conv2d(x, weight, bias, 1, 1);
   return Conv3x3Function::apply(x, weight, bias, run);
 }
 
