@@ -89,30 +89,35 @@ void TrainStep(benchmark::State& state) {
 }
 
 // One 3x3 convolution of the encoder's residual layers, [640, C, 13, 13] -> C channels, forward
-// only (backward 0) or forward and backward with the input's gradient (1), by LibTorch
-// (kernel 0) or by model::Conv3x3's kernel (1).
+// only (backward 0), forward and backward with the input's gradient (1) or forward and the
+// weights' gradient alone (2, the encoder's first convolution), by LibTorch (kernel 0) or by
+// model::Conv3x3's kernel (1).
 void Conv(benchmark::State& state) {
   model::UseOneComputeThread();
   const ConvChoice conv(ConvOf(state.range(0)));
   const bool backward = state.range(1) != 0;
+  const bool input_grad = state.range(1) == 1;
   const int64_t c = state.range(2);
   torch::manual_seed(1);
   const int64_t n = 640;
-  const torch::Tensor x = torch::randn({n, c, 13, 13}).requires_grad_(backward);
+  const torch::Tensor x = torch::randn({n, c, 13, 13}).requires_grad_(input_grad);
   const torch::Tensor weight = torch::randn({c, c, 3, 3}).requires_grad_(backward);
   const torch::Tensor bias = torch::randn({c}).requires_grad_(backward);
   const torch::Tensor grad_y = torch::randn({n, c, 13, 13});
   for (auto _ : state) {
     const torch::Tensor y = model::Conv3x3(x, weight, bias);
     if (backward) {
-      benchmark::DoNotOptimize(torch::autograd::grad({y}, {x, weight, bias}, {grad_y}));
+      benchmark::DoNotOptimize(input_grad
+                                   ? torch::autograd::grad({y}, {x, weight, bias}, {grad_y})
+                                   : torch::autograd::grad({y}, {weight, bias}, {grad_y}));
     } else {
       benchmark::DoNotOptimize(y);
     }
   }
   const double multiply_adds = static_cast<double>(n * c * c) * 13 * 13 * 9;
   state.SetItemsProcessed(state.iterations() * n);
-  state.counters["GFLOP/s"] = benchmark::Counter((backward ? 6.0 : 2.0) * multiply_adds * 1e-9,
+  const double passes = 1.0 + (backward ? 1.0 : 0.0) + (input_grad ? 1.0 : 0.0);
+  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * passes * multiply_adds * 1e-9,
                                                  benchmark::Counter::kIsIterationInvariantRate);
 }
 
@@ -159,7 +164,7 @@ BENCHMARK(TrainStep)
 BENCHMARK(Conv)
     ->Name("BM_Conv3x3")
     ->ArgNames({"kernel", "backward", "channels"})
-    ->ArgsProduct({{0, 1}, {0, 1}, {4, 8, 12, 16, 32}})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {4, 8, 12, 16, 32}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(AdamStep)
     ->Name("BM_AdamStep")

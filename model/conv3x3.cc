@@ -195,9 +195,14 @@ template <typename V, int CO, int P>
 // dw[ci][t][co] += gout[co] . (in[ci] shifted by offset(t)), lane-wise into vectors that are
 // summed at the end; gout is zero off the map, so whole vectors may be multiplied. gout comes
 // vector-major, gout[v][co] (one pointer and constant offsets for a block of CO output
-// channels), CO output channels at a time in registers.
+// channels), one sample after another (`samples` of them; sample s's planes start at
+// in + s * cin * plane and its gout vectors at gout + s * vectors * cout). A block holds the
+// three taps of one kernel row for CO output channels in registers: each gout vector loaded
+// serves three multiply-adds, the row's three input vectors are one float apart, and the
+// accumulators (cin * 9 * cout vectors in all, more than the first-level cache holds) are
+// read and written once for all the samples.
 template <typename V, int CO>
-[[gnu::always_inline]] inline void AccumulateWeightGrad(const Geometry& g,
+[[gnu::always_inline]] inline void AccumulateWeightGrad(const Geometry& g, int64_t samples,
                                                         const float* __restrict in,
                                                         const V* __restrict gout, V* __restrict dw,
                                                         V* __restrict db) {
@@ -205,33 +210,51 @@ template <typename V, int CO>
   const int64_t plane = g.plane(L);
   const int64_t vectors = g.vectors(L);
   const int64_t base = g.first();
-  auto accumulate = [&]<int B>(int64_t ci, int t, int64_t co0) {
-    const float* src = in + ci * plane + base + g.taps[t];
-    const V* gv = gout + co0;
-    V acc[B];
+  auto accumulate = [&]<int B>(int64_t ci, int ky, int64_t co0) {
+    V* row = dw + (ci * 9 + 3 * ky) * g.cout + co0;  // tap kx at row + kx * cout
+    V acc[3][B];
+#pragma GCC unroll 3
+    for (int kx = 0; kx < 3; ++kx) {
 #pragma GCC unroll 16
-    for (int c = 0; c < B; ++c) acc[c] = dw[(ci * 9 + t) * g.cout + co0 + c];
-    for (int64_t v = 0; v < vectors; ++v) {
-      const V x = Load<V>(src + v * L);
-#pragma GCC unroll 16
-      for (int c = 0; c < B; ++c) acc[c] += gv[v * g.cout + c] * x;
+      for (int c = 0; c < B; ++c) acc[kx][c] = row[kx * g.cout + c];
     }
+    for (int64_t s = 0; s < samples; ++s) {
+      const float* src = in + (s * g.cin + ci) * plane + base + g.taps[3 * ky];
+      const V* gv = gout + s * vectors * g.cout + co0;
+      for (int64_t v = 0; v < vectors; ++v) {
+        const V x0 = Load<V>(src + v * L);
+        const V x1 = Load<V>(src + v * L + 1);
+        const V x2 = Load<V>(src + v * L + 2);
 #pragma GCC unroll 16
-    for (int c = 0; c < B; ++c) dw[(ci * 9 + t) * g.cout + co0 + c] = acc[c];
+        for (int c = 0; c < B; ++c) {
+          V d = gv[v * g.cout + c];
+          // In a register, not three memory operands: the loads would bound the loop.
+          asm("" : "+v"(d));
+          acc[0][c] += d * x0;
+          acc[1][c] += d * x1;
+          acc[2][c] += d * x2;
+        }
+      }
+    }
+#pragma GCC unroll 3
+    for (int kx = 0; kx < 3; ++kx) {
+#pragma GCC unroll 16
+      for (int c = 0; c < B; ++c) row[kx * g.cout + c] = acc[kx][c];
+    }
   };
   for (int64_t ci = 0; ci < g.cin; ++ci) {
-    for (int t = 0; t < 9; ++t) {
+    for (int ky = 0; ky < 3; ++ky) {
       int64_t co = 0;
-      for (; co + CO <= g.cout; co += CO) accumulate.template operator()<CO>(ci, t, co);
-      if constexpr (CO > 4) {
-        for (; co + 4 <= g.cout; co += 4) accumulate.template operator()<4>(ci, t, co);
+      for (; co + CO <= g.cout; co += CO) accumulate.template operator()<CO>(ci, ky, co);
+      if constexpr (CO > 2) {
+        for (; co + 2 <= g.cout; co += 2) accumulate.template operator()<2>(ci, ky, co);
       }
-      for (; co < g.cout; ++co) accumulate.template operator()<1>(ci, t, co);
+      for (; co < g.cout; ++co) accumulate.template operator()<1>(ci, ky, co);
     }
   }
   for (int64_t co = 0; co < g.cout; ++co) {
     V sum = db[co];
-    for (int64_t v = 0; v < vectors; ++v) sum += gout[v * g.cout + co];
+    for (int64_t v = 0; v < samples * vectors; ++v) sum += gout[v * g.cout + co];
     db[co] = sum;
   }
 }
@@ -286,19 +309,24 @@ template <typename V, int CO, int P>
   }
 }
 
+// Samples per pass of the weight gradient.
+constexpr int64_t kWeightGradSamples = 4;
+
 template <typename V, int CO, int P, int CB>
 [[gnu::always_inline]] inline void Backward(const Job& job) {
   const Geometry& g = job.g;
   constexpr int L = kLanes<V>;
+  constexpr int64_t S = kWeightGradSamples;
   const int64_t plane = g.plane(L);
-  Buffer in = ZeroedBuffer(g.cin * plane);
-  Buffer gout = ZeroedBuffer(g.cout * plane);
+  const int64_t vectors = g.vectors(L);
+  Buffer in = ZeroedBuffer(S * g.cin * plane);
+  Buffer gout = ZeroedBuffer(S * g.cout * plane);
   const float* x_end = job.x + g.n * g.cin * g.h * g.w;
   const float* grad_y_end = job.grad_y + g.n * g.cout * g.h * g.w;
   const float* grad_x_end = job.grad_x + g.n * g.cin * g.h * g.w;  // unused when null
   Buffer dw_lanes = ZeroedBuffer(g.cout * g.cin * 9 * L);
   Buffer db_lanes = ZeroedBuffer(g.cout * L);
-  Buffer gout_vectors = ZeroedBuffer(g.vectors(L) * g.cout * L);
+  Buffer gout_vectors = ZeroedBuffer(S * vectors * g.cout * L);
   V* gv = reinterpret_cast<V*>(gout_vectors.get());
   V* dw = reinterpret_cast<V*>(dw_lanes.get());
   V* db = reinterpret_cast<V*>(db_lanes.get());
@@ -316,15 +344,22 @@ template <typename V, int CO, int P, int CB>
       }
     }
   }
-  for (int64_t n = 0; n < g.n; ++n) {
-    PackSample<V>(g, g.cin, plane, job.x + n * g.cin * g.h * g.w, x_end, in.get());
-    PackSample<V>(g, g.cout, plane, job.grad_y + n * g.cout * g.h * g.w, grad_y_end, gout.get());
-    VectorMajor<V>(g, gout.get(), gv);
-    AccumulateWeightGrad<V, CB>(g, in.get(), gv, dw, db);
-    if (input_grad) {
-      ConvolveSample<V, CO, P>(g, g.cout, g.cin, gout.get(), wb.get(), zero_bias.get(), gin.get());
-      UnpackSample<V>(g, g.cin, plane, gin.get(), job.grad_x + n * g.cin * g.h * g.w, grad_x_end);
+  for (int64_t n0 = 0; n0 < g.n; n0 += S) {
+    const int64_t samples = std::min(S, g.n - n0);
+    for (int64_t s = 0; s < samples; ++s) {
+      const int64_t n = n0 + s;
+      float* in_s = in.get() + s * g.cin * plane;
+      float* gout_s = gout.get() + s * g.cout * plane;
+      PackSample<V>(g, g.cin, plane, job.x + n * g.cin * g.h * g.w, x_end, in_s);
+      PackSample<V>(g, g.cout, plane, job.grad_y + n * g.cout * g.h * g.w, grad_y_end, gout_s);
+      VectorMajor<V>(g, gout_s, gv + s * vectors * g.cout);
+      if (input_grad) {
+        ConvolveSample<V, CO, P>(g, g.cout, g.cin, gout_s, wb.get(), zero_bias.get(), gin.get());
+        UnpackSample<V>(g, g.cin, plane, gin.get(), job.grad_x + n * g.cin * g.h * g.w,
+                        grad_x_end);
+      }
     }
+    AccumulateWeightGrad<V, CB>(g, samples, in.get(), gv, dw, db);
   }
   auto lane_sum = [](const V& v) {
     float s = 0;
@@ -351,12 +386,12 @@ template <typename V, int CO, int P, int CB>
 }
 
 [[gnu::target("avx512f,avx512vl,fma")]] void RunAvx512(const Job& job, bool backward) {
-  Run<Vec16, 8, 3, 16>(job, backward);
+  Run<Vec16, 8, 3, 8>(job, backward);
 }
 [[gnu::target("avx2,fma")]] void RunAvx2(const Job& job, bool backward) {
-  Run<Vec8, 4, 3, 8>(job, backward);
+  Run<Vec8, 4, 3, 4>(job, backward);
 }
-void RunBaseline(const Job& job, bool backward) { Run<Vec4, 4, 3, 8>(job, backward); }
+void RunBaseline(const Job& job, bool backward) { Run<Vec4, 4, 3, 4>(job, backward); }
 
 // The build targets the x86-64 baseline (the binaries run on AMD and Intel machines alike), so
 // the kernel's instruction set is picked at run time.
