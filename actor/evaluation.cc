@@ -48,7 +48,7 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
         success_steps += n;
         const env::GridMap map =
             env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
-        env::ComputeDistances(map, moves, &distances);
+        env::ComputeDistances(map, env::MoveRulesOf(env_config), &distances);
         optimal_steps += distances.At(t.positions(0));
       } else if (t.outcome() == OUTCOME_TRAP) {
         ++result.traps;

@@ -72,13 +72,14 @@ void ObservationEncoding(benchmark::State& state, GridKind kind) {
 
 void PlannerDistances(benchmark::State& state, GridKind kind, MoveStyle moves) {
   env::MapGenerator generator(Config(kind, moves));
+  const env::MoveRules rules = env::MoveRulesOf(ValidateGridConfig(Config(kind, moves)));
   Rng rng(5);
   std::vector<env::GridMap> maps(256);
   for (auto& m : maps) generator.Generate(rng, &m);
   env::DistanceField field;
   size_t i = 0;
   for (auto _ : state) {
-    env::ComputeDistances(maps[i++ & 255], moves, &field);
+    env::ComputeDistances(maps[i++ & 255], rules, &field);
     benchmark::DoNotOptimize(field);
   }
   state.SetItemsProcessed(state.iterations());

@@ -34,6 +34,7 @@ struct GridFlags {
   std::string moves = "4-way";
   int size = 13;
   std::string start_cells = "paper";  // grid-f (env/grid_config.h)
+  std::string wall_rule = "paper";    // grid-p
   std::vector<CLI::Option*> options;  // to tell whether any was given
   bool given() const {
     for (const CLI::Option* o : options) {

@@ -37,7 +37,7 @@ void RunDemos(const DemosFlags& flags) {
                      ": accepted: planner, or a trained run folder / policy.pb");
   }
   if (!planner && flags.grid.given()) {
-    throw InputError("--env, --moves, --size and --start-cells come from the policy " +
+    throw InputError("--env, --moves, --size, --start-cells and --wall-rule come from the policy " +
                      flags.expert + "; drop them");
   }
   expert::DemoRecording recording;

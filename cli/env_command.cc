@@ -23,7 +23,7 @@ void RunEnvShow(const EnvShowFlags& flags) {
   env::GridWorld world(config, flags.seed);
   world.Reset();
   env::DistanceField distances;
-  env::ComputeDistances(world.map(), config.moves, &distances);
+  env::ComputeDistances(world.map(), env::MoveRulesOf(world.config()), &distances);
   const env::GridMap& map = world.map();
   std::printf("%s, %s moves, %dx%d, seed %llu\n", flags.grid.env.c_str(), flags.grid.moves.c_str(),
               map.width, map.height, static_cast<unsigned long long>(flags.seed));

@@ -23,6 +23,13 @@ void AddGridFlags(CLI::App* command, GridFlags* flags) {
                        "away from the goal) or left-triangle (rilo's first reading)")
           ->check(CLI::IsMember(env::StartCellsNames()))
           ->capture_default_str());
+  flags->options.push_back(
+      command
+          ->add_option("--wall-rule", flags->wall_rule,
+                       "grid-p: paper (a knight or 16-way jump needs a way between that avoids "
+                       "the walls) or over-walls (only the landing counts: rilo's first reading)")
+          ->check(CLI::IsMember(env::WallRuleNames()))
+          ->capture_default_str());
 }
 
 env::GridConfig GridConfigOf(const GridFlags& flags) {
@@ -31,6 +38,7 @@ env::GridConfig GridConfigOf(const GridFlags& flags) {
   config.moves = env::ParseMoveStyle(flags.moves);
   config.size = flags.size;
   config.start_cells = env::ParseStartCells(flags.start_cells);
+  config.wall_rule = env::ParseWallRule(flags.wall_rule);
   return config;
 }
 

@@ -62,16 +62,24 @@ void RunStat(const LogFlags& flags) {
   const LogHeader& h = reader.header();
   std::printf("file:        %s\n", flags.file.c_str());
   std::printf("schema:      %d\n", static_cast<int>(h.schema_version()));
+  std::string settings;
+  if (!h.start_cells().empty()) settings += ", " + h.start_cells() + " start cells";
+  if (!h.wall_rule().empty()) settings += ", wall rule " + h.wall_rule();
   std::printf("env:         %s, %dx%d, %d actions allowed%s\n", h.env().c_str(), h.grid_size(),
-              h.grid_size(), h.max_actions(),
-              h.start_cells().empty() ? "" : (", " + h.start_cells() + " start cells").c_str());
+              h.grid_size(), h.max_actions(), settings.c_str());
   std::printf("move style:  %s\n", h.move_style().c_str());
   std::printf("producer:    %s (seed %llu)\n", h.producer().c_str(),
               static_cast<unsigned long long>(h.seed()));
   std::printf("created:     %s\n", FormatTime(h.created_unix_ms()).c_str());
 
   // The planner's optimum on the same maps tells how far from the best each episode was.
-  const env::MoveStyle style = env::ParseMoveStyle(h.move_style());
+  // Under the rules the log's maps were drawn by: a log without a wall rule is from before
+  // the setting, when only the landing counted.
+  env::GridConfig rules_of_log;
+  rules_of_log.kind = env::ParseGridKind(h.env());
+  rules_of_log.moves = env::ParseMoveStyle(h.move_style());
+  rules_of_log.wall_rule = env::ParseStoredWallRule(h.wall_rule());
+  const env::MoveRules rules = env::MoveRulesOf(rules_of_log);
   trajlog::LogStats stats;
   uint64_t optimal_on_success = 0;
   Trajectory t;
@@ -89,7 +97,7 @@ void RunStat(const LogFlags& flags) {
     if (t.outcome() == OUTCOME_GOAL) {
       env::GridMap map =
           env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
-      env::ComputeDistances(map, style, &distances);
+      env::ComputeDistances(map, rules, &distances);
       optimal_on_success += distances.At(t.positions(0));
     }
   }

@@ -9,3 +9,8 @@ rilo_library(rilo_env
 rilo_test(env_test
   SRCS grid_world_test.cc map_generator_test.cc move_style_test.cc planner_test.cc
   DEPS rilo_env)
+
+# planner.cc passes 32-byte board vectors between functions of internal linkage only; GCC's
+# note that their ABI differs under AVX concerns no call across files, and for some template
+# instances it comes without a source line, where the file's pragma cannot silence it.
+set_source_files_properties(planner.cc PROPERTIES COMPILE_OPTIONS "-Wno-psabi")

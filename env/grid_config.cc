@@ -58,6 +58,25 @@ const std::vector<std::string>& StartCellsNames() {
   return names;
 }
 
+std::string_view WallRuleName(WallRule rule) {
+  return rule == WallRule::kPaper ? "paper" : "over-walls";
+}
+
+WallRule ParseWallRule(std::string_view name) {
+  if (name == "paper") return WallRule::kPaper;
+  if (name == "over-walls") return WallRule::kOverWalls;
+  throw InputError("unknown wall rule '" + std::string(name) + "'; accepted: paper, over-walls");
+}
+
+WallRule ParseStoredWallRule(std::string_view name) {
+  return name.empty() ? WallRule::kOverWalls : ParseWallRule(name);
+}
+
+const std::vector<std::string>& WallRuleNames() {
+  static const std::vector<std::string> names = {"paper", "over-walls"};
+  return names;
+}
+
 GridConfig ValidateGridConfig(GridConfig config) {
   if (config.kind == GridKind::kFull) {
     if (config.size < 5 || config.size > kMaxSide) {

@@ -54,6 +54,27 @@ StartCells ParseStartCells(std::string_view name);
 StartCells ParseStoredStartCells(std::string_view name);
 const std::vector<std::string>& StartCellsNames();
 
+// What grid-p's jumps (knight and 16-way moves) pass. On grid-f every jump passes over traps
+// (the paper's footnote: knight and 16-way "can jump over traps in F map").
+enum class WallRule {
+  // "paper": a jump passes the cells of its path. It is carried out when at least one
+  // monotone path of unit (4-way) steps from its cell to the landing cell avoids the walls
+  // (for 16-way's straight two-cell moves, the one cell between); otherwise the agent steps
+  // on a wall, which ends the episode as a trap does. King and 4-way moves pass no cell.
+  kPaper,
+  // "over-walls": only the landing cell counts, as on grid-f: rilo's first reading. Runs,
+  // policies and logs from before the setting existed used it.
+  kOverWalls,
+};
+
+std::string_view WallRuleName(WallRule rule);
+// Throws InputError naming the value and the accepted names.
+WallRule ParseWallRule(std::string_view name);
+// As ParseWallRule, for a stored config, policy or log: "" (written before the setting
+// existed) is kOverWalls.
+WallRule ParseStoredWallRule(std::string_view name);
+const std::vector<std::string>& WallRuleNames();
+
 // The dense reward of a non-terminal step is
 //   -step_cost + distance_scale * (min(d, cap) - min(d', cap))
 // with d, d' the planner's distance to the goal before and after the move under the agent's
@@ -81,6 +102,8 @@ struct GridConfig {
   double trap_probability = 0.15;
   // grid-f: where an episode may start.
   StartCells start_cells = StartCells::kPaper;
+  // grid-p: whether its walls stop jumps.
+  WallRule wall_rule = WallRule::kPaper;
   // grid-p: side of the square window the agent sees, odd.
   int view_size = 5;
   DenseRewardParams dense;

@@ -17,7 +17,11 @@ GridWorld::GridWorld(const GridConfig& validated, uint64_t seed, Validated)
       config_(validated),
       generator_(config_),
       encoder_(config_),
-      moves_(Moves(config_.moves)) {
+      moves_(Moves(config_.moves)),
+      rules_(MoveRulesOf(config_)) {
+  if (rules_.walls_stop_jumps) {
+    for (size_t a = 0; a < moves_.size(); ++a) paths_[a] = PathsOf(moves_[a]);
+  }
   Seed(seed);
 }
 
@@ -47,7 +51,7 @@ void GridWorld::PrepareEpisode() {
   agent_row_ = map_.Row(agent_);
   agent_col_ = map_.Col(agent_);
   encoder_.SetMap(map_);
-  if (config_.reward == RewardKind::kDense) ComputeDistances(map_, config_.moves, &distances_);
+  if (config_.reward == RewardKind::kDense) ComputeDistances(map_, rules_, &distances_);
 }
 
 float GridWorld::ShapedDistance(int cell) const {
@@ -62,6 +66,9 @@ StepResult GridWorld::DoStep(int action) {
   const int col = agent_col_ + m.dcol;
   if (!map_.InGrid(row, col) || map_.traps.Test(row, col)) {
     return StepResult{-1.0f, Outcome::kTrap};
+  }
+  if (rules_.walls_stop_jumps && !HasFreeWalk(map_, agent_row_, agent_col_, paths_[action])) {
+    return StepResult{-1.0f, Outcome::kTrap};  // every way between leads over a wall
   }
   const int to = map_.Cell(row, col);
   const int from = agent_;

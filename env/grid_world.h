@@ -1,7 +1,8 @@
 // grid-f and grid-p (paper appendix A) behind the Environment interface. Every Reset draws a
 // new solvable map (map_generator.h); Step moves the agent by one move of its style, landing
-// only counting (knight and 16-way jump); a trap, a wall or leaving the grid ends the episode
-// with -1, the goal with +1. Observations: grid_observation.h.
+// only counting (knight and 16-way jump) except where grid-p's walls stop jumps (WallRule); a
+// trap, a wall or leaving the grid ends the episode with -1, the goal with +1. Observations:
+// grid_observation.h.
 // Thread safety: one GridWorld per thread.
 #ifndef RILO_ENV_GRID_WORLD_H_
 #define RILO_ENV_GRID_WORLD_H_
@@ -50,6 +51,8 @@ class GridWorld final : public Environment {
   MapGenerator generator_;
   GridObservationEncoder encoder_;
   std::span<const Move> moves_;
+  MoveRules rules_;
+  std::array<JumpPaths, 16> paths_{};  // by action, where walls stop jumps
   GridMap map_;
   int agent_ = -1;
   int agent_row_ = -1;  // kept beside agent_ so steps need no division

@@ -70,6 +70,53 @@ TEST(GridWorldTest, KnightJumpsOverTrapsOnlyTheLandingCellCounts) {
   EXPECT_TRUE(walker.done());
 }
 
+// grid-p under the paper's wall rule: a jump needs a way between that avoids the walls; a
+// jump with none steps on a wall and ends the episode. Under over-walls only the landing
+// counts, as on grid-f.
+TEST(GridWorldTest, GridPWallsStopJumpsUnderThePapersRule) {
+  // A grid-p map: the cross of walls on row and column 6 of 13, a passage in the left arm at
+  // (6, 2). The knight stands at (5, 2), just above the passage.
+  GridMap map = BorderedMap(13, 11, 11, 5, 2);
+  for (int i = 1; i < 12; ++i) {
+    map.traps.Set(6, i);
+    map.traps.Set(i, 6);
+  }
+  map.traps.Clear(6, 2);
+  for (const WallRule rule : {WallRule::kPaper, WallRule::kOverWalls}) {
+    GridConfig config = Config(GridKind::kPartial, MoveStyle::kKnight);
+    config.wall_rule = rule;
+    GridWorld world(config);
+    // (2, 1) to (7, 3): the walk down through the passage (6, 2), then right, is free.
+    world.ResetTo(map);
+    EXPECT_EQ(world.Step(ActionFor(MoveStyle::kKnight, 2, 1)).outcome, Outcome::kRunning);
+    EXPECT_EQ(world.agent(), map.Cell(7, 3));
+    // (1, 2) to (6, 4) lands on the wall under either rule.
+    world.ResetTo(map);
+    EXPECT_EQ(world.Step(ActionFor(MoveStyle::kKnight, 1, 2)).outcome, Outcome::kTrap);
+    // From (5, 3), (2, 1) to (7, 4): every walk passes (6, 3) or (6, 4), both wall.
+    GridMap beside = map;
+    beside.start = map.Cell(5, 3);
+    world.ResetTo(beside);
+    const StepResult r = world.Step(ActionFor(MoveStyle::kKnight, 2, 1));
+    if (rule == WallRule::kPaper) {
+      EXPECT_EQ(r.outcome, Outcome::kTrap);
+      EXPECT_EQ(r.reward, -1.0f);
+      EXPECT_TRUE(world.done());
+    } else {
+      EXPECT_EQ(r.outcome, Outcome::kRunning);
+      EXPECT_EQ(world.agent(), map.Cell(7, 4));
+    }
+  }
+  // grid-f keeps jumping over traps whatever the wall rule says.
+  GridConfig full = Config(GridKind::kFull, MoveStyle::kKnight);
+  full.wall_rule = WallRule::kPaper;
+  GridWorld world(full);
+  GridMap beside = map;
+  beside.start = map.Cell(5, 3);
+  world.ResetTo(beside);
+  EXPECT_EQ(world.Step(ActionFor(MoveStyle::kKnight, 2, 1)).outcome, Outcome::kRunning);
+}
+
 TEST(GridWorldTest, LandingOutsideTheGridIsATrap) {
   GridWorld world(Config(GridKind::kFull, MoveStyle::kSixteenWay));
   GridMap map = BorderedMap(13, 11, 11, 1, 1);

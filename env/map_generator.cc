@@ -147,7 +147,7 @@ void MapGenerator::GenerateFull(Rng& rng, GridMap* map) {
     DrawInnerTraps(rng, map);
     map->traps.Clear(map->Row(map->goal), map->Col(map->goal));
     map->traps.Clear(map->Row(map->start), map->Col(map->start));
-    if (CanReachGoal(*map, config_.moves, map->start, config_.max_actions)) return;
+    if (CanReachGoal(*map, MoveRulesOf(config_), map->start, config_.max_actions)) return;
     ++redraws_;
   }
 }
@@ -180,7 +180,7 @@ void MapGenerator::GeneratePartial(Rng& rng, GridMap* map) {
     const Room s = GridPRoom(size, start_room);
     map->start = (s.row + static_cast<int>(rng.Uniform(static_cast<uint32_t>(side)))) * size +
                  s.col + static_cast<int>(rng.Uniform(static_cast<uint32_t>(side)));
-    if (CanReachGoal(*map, config_.moves, map->start, config_.max_actions)) return;
+    if (CanReachGoal(*map, MoveRulesOf(config_), map->start, config_.max_actions)) return;
     ++redraws_;
   }
 }

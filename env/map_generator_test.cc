@@ -64,7 +64,7 @@ TEST(MapGeneratorTest, ShortestPathFitsTheActionLimitOnAHundredThousandMaps) {
       int longest = 0;
       for (int i = 0; i < 100000; ++i) {
         generator.Generate(rng, &map);
-        ComputeDistances(map, style, &distances);
+        ComputeDistances(map, MoveRulesOf(config), &distances);
         ASSERT_TRUE(distances.Reachable(map.start));
         longest = std::max<int>(longest, distances.At(map.start));
         ASSERT_LE(distances.At(map.start), config.max_actions)
@@ -91,7 +91,7 @@ TEST(MapGeneratorTest, SmallestGridFMapsGenerateForEveryStyle) {
     GridMap map;
     for (int i = 0; i < 2000; ++i) {
       generator.Generate(rng, &map);
-      ASSERT_TRUE(CanReachGoal(map, style, map.start, 25)) << MoveStyleName(style);
+      ASSERT_TRUE(CanReachGoal(map, MoveRules{style}, map.start, 25)) << MoveStyleName(style);
     }
   }
 }
@@ -194,6 +194,22 @@ TEST(MapGeneratorTest, StartCellNamesRoundTripAndABadOneIsNamed) {
   }
 }
 
+TEST(MapGeneratorTest, WallRuleNamesRoundTripAndABadOneIsNamed) {
+  for (const std::string& name : WallRuleNames()) {
+    EXPECT_EQ(WallRuleName(ParseWallRule(name)), name);
+  }
+  // Stored configs, policies and logs without the field were made when only landings counted.
+  EXPECT_EQ(ParseStoredWallRule(""), WallRule::kOverWalls);
+  EXPECT_EQ(ParseStoredWallRule("paper"), WallRule::kPaper);
+  EXPECT_EQ(GridConfig{}.wall_rule, WallRule::kPaper);
+  try {
+    ParseWallRule("none");
+    FAIL() << "accepted 'none'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("accepted: paper, over-walls"), std::string::npos);
+  }
+}
+
 TEST(MapGeneratorTest, EveryGeneratedMapIsSolvableForItsMoveStyleWithinItsActionLimit) {
   for (GridKind kind : {GridKind::kFull, GridKind::kPartial}) {
     for (MoveStyle style : kAllStyles) {
@@ -204,7 +220,7 @@ TEST(MapGeneratorTest, EveryGeneratedMapIsSolvableForItsMoveStyleWithinItsAction
       DistanceField d;
       for (int i = 0; i < 10000; ++i) {
         generator.Generate(rng, &map);
-        ComputeDistances(map, style, &d);
+        ComputeDistances(map, MoveRulesOf(config), &d);
         ASSERT_TRUE(d.Reachable(map.start))
             << GridKindName(kind) << " " << MoveStyleName(style) << " map " << i;
         // Within the episode's action limit, not only reachable.

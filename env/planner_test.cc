@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <vector>
 
 #include "env/grid_world.h"
@@ -13,9 +15,24 @@ namespace {
 constexpr MoveStyle kAllStyles[] = {MoveStyle::kFourWay, MoveStyle::kKing, MoveStyle::kKnight,
                                     MoveStyle::kSixteenWay};
 
+// True when some walk of unit steps from (row, col), each taking one row or column nearer to
+// (row + drow, col + dcol), reaches that cell over free cells only (the last cell not checked).
+bool FreeWalk(const GridMap& map, int row, int col, int drow, int dcol) {
+  if (std::abs(drow) + std::abs(dcol) <= 1) return true;
+  auto free = [&](int r, int c) { return map.InGrid(r, c) && !map.traps.Test(r, c); };
+  const int sr = drow > 0 ? 1 : -1;
+  const int sc = dcol > 0 ? 1 : -1;
+  if (drow != 0 && free(row + sr, col) && FreeWalk(map, row + sr, col, drow - sr, dcol)) {
+    return true;
+  }
+  return dcol != 0 && free(row, col + sc) && FreeWalk(map, row, col + sc, drow, dcol - sc);
+}
+
 // Distances by plain relaxation over explicit cells (Bellman-Ford), nothing shared with the
-// bitboard search but the map and the move table.
-std::vector<int> BruteForceDistances(const GridMap& map, MoveStyle style) {
+// bitboard search but the map and the move table. With walls_stop_jumps, a move two cells
+// along an axis needs a free walk (FreeWalk).
+std::vector<int> BruteForceDistances(const GridMap& map, MoveStyle style,
+                                     bool walls_stop_jumps = false) {
   const int n = map.width * map.height;
   constexpr int kInf = 1 << 20;
   std::vector<int> d(static_cast<size_t>(n), kInf);
@@ -28,6 +45,11 @@ std::vector<int> BruteForceDistances(const GridMap& map, MoveStyle style) {
         const int r = map.Row(cell) + m.drow;
         const int c = map.Col(cell) + m.dcol;
         if (!map.InGrid(r, c) || map.traps.Test(r, c)) continue;
+        const bool jump = std::abs(m.drow) == 2 || std::abs(m.dcol) == 2;
+        if (walls_stop_jumps && jump &&
+            !FreeWalk(map, map.Row(cell), map.Col(cell), m.drow, m.dcol)) {
+          continue;
+        }
         if (d[map.Cell(r, c)] + 1 < d[cell]) {
           d[cell] = d[map.Cell(r, c)] + 1;
           changed = true;
@@ -55,26 +77,58 @@ GridMap RandomSmallMap(Rng& rng, int width, int height, double trap_rate) {
 TEST(PlannerTest, DistancesEqualBruteForceOnSmallMaps) {
   Rng rng(2024);
   DistanceField field;
-  for (MoveStyle style : kAllStyles) {
-    for (int i = 0; i < 2000; ++i) {
-      const int w = 1 + static_cast<int>(rng.Uniform(8));
-      const int h = 1 + static_cast<int>(rng.Uniform(8));
-      const GridMap map = RandomSmallMap(rng, w, h, 0.3);
-      ComputeDistances(map, style, &field);
-      const std::vector<int> expected = BruteForceDistances(map, style);
-      for (int cell = 0; cell < w * h; ++cell) {
-        const bool reachable = expected[cell] < (1 << 20);
-        ASSERT_EQ(field.Reachable(cell), reachable) << MoveStyleName(style) << " map " << i;
-        if (reachable) {
-          ASSERT_EQ(field.At(cell), expected[cell]);
-        }
-        // The early-exit search agrees with the full one.
-        if (!map.IsTrap(cell)) {
-          ASSERT_EQ(CanReachGoal(map, style, cell), reachable);
+  for (const bool walls_stop_jumps : {false, true}) {
+    for (MoveStyle style : kAllStyles) {
+      const MoveRules rules{style, walls_stop_jumps};
+      for (int i = 0; i < 2000; ++i) {
+        const int w = 1 + static_cast<int>(rng.Uniform(8));
+        const int h = 1 + static_cast<int>(rng.Uniform(8));
+        const GridMap map = RandomSmallMap(rng, w, h, 0.3);
+        ComputeDistances(map, rules, &field);
+        const std::vector<int> expected = BruteForceDistances(map, style, walls_stop_jumps);
+        for (int cell = 0; cell < w * h; ++cell) {
+          const bool reachable = expected[cell] < (1 << 20);
+          ASSERT_EQ(field.Reachable(cell), reachable)
+              << MoveStyleName(style) << " walls stop jumps " << walls_stop_jumps << " map " << i;
+          if (reachable) {
+            ASSERT_EQ(field.At(cell), expected[cell]);
+          }
+          // The early-exit search agrees with the full one.
+          if (!map.IsTrap(cell)) {
+            ASSERT_EQ(CanReachGoal(map, rules, cell), reachable);
+          }
         }
       }
     }
   }
+}
+
+// Where walls stop jumps, a move passes the cells of one of its monotone paths of unit steps.
+TEST(PlannerTest, AWayThroughNeedsOneMonotonePathOfFreeCells) {
+  // Row 2 is a wall with one gap at column 3. From (1, 2) the knight's (2, 1) to (3, 3) has
+  // the path (1, 3), (2, 3) through the gap; (2, -1) to (3, 1) has none.
+  GridMap map = testing::BorderedMap(7, 5, 5, 1, 2);
+  for (int c = 1; c < 6; ++c) map.traps.Set(2, c);
+  map.traps.Clear(2, 3);
+  const Move through{2, 1};
+  const Move blocked{2, -1};
+  EXPECT_TRUE(WayThrough(map, through).Test(1, 2));
+  EXPECT_FALSE(WayThrough(map, blocked).Test(1, 2));
+  // The way back is the same path walked back.
+  EXPECT_TRUE(WayThrough(map, Move{-2, -1}).Test(3, 3));
+  // 16-way's straight two-cell move needs the one cell between.
+  EXPECT_TRUE(WayThrough(map, Move{2, 0}).Test(1, 3));
+  EXPECT_FALSE(WayThrough(map, Move{2, 0}).Test(1, 2));
+  // Not a jump: every cell.
+  EXPECT_EQ(WayThrough(map, Move{1, 1}).Count(), kMaxCells);
+  // With the knight on (1, 2), the planner no longer counts the blocked jump as safe.
+  const Ways ways = WaysOf(map, MoveRules{MoveStyle::kKnight, true});
+  const int action = static_cast<int>(
+      std::find(internal::kKnightMoves.begin(), internal::kKnightMoves.end(), blocked) -
+      internal::kKnightMoves.begin());
+  EXPECT_FALSE(MoveSafe(map, MoveStyle::kKnight, ways, map.Cell(1, 2), action));
+  EXPECT_TRUE(MoveSafe(map, MoveStyle::kKnight, WaysOf(map, MoveRules{MoveStyle::kKnight}),
+                       map.Cell(1, 2), action));
 }
 
 TEST(PlannerTest, FullSizeMapsDoNotWrapAround) {
@@ -86,8 +140,8 @@ TEST(PlannerTest, FullSizeMapsDoNotWrapAround) {
     map.height = kMaxSide;
     map.goal = map.Cell(kMaxSide / 2, 0);
     DistanceField field;
-    ComputeDistances(map, style, &field);
-    const std::vector<int> expected = BruteForceDistances(map, style);
+    ComputeDistances(map, MoveRules{style, true}, &field);
+    const std::vector<int> expected = BruteForceDistances(map, style, true);
     for (int cell = 0; cell < kMaxCells; ++cell) ASSERT_EQ(field.At(cell), expected[cell]);
   }
   GridMap strip;
@@ -95,7 +149,7 @@ TEST(PlannerTest, FullSizeMapsDoNotWrapAround) {
   strip.height = 1;
   strip.goal = 0;
   DistanceField field;
-  ComputeDistances(strip, MoveStyle::kFourWay, &field);
+  ComputeDistances(strip, MoveRules{MoveStyle::kFourWay}, &field);
   EXPECT_EQ(field.At(kMaxSide - 1), kMaxSide - 1);
 }
 
@@ -107,7 +161,7 @@ TEST(PlannerTest, ExpertFollowsAShortestPathInTheWorld) {
       config.moves = style;
       config.max_actions = 1000;  // judge path length, not the limit
       GridWorld world(config, 31);
-      PlannerExpert expert(style, 7);
+      PlannerExpert expert(MoveRulesOf(world.config()), 7);
       for (int episode = 0; episode < 500; ++episode) {
         world.Reset();
         expert.Plan(world.map());
@@ -128,7 +182,7 @@ TEST(PlannerTest, ExpertFollowsAShortestPathInTheWorld) {
 TEST(PlannerTest, TiesAreBrokenAtRandomButReproducibly) {
   const GridMap map = testing::BorderedMap(13, 11, 11, 1, 1);
   auto path = [&](uint64_t seed) {
-    PlannerExpert expert(MoveStyle::kFourWay, seed);
+    PlannerExpert expert(MoveRules{MoveStyle::kFourWay}, seed);
     expert.Plan(map);
     std::vector<int> actions;
     int cell = map.start;

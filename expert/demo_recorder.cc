@@ -11,7 +11,7 @@ DemoSummary RecordPlannerDemos(const DemoRecording& recording,
                                const std::function<void(uint64_t)>& progress) {
   if (recording.episodes == 0) throw InputError("episodes = 0; accepted: at least 1");
   env::GridWorld world(recording.env, DeriveSeed(recording.seed, 0));
-  env::PlannerExpert planner(world.config().moves, DeriveSeed(recording.seed, 1));
+  env::PlannerExpert planner(env::MoveRulesOf(world.config()), DeriveSeed(recording.seed, 1));
   RecordWriterOptions options;
   options.overwrite = recording.overwrite;
   LogHeader header =
@@ -21,6 +21,8 @@ DemoSummary RecordPlannerDemos(const DemoRecording& recording,
   header.set_requested_trajectories(recording.episodes);
   if (world.config().kind == env::GridKind::kFull) {
     header.set_start_cells(std::string(env::StartCellsName(world.config().start_cells)));
+  } else {
+    header.set_wall_rule(std::string(env::WallRuleName(world.config().wall_rule)));
   }
   trajlog::TrajectoryLogWriter writer(recording.out, header, options);
 

@@ -49,7 +49,7 @@ TEST(DemoRecorderTest, PlannerDemosAreOptimalStateOnlyAndReproducible) {
       EXPECT_EQ(t.rewards_size(), 0);
       const env::GridMap map =
           env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
-      env::ComputeDistances(map, style, &d);
+      env::ComputeDistances(map, env::MoveRulesOf(recording.env), &d);
       const int optimum = d.At(t.positions(0));
       if (optimum <= 25) {
         EXPECT_EQ(t.outcome(), OUTCOME_GOAL);

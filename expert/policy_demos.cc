@@ -33,6 +33,8 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
   header.set_requested_trajectories(recording.episodes);
   if (policy.env.kind == env::GridKind::kFull) {
     header.set_start_cells(std::string(env::StartCellsName(policy.env.start_cells)));
+  } else {
+    header.set_wall_rule(std::string(env::WallRuleName(policy.env.wall_rule)));
   }
   trajlog::TrajectoryLogWriter writer(recording.out, header, options);
   DemoSummary summary;

@@ -6,7 +6,8 @@ rilo_library(rilo_model
   DEPS rilo_common rilo_env rilo_proto ${TORCH_LIBRARIES})
 
 rilo_test(model_test
-  SRCS compute_threads_test.cc conv3x3_test.cc fused_adam_test.cc policy_network_test.cc residual_norm_relu_test.cc
+  SRCS compute_threads_test.cc conv3x3_test.cc fused_adam_test.cc policy_network_test.cc policy_snapshot_test.cc
+       residual_norm_relu_test.cc
        weights_test.cc
   DEPS rilo_model)
 

@@ -16,6 +16,7 @@ PolicySnapshot MakeSnapshot(const env::GridConfig& env, const PolicyNetworkConfi
   s.set_max_actions(env.max_actions);
   s.set_trap_probability(env.trap_probability);
   s.set_start_cells(std::string(env::StartCellsName(env.start_cells)));
+  s.set_wall_rule(std::string(env::WallRuleName(env.wall_rule)));
   s.set_input_encoding(network.input == InputEncoding::kPlanes ? "planes" : "paper");
   s.set_conv_layers(network.conv_layers);
   s.set_channels(network.channels);
@@ -56,6 +57,7 @@ LoadedPolicy ReadSnapshot(const std::string& path) {
     p.env.max_actions = s.max_actions();
     p.env.trap_probability = s.trap_probability();
     p.env.start_cells = env::ParseStoredStartCells(s.start_cells());
+    p.env.wall_rule = env::ParseStoredWallRule(s.wall_rule());
     p.env = env::ValidateGridConfig(p.env);
     if (s.input_encoding() != "planes" && s.input_encoding() != "paper") {
       throw DataError("input_encoding '" + s.input_encoding() + "'; accepted: planes, paper");

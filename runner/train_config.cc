@@ -52,6 +52,7 @@ TrainConfig DefaultTrainConfig() {
   c.set_trap_probability(grid.trap_probability);
   c.set_max_actions(0);
   c.set_start_cells(std::string(env::StartCellsName(grid.start_cells)));
+  c.set_wall_rule(std::string(env::WallRuleName(grid.wall_rule)));
   c.set_input_encoding("planes");
   c.set_precision("fp32");
   c.set_conv_layers(net.conv_layers);
@@ -134,6 +135,7 @@ env::GridConfig GridConfigOf(const TrainConfig& c) {
   g.trap_probability = c.trap_probability();
   g.max_actions = c.max_actions();
   g.start_cells = env::ParseStoredStartCells(c.start_cells());
+  g.wall_rule = env::ParseStoredWallRule(c.wall_rule());
   return env::ValidateGridConfig(g);
 }
 

@@ -23,7 +23,7 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                              [--methods "csd ssd rtgd atd dense sparse"] [--se "off on"]
                              [--seeds "1 2 3"]
                              [--demos-f N] [--demos-p N] [--batch-p N] [--episodes N]
-                             [--start-cells paper|left-triangle]
+                             [--start-cells paper|left-triangle] [--wall-rule paper|over-walls]
                              [--train-flags "FLAGS"] [--runs DIR] [--rilo PATH]
                              [--slurm [--slurm-args "SBATCH OPTIONS"]] [--cell K] [--table-only]
   --steps N       env steps per learner (default 250000, the quickstart's)
@@ -43,6 +43,9 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --start-cells R grid-f start cells for demos and learners: paper (default) or
                   left-triangle, the rule the tables in docs/results.md were made under
                   (docs/environments.md)
+  --wall-rule R   grid-p learners: paper (default: walls stop knight and 16-way jumps) or
+                  over-walls, the rule the tables in docs/results.md were made under (the
+                  4-way expert's demos are the same under both)
   --train-flags F more `rilo train` flags for every new cell, e.g. "--disc-channels 16
                   --disc-train-episodes 4" (stored in each cell's config.pbtxt; give each
                   set of flags its own --runs)
@@ -75,6 +78,7 @@ runs=runs/comparison
 rilo=build/bin/rilo
 train_flags=""
 start_cells=paper
+wall_rule=paper
 slurm=0 slurm_args="" only_cell="" table_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -93,6 +97,7 @@ while [ $# -gt 0 ]; do
     --rilo) rilo=$2; shift 2 ;;
     --train-flags) train_flags=$2; shift 2 ;;
     --start-cells) start_cells=$2; shift 2 ;;
+    --wall-rule) wall_rule=$2; shift 2 ;;
     --slurm) slurm=1; shift ;;
     --slurm-args) slurm_args=$2; shift 2 ;;
     --cell) only_cell=$2; shift 2 ;;
@@ -104,6 +109,10 @@ done
 case "$start_cells" in
   paper | left-triangle) ;;
   *) echo "comparison.sh: --start-cells '$start_cells': accepted: paper, left-triangle" >&2; exit 2 ;;
+esac
+case "$wall_rule" in
+  paper | over-walls) ;;
+  *) echo "comparison.sh: --wall-rule '$wall_rule': accepted: paper, over-walls" >&2; exit 2 ;;
 esac
 for n in "$steps" "$size" "$demos_f" "$demos_p" "$batch_p" "$episodes" ${only_cell:+"$only_cell"}; do
   [[ "$n" =~ ^[0-9]+$ ]] || { echo "comparison.sh: '$n' is not a count" >&2; exit 2; }
@@ -166,7 +175,7 @@ if [ "$slurm" -eq 1 ]; then
   again=("$here/studies/comparison.sh" --steps "$steps" --size "$size" --maps "$maps"
     --learners "$learners" --methods "$methods" --se "$se_list" --seeds "$seeds"
     --demos-f "$demos_f" --demos-p "$demos_p" --batch-p "$batch_p" --episodes "$episodes"
-    --start-cells "$start_cells" --train-flags "$train_flags" --runs "$(realpath "$runs")" --rilo "$(realpath "$rilo")")
+    --start-cells "$start_cells" --wall-rule "$wall_rule" --train-flags "$train_flags" --runs "$(realpath "$runs")" --rilo "$(realpath "$rilo")")
   list=$(IFS=,; echo "${todo[*]}")
   # shellcheck disable=SC2086 # the sbatch options are words to split
   job=$(sbatch --parsable --job-name=rilo-comparison --array="$list" --ntasks=1 --cpus-per-task=2 \
@@ -222,6 +231,13 @@ for ((k = 1; k <= total; k++)); do
         "has '$have_starts'); give another --runs folder" >&2
       exit 2
     fi
+    # ... and none for the wall rule: over-walls.
+    have_walls=$(grep -E '^wall_rule: ' "$out/config.pbtxt" || echo 'wall_rule: "over-walls"')
+    if [ "$map" = grid-p ] && [ "$have_walls" != "wall_rule: \"$wall_rule\"" ]; then
+      echo "comparison.sh: $out was made with other settings (wants wall rule $wall_rule," \
+        "has '$have_walls'); give another --runs folder" >&2
+      exit 2
+    fi
     for line in "${want[@]}"; do
       if ! grep -qxF "$line" "$out/config.pbtxt"; then
         echo "comparison.sh: $out was made with other settings (wants '$line', has" \
@@ -233,7 +249,7 @@ for ((k = 1; k <= total; k++)); do
   else
     # shellcheck disable=SC2086 # the extra flags are words to split
     "$rilo" train --env "$map" --size "$size" --moves "$learner" --batch "$batch" "${flags[@]}" \
-      --start-cells "$start_cells" $train_flags --steps "$steps" --seed "$seed" --out "$out" --quiet
+      --start-cells "$start_cells" --wall-rule "$wall_rule" $train_flags --steps "$steps" --seed "$seed" --out "$out" --quiet
   fi
   learned=$(last_metric "$out" env_steps)
   if [ "$learned" -lt "$steps" ]; then
@@ -298,10 +314,11 @@ table() {
   echo "cell, sparse env reward + lambda 1 imitation reward, fixed normalization; dense and"
   echo "sparse: no demos, that reward alone; eval on $episodes sampled episodes, seed 12345, a"
   if [ -n "$train_flags" ]; then
-    echo "self-exploring policy with tau = 0; grid-f start cells: $start_cells; train flags:"
-    echo "$train_flags)"
+    echo "self-exploring policy with tau = 0; grid-f start cells: $start_cells; grid-p wall"
+    echo "rule: $wall_rule; train flags: $train_flags)"
   else
-    echo "self-exploring policy with tau = 0; grid-f start cells: $start_cells)"
+    echo "self-exploring policy with tau = 0; grid-f start cells: $start_cells; grid-p wall"
+    echo "rule: $wall_rule)"
   fi
 }
 (

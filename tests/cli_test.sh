@@ -143,6 +143,11 @@ expect_fail "fp16" train "${small[@]}" --precision fp16 --out "$run"
   bad "train's default start cells are not the paper's"
 expect_fail "left-triangle" train "${small[@]}" --start-cells left --out "$run"
 expect_ok env show --start-cells left-triangle --size 9
+# grid-p's wall rule likewise: the paper's by default, the old rule by name.
+"$rilo" train "${small[@]}" --print-config | grep -q '^wall_rule: "paper"$' && ok ||
+  bad "train's default wall rule is not the paper's"
+expect_fail "over-walls" train "${small[@]}" --wall-rule none --out "$run"
+expect_ok env show --env grid-p --moves knight --wall-rule over-walls --size 9
 # "auto" trains wherever it runs: bf16 convolutions where the CPU has them, else fp32.
 expect_ok train "${small[@]}" --precision auto --steps 1000 --out "$tmp/auto-precision" --quiet
 expect_ok train "${small[@]}" --steps 3000 --out "$run"
@@ -175,9 +180,10 @@ printf 'garbage' >"$run/checkpoints/ckpt-9999999999.pt"
 tail -1 "$run/metrics.csv" | sed "s/^$last,/$((last + 1)),/" >>"$run/metrics.csv"
 # A run from before start_cells existed has none in its config; it resumes on the rule it
 # trained under (left-triangle) and keeps the field unset.
-sed -i '/^start_cells/d' "$run/config.pbtxt"
+sed -i '/^start_cells/d; /^wall_rule/d' "$run/config.pbtxt"
 resumed=$("$rilo" train --resume "$run" --steps 6000 --quiet 2>&1) && ok || bad "resume failed: $resumed"
 grep -q "^start_cells" "$run/config.pbtxt" && bad "resume set start_cells in an old run" || ok
+grep -q "^wall_rule" "$run/config.pbtxt" && bad "resume set wall_rule in an old run" || ok
 grep -q "is damaged" <<<"$resumed" && ok || bad "damaged checkpoint not reported: $resumed"
 grep -q "resuming from .*$newest" <<<"$resumed" && ok || bad "did not resume from $newest: $resumed"
 first=$(awk -F, -v last="$last" 'NR > 1 && $1 == last + 1 {print $1; exit}' "$run/metrics.csv")
