@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "env/grid_world.h"
+#include "env/planner.h"
 
 namespace rilo::env {
 namespace {
@@ -73,8 +74,11 @@ TEST_P(EnvConformanceTest, RandomRolloutsKeepTheContract) {
   Rng rng(9);
   int episodes = 0;
   int goals = 0;
+  const MoveRules rules = MoveRulesOf(world.config());
   while (episodes < 2000) {
     world.Reset();
+    // The planner's view of which moves are carried out, under the world's own rules.
+    const Ways ways = WaysOf(world.map(), rules);
     ++episodes;
     ASSERT_EQ(world.steps(), 0);
     ASSERT_FALSE(world.done());
@@ -92,8 +96,15 @@ TEST_P(EnvConformanceTest, RandomRolloutsKeepTheContract) {
         ASSERT_LT(f, 1.0f);
       }
       ASSERT_FALSE(world.map().IsTrap(world.agent()));
-      r = world.Step(static_cast<int>(rng.Uniform(static_cast<uint32_t>(world.num_actions()))));
+      const int action = static_cast<int>(rng.Uniform(static_cast<uint32_t>(world.num_actions())));
+      const bool safe = MoveSafe(world.map(), rules.style, ways, world.agent(), action);
+      r = world.Step(action);
       ASSERT_TRUE(std::isfinite(r.reward));
+      // A step ends on a trap exactly where the planner says the move is not carried out (the
+      // action past the limit is not carried out at all: a timeout).
+      if (r.outcome != Outcome::kTimeout) {
+        ASSERT_EQ(r.outcome == Outcome::kTrap, !safe);
+      }
       if (r.outcome == Outcome::kGoal) {
         ASSERT_EQ(r.reward, 1.0f);
         ++goals;
