@@ -1,6 +1,7 @@
 // rilo env show: draw one map of an environment as text, and optionally as a PNG.
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "cli/commands.h"
 #include "cli/number_flags.h"
@@ -25,8 +26,12 @@ void RunEnvShow(const EnvShowFlags& flags) {
   env::DistanceField distances;
   env::ComputeDistances(world.map(), env::MoveRulesOf(world.config()), &distances);
   const env::GridMap& map = world.map();
-  std::printf("%s, %s moves, %dx%d, seed %llu\n", flags.grid.env.c_str(), flags.grid.moves.c_str(),
-              map.width, map.height, static_cast<unsigned long long>(flags.seed));
+  const std::string rule = config.kind == env::GridKind::kFull
+                               ? flags.grid.start_cells + " start cells"
+                               : "wall rule " + flags.grid.wall_rule;
+  std::printf("%s, %s moves, %dx%d, %s, seed %llu\n", flags.grid.env.c_str(),
+              flags.grid.moves.c_str(), map.width, map.height, rule.c_str(),
+              static_cast<unsigned long long>(flags.seed));
   std::fputs(env::RenderText(world).c_str(), stdout);
   std::printf("legend: A agent, G goal, # trap or wall, %s, . empty\n",
               config.kind == env::GridKind::kFull ? "s other start cells" : "v the agent's view");
