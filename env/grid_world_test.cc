@@ -107,6 +107,27 @@ TEST(GridWorldTest, GridPWallsStopJumpsUnderThePapersRule) {
       EXPECT_EQ(world.agent(), map.Cell(7, 4));
     }
   }
+  // The dense reward's distances follow the world's rule: on this map the knight's way to the
+  // goal is longer when walls stop it.
+  int steps_by_rule[2];
+  for (const WallRule rule : {WallRule::kPaper, WallRule::kOverWalls}) {
+    GridConfig config = Config(GridKind::kPartial, MoveStyle::kKnight, RewardKind::kDense);
+    config.wall_rule = rule;
+    GridWorld world(config);
+    GridMap far = map;  // with a passage in every arm of the cross, as generated maps have
+    far.traps.Clear(3, 6);
+    far.traps.Clear(6, 7);  // the right arm's passage, away from the jumps' short way
+    far.traps.Clear(9, 6);
+    far.start = map.Cell(1, 10);  // top-right room; the goal is bottom-right, (11, 11)
+    world.ResetTo(far);
+    DistanceField expected;
+    ComputeDistances(far, MoveRules{MoveStyle::kKnight, rule == WallRule::kPaper}, &expected);
+    ASSERT_TRUE(expected.Reachable(far.start));
+    steps_by_rule[rule == WallRule::kPaper ? 0 : 1] = world.distances().At(far.start);
+    EXPECT_EQ(world.distances().At(far.start), expected.At(far.start));
+  }
+  EXPECT_GT(steps_by_rule[0], steps_by_rule[1]) << steps_by_rule[0] << " " << steps_by_rule[1];
+
   // grid-f keeps jumping over traps whatever the wall rule says.
   GridConfig full = Config(GridKind::kFull, MoveStyle::kKnight);
   full.wall_rule = WallRule::kPaper;
