@@ -97,8 +97,8 @@ Bitboard Expand(const Bitboard& from, MoveStyle style, int width, int height);
 void ComputeDistances(const GridMap& map, const MoveRules& rules, DistanceField* out);
 
 // True when the agent can reach the goal from `from_cell` within `max_actions` actions,
-// landing only on free cells. Stops as soon as the goal is found; cheaper than
-// ComputeDistances.
+// landing only on free cells and, where walls stop jumps, jumping only where a way through
+// exists. Stops as soon as the goal is found; cheaper than ComputeDistances.
 bool CanReachGoal(const GridMap& map, const MoveRules& rules, int from_cell,
                   int max_actions = std::numeric_limits<int>::max());
 
