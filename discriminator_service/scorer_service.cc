@@ -134,6 +134,7 @@ void ScorerService::Run(const std::atomic<bool>& stop) {
   RoleLogger("scorer")->info("{}: scoring with D's weights of update {}", who,
                              counters_.d_version.load());
   transport::Connect(episodes, config_.episodes_endpoint, config_.sockets);
+  counters_.taking_episodes.store(true);
 
   RateLimitedLog dropped(RoleLogger("scorer"));
   std::vector<TrajectoryMessage> batch;

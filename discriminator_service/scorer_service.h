@@ -60,6 +60,8 @@ struct ScorerServiceCounters {
   // Scored by a D that had already trained past the episode's version (both copies newer):
   // the scorer fell more than one D step behind.
   std::atomic<uint64_t> scored_late{0};
+  // Connected for episodes: from then on the discriminator may hand this scorer its share.
+  std::atomic<bool> taking_episodes{false};
 };
 
 class ScorerService {

@@ -304,10 +304,12 @@ TEST(ScorerPipelineTest, TwoScorersScoreEveryEpisodeOnceWhileTheDiscriminatorTra
         std::make_unique<discriminator::ScorerService>(context, c, copies.back().get()));
   }
   for (auto& s : scorers) threads.emplace_back([&stop, &s] { s->Run(stop); });
-  // Both hold weights (re-published every second) and have connected for episodes.
+  // Both hold weights (re-published every second) and have connected for episodes. Waiting
+  // for the weights alone was not enough: a scorer connects only after applying them, and
+  // under load one scorer could take every episode before the other connected.
   ASSERT_TRUE(WaitFor(30, [&] {
-    return scorers[0]->counters().d_version.load() >= 0 &&
-           scorers[1]->counters().d_version.load() >= 0;
+    return scorers[0]->counters().taking_episodes.load() &&
+           scorers[1]->counters().taking_episodes.load();
   }));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
 
