@@ -107,9 +107,8 @@ void Conv(benchmark::State& state) {
   for (auto _ : state) {
     const torch::Tensor y = model::Conv3x3(x, weight, bias);
     if (backward) {
-      benchmark::DoNotOptimize(input_grad
-                                   ? torch::autograd::grad({y}, {x, weight, bias}, {grad_y})
-                                   : torch::autograd::grad({y}, {weight, bias}, {grad_y}));
+      benchmark::DoNotOptimize(input_grad ? torch::autograd::grad({y}, {x, weight, bias}, {grad_y})
+                                          : torch::autograd::grad({y}, {weight, bias}, {grad_y}));
     } else {
       benchmark::DoNotOptimize(y);
     }

@@ -355,8 +355,7 @@ template <typename V, int CO, int P, int CB>
       VectorMajor<V>(g, gout_s, gv + s * vectors * g.cout);
       if (input_grad) {
         ConvolveSample<V, CO, P>(g, g.cout, g.cin, gout_s, wb.get(), zero_bias.get(), gin.get());
-        UnpackSample<V>(g, g.cin, plane, gin.get(), job.grad_x + n * g.cin * g.h * g.w,
-                        grad_x_end);
+        UnpackSample<V>(g, g.cin, plane, gin.get(), job.grad_x + n * g.cin * g.h * g.w, grad_x_end);
       }
     }
     AccumulateWeightGrad<V, CB>(g, samples, in.get(), gv, dw, db);
