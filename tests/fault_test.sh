@@ -67,6 +67,8 @@ count=500
 # flood ENDPOINT ARGS...: floods in the background, staying connected (--hold) until killed;
 # sets $sent to its counts once it has sent everything.
 flood() {
+  # The file exists before the loop reads it: the background job opens it only once forked.
+  : >"$tmp/flood.out"
   "$flood" "$1" "$count" --hold 120 "${@:2}" >"$tmp/flood.out" 2>&1 &
   flooder=$!
   pids+=("$flooder")

@@ -66,7 +66,7 @@ grep -q "resuming from" "$tmp/lr.log" && ok || bad "no resume after SIGKILL: $(c
 kill -0 "$actor" 2>/dev/null && ok || bad "the actor did not outlive the learner: $(cat "$tmp/actor_r.log")"
 kill -TERM "$actor"
 finishes "$actor" 30
-[ "$code" -eq 130 ] && ok || bad "actor after the learner's restart exited $code"
+[ "$code" -eq 130 ] && ok || bad "actor after the learner's restart exited $code: $(cat "$tmp/actor_r.log"; tail -5 "$run/logs/actor-0.log")"
 
 # Imitation: the discriminator first (on a folder without a run yet), then the actors, then the
 # learner.
