@@ -61,6 +61,7 @@ struct ShardWork {
   torch::Tensor mask;
   model::PolicyOutput out;
   torch::Tensor log_pi;
+  double max_abs_log_ratio = 0;
   torch::Tensor advantages;
   torch::Tensor value_targets;
   A2CLossTerms loss;
@@ -336,9 +337,11 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
     w.mask = columns(mask);
     w.out = ShardForward(impl_->NetOf(s), columns(maps), columns(features), w.mask);
     w.log_pi = BehaviourLogProbs(w.out.logits, w.actions, config_.epsilon);
+    const torch::Tensor log_ratio = w.log_pi.detach() - columns(behaviour);
+    w.max_abs_log_ratio = (log_ratio.abs() * w.mask).max().item<double>();
     const VTraceTargets targets =
-        VTrace(w.log_pi.detach() - columns(behaviour), columns(rewards), w.out.values.detach(),
-               w.mask, config_.gamma, config_.rho_bar, config_.c_bar, config_.trace_lambda);
+        VTrace(log_ratio, columns(rewards), w.out.values.detach(), w.mask, config_.gamma,
+               config_.rho_bar, config_.c_bar, config_.trace_lambda);
     w.advantages = targets.pg_advantages;
     w.value_targets = targets.vs.clamp(-config_.value_clip, config_.value_clip);
   });
@@ -401,6 +404,9 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
     metrics.entropy += w.loss.entropy.item<double>();
   }
   metrics.policy_lag = total_lag / static_cast<double>(b_size);
+  for (const ShardWork& w : shards) {
+    metrics.max_abs_log_ratio = std::max(metrics.max_abs_log_ratio, w.max_abs_log_ratio);
+  }
   return metrics;
 }
 

@@ -80,6 +80,12 @@ struct UpdateMetrics {
   double entropy_coef = 0;
   double policy_lag = 0;  // mean (current version - acting version) over episodes
   int64_t max_policy_lag = 0;
+  // The largest |log pi(a|s) - log mu(a|s)| over the batch's states, before the update: the
+  // learner's own probability of each logged action (the epsilon mix included) against the
+  // acting one the actor sent. 0 up to float rounding where every episode was acted with the
+  // learner's current weights, whatever the head: a difference there means the learner did
+  // not rebuild what the actor saw (observation, LSTM state, action index).
+  double max_abs_log_ratio = 0;
 };
 
 class Learner {

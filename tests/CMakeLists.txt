@@ -64,6 +64,9 @@ rilo_sanitizer_environment(fault_test)
 # Actor and learner wired directly: a seeded A2C run on a small task must learn.
 rilo_test(a2c_learning_test SRCS a2c_learning_test.cc DEPS rilo_actor rilo_learner TIMEOUT 600)
 
+# The learner's rebuilt states and LSTM unroll against what the actor saw and acted with.
+rilo_test(learner_rebuild_test SRCS learner_rebuild_test.cc DEPS rilo_actor rilo_learner)
+
 # Learner and actors over inproc and tcp in one process.
 rilo_test(pipeline_test SRCS pipeline_test.cc DEPS rilo_runner TIMEOUT 600)
 

@@ -2,6 +2,7 @@
 // Environment contract, and the same seed must give the same bytes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -126,6 +127,77 @@ TEST_P(EnvConformanceTest, RandomRolloutsKeepTheContract) {
   if (GetParam().kind == GridKind::kFull) {
     EXPECT_GT(goals, 0);
   }
+}
+
+// The world's own transitions, found by putting the agent on every free cell and taking every
+// action there, give the distances to the goal by a plain breadth-first search. Against them,
+// cell by cell: the map is solvable within the action limit from its start, and the dense
+// reward of each move that goes on is -step_cost + scale * (min(d, cap) - min(d', cap)) (the
+// sparse one 0). Nothing of the planner is used.
+TEST_P(EnvConformanceTest, RewardsFollowTheWorldsOwnDistancesCellByCell) {
+  GridWorld generated(Config(), 321);
+  GridWorld world(Config());
+  const DenseRewardParams& p = world.config().dense;
+  const int episodes = 300;
+  int64_t checked = 0;
+  for (int e = 0; e < episodes; ++e) {
+    generated.Reset();
+    const GridMap map = generated.map();
+    const int cells = map.width * map.height;
+    // to[c * 16 + a]: where action a from cell c lands, -1 where the episode ends there.
+    std::vector<int> to(static_cast<size_t>(cells) * 16, -1);
+    std::vector<float> reward(to.size(), 0.0f);
+    for (int c = 0; c < cells; ++c) {
+      if (map.IsTrap(c) || c == map.goal) continue;
+      for (int a = 0; a < world.num_actions(); ++a) {
+        GridMap from = map;
+        from.start = c;
+        world.ResetTo(from);
+        const StepResult r = world.Step(a);
+        const size_t at = static_cast<size_t>(c) * 16 + static_cast<size_t>(a);
+        reward[at] = r.reward;
+        if (r.outcome == Outcome::kRunning || r.outcome == Outcome::kGoal) to[at] = world.agent();
+      }
+    }
+    // Breadth-first from the goal over the moves that reach a cell.
+    std::vector<int> d(static_cast<size_t>(cells), -1);
+    d[static_cast<size_t>(map.goal)] = 0;
+    for (int level = 0, changed = 1; changed; ++level) {
+      changed = 0;
+      for (int c = 0; c < cells; ++c) {
+        if (d[static_cast<size_t>(c)] != -1) continue;
+        for (int a = 0; a < world.num_actions(); ++a) {
+          const int next = to[static_cast<size_t>(c) * 16 + static_cast<size_t>(a)];
+          if (next >= 0 && d[static_cast<size_t>(next)] == level) {
+            d[static_cast<size_t>(c)] = level + 1;
+            changed = 1;
+            break;
+          }
+        }
+      }
+    }
+    const int from_start = d[static_cast<size_t>(map.start)];
+    ASSERT_NE(from_start, -1) << "episode " << e << ": the goal cannot be reached";
+    ASSERT_LE(from_start, world.max_actions()) << "episode " << e;
+    const auto shaped = [&](int c) {
+      const int v = d[static_cast<size_t>(c)];
+      return static_cast<float>(v == -1 ? p.distance_cap : std::min(v, p.distance_cap));
+    };
+    for (int c = 0; c < cells; ++c) {
+      for (int a = 0; a < world.num_actions(); ++a) {
+        const size_t at = static_cast<size_t>(c) * 16 + static_cast<size_t>(a);
+        const int next = to[at];
+        if (next < 0 || next == map.goal) continue;
+        const float want = GetParam().reward == RewardKind::kSparse
+                               ? 0.0f
+                               : -p.step_cost + p.distance_scale * (shaped(c) - shaped(next));
+        ASSERT_NEAR(reward[at], want, 1e-6f)
+            << "episode " << e << ", cell " << c << ", action " << a << " to " << next;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, episodes * 20);
 }
 
 TEST_P(EnvConformanceTest, SameSeedGivesIdenticalBytesOtherSeedsDiffer) {

@@ -1,0 +1,113 @@
+// The learner rebuilds every state an actor acted in from the logged layout and positions,
+// and runs the policy over each episode from a zero LSTM state. Where both hold the same
+// weights, the learner's probability of each logged action must be the actor's: for every
+// env and move style, through both heads, with episodes restarting in the actor's env slots
+// (the LSTM state of a slot is zeroed at each new episode) and each slot at its own step.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "actor/actor.h"
+#include "learner/learner.h"
+#include "model/compute_threads.h"
+
+namespace rilo {
+namespace {
+
+struct RebuildCase {
+  env::GridKind kind;
+  env::MoveStyle moves;
+};
+
+std::string CaseName(const ::testing::TestParamInfo<RebuildCase>& info) {
+  std::string name = std::string(env::GridKindName(info.param.kind)) + "_" +
+                     std::string(env::MoveStyleName(info.param.moves));
+  for (char& c : name) {
+    if (c == '-') c = '_';
+  }
+  return name;
+}
+
+class LearnerRebuildTest : public ::testing::TestWithParam<RebuildCase> {};
+
+// Episodes of a fresh actor holding the learner's current weights.
+std::vector<TrajectoryMessage> Play(const env::GridConfig& grid,
+                                    const model::PolicyNetworkConfig& network,
+                                    learner::Learner& learner, uint64_t seed) {
+  actor::ActorConfig config;
+  config.env = grid;
+  config.num_envs = 8;
+  config.seed = seed;
+  actor::Actor actor(config, network);
+  PolicyUpdate update;
+  learner.MakePolicyUpdate(&update);
+  EXPECT_TRUE(actor.ApplyUpdate(update));
+  std::vector<TrajectoryMessage> finished;
+  while (finished.size() < 64) actor.Step(&finished);
+  return finished;
+}
+
+TEST_P(LearnerRebuildTest, TheLearnersLogProbabilitiesAreTheActors) {
+  model::UseOneComputeThread();
+  env::GridConfig grid;
+  grid.kind = GetParam().kind;
+  grid.moves = GetParam().moves;
+  grid.size = 9;
+  grid.reward = env::RewardKind::kDense;
+  grid = env::ValidateGridConfig(grid);
+  model::PolicyNetworkConfig sizes;
+  sizes.channels = 4;
+  sizes.norm_groups = 2;
+  sizes.hidden = 16;
+  // The paper's heads, as the train config picks them: LSTM on grid-p, feed-forward on grid-f.
+  sizes.head =
+      grid.kind == env::GridKind::kPartial ? model::HeadKind::kLstm : model::HeadKind::kFeedForward;
+  const model::PolicyNetworkConfig network = actor::NetworkConfigFor(grid, sizes);
+  learner::LearnerConfig config;
+  config.learning_rate = 0.05;  // a few large steps move the policy far from uniform
+  config.grad_clip = 100.0;
+  learner::Learner learner(grid, network, config, 3);
+
+  int64_t states = 0;
+  int64_t longest = 0;
+  double spread = 0;  // how far the policy is from uniform: the check's power
+  for (int round = 0; round < 4; ++round) {
+    const std::vector<TrajectoryMessage> batch = Play(grid, network, learner, 10 + round);
+    const double uniform = -std::log(static_cast<double>(env::NumActions(grid.moves)));
+    for (const TrajectoryMessage& m : batch) {
+      longest = std::max<int64_t>(longest, m.trajectory().actions_size());
+      for (const float lp : m.behaviour_log_probs()) spread = std::max(spread, lp - uniform);
+    }
+    const learner::UpdateMetrics metrics = learner.Update(batch);
+    states += metrics.states;
+    // Float rounding of the batched step against the [T, B] sequence only.
+    EXPECT_LT(metrics.max_abs_log_ratio, 2e-5) << "round " << round;
+  }
+  EXPECT_GT(states, 256);
+  // Episodes long enough for the LSTM state to matter, and a policy peaked enough that a
+  // state or an observation the actor did not see would move its log-probabilities.
+  EXPECT_GE(longest, 5);
+  EXPECT_GT(spread, 0.3);
+}
+
+std::vector<RebuildCase> AllCases() {
+  std::vector<RebuildCase> cases;
+  for (env::GridKind kind : {env::GridKind::kFull, env::GridKind::kPartial}) {
+    for (env::MoveStyle moves : {env::MoveStyle::kFourWay, env::MoveStyle::kKing,
+                                 env::MoveStyle::kKnight, env::MoveStyle::kSixteenWay}) {
+      cases.push_back({kind, moves});
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryEnvAndMoveStyle, LearnerRebuildTest, ::testing::ValuesIn(AllCases()),
+                         CaseName);
+
+}  // namespace
+}  // namespace rilo
