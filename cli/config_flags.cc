@@ -14,6 +14,7 @@
 #include "cli/commands.h"
 #include "cli/number_flags.h"
 #include "common/error.h"
+#include "runner/recipe.h"
 #include "runner/run_folder.h"
 #include "runner/train_config.h"
 
@@ -171,6 +172,14 @@ void AddFieldFlags(CLI::App* cmd, ConfigFlags* flags, const Section& section,
 void AddConfigFlags(CLI::App* cmd, ConfigFlags* flags) {
   cmd->add_option("--config", flags->config_file, "TrainConfig in protobuf text format")
       ->check(CLI::ExistingFile);
+  std::string paper;
+  for (const runner::RecipeSetting& s : runner::RecipeSettings("paper")) {
+    paper += (paper.empty() ? "" : ", ") + s.field + " " + s.value;
+  }
+  cmd->add_option("--recipe", flags->recipe,
+                  "rilo (the defaults, tuned here) or paper (what the paper states: " + paper +
+                      "; the rest as rilo). --config values and flags override it [recipe]")
+      ->check(CLI::IsMember(runner::RecipeNames()));
   const Section config{[](const TrainConfig& c) -> const pb::Message& { return c; },
                        [](TrainConfig* c) -> pb::Message* { return c; }, ""};
   AddFieldFlags(cmd, flags, config, TrainConfig::descriptor());
@@ -185,9 +194,23 @@ TrainConfig LoadConfig(const ConfigFlags& flags, const std::string& resume) {
       throw InputError("--resume uses the run's own config; drop --config");
     }
     config = runner::StoredTrainConfig(resume);
+    // A run keeps its recipe: naming another is refused below as a change of the field.
+    if (!flags.recipe.empty() && flags.recipe != runner::ParseRecipe(config.recipe())) {
+      config.set_recipe(flags.recipe);
+    }
   } else {
     config = runner::DefaultTrainConfig();
-    if (!flags.config_file.empty()) runner::MergeTrainConfigFile(flags.config_file, &config);
+    std::string recipe = flags.recipe;
+    if (recipe.empty() && !flags.config_file.empty()) {
+      TrainConfig file;
+      runner::MergeTrainConfigFile(flags.config_file, &file);
+      recipe = file.recipe();
+    }
+    if (!recipe.empty()) runner::ApplyRecipe(runner::ParseRecipe(recipe), &config);
+    if (!flags.config_file.empty()) {
+      runner::MergeTrainConfigFile(flags.config_file, &config);
+      config.set_recipe(std::string(runner::ParseRecipe(recipe.empty() ? "rilo" : recipe)));
+    }
   }
   for (const auto& apply : flags.overrides) apply(&config);
   if (flags.no_env_reward) config.set_env_reward_weight(0.0);

@@ -10,6 +10,7 @@
 #include "common/file_util.h"
 #include "common/rng.h"
 #include "model/compute_threads.h"
+#include "runner/recipe.h"
 
 namespace rilo::runner {
 namespace {
@@ -45,6 +46,7 @@ TrainConfig DefaultTrainConfig() {
   const actor::ActorConfig actor;
   const learner::LearnerConfig learner;
   TrainConfig c;
+  c.set_recipe("rilo");
   c.set_env("grid-f");
   c.set_moves("4-way");
   c.set_size(grid.size);
@@ -116,11 +118,41 @@ void MergeTrainConfigFile(const std::string& path, TrainConfig* config) {
   }
 }
 
+namespace {
+
+// Every field of `m` in declaration order, zeros and empty strings included: the text format
+// alone leaves proto3 zeros out, and a file read back over the defaults (rilo actor --config
+// RUN/config.pbtxt, or a saved --print-config) would then take the defaults' values for them
+// (peer_timeout_s 0, "wait forever", came back as 300).
+void PrintEveryField(const google::protobuf::Message& m,
+                     const google::protobuf::TextFormat::Printer& printer,
+                     const std::string& indent, std::string* out) {
+  const google::protobuf::Descriptor* descriptor = m.GetDescriptor();
+  const google::protobuf::Reflection* reflection = m.GetReflection();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const google::protobuf::FieldDescriptor* field = descriptor->field(i);
+    if (!field->is_repeated() &&
+        field->cpp_type() == google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE) {
+      *out += indent + field->name() + " {\n";
+      PrintEveryField(reflection->GetMessage(m, field), printer, indent + "  ", out);
+      *out += indent + "}\n";
+      continue;
+    }
+    const int count = field->is_repeated() ? reflection->FieldSize(m, field) : 1;
+    for (int k = 0; k < count; ++k) {
+      std::string value;
+      printer.PrintFieldValueToString(m, field, field->is_repeated() ? k : -1, &value);
+      *out += indent + field->name() + ": " + value + "\n";
+    }
+  }
+}
+
+}  // namespace
+
 std::string FormatTrainConfig(const TrainConfig& config) {
-  google::protobuf::TextFormat::Printer printer;
-  printer.SetPrintMessageFieldsInIndexOrder(true);
+  const google::protobuf::TextFormat::Printer printer;
   std::string out;
-  printer.PrintToString(config, &out);
+  PrintEveryField(config, printer, "", &out);
   return out;
 }
 
@@ -242,7 +274,7 @@ discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
   d.hidden = c.discriminator_hidden();
   d.conv_layers = c.conv_layers();
   d.precision = PrecisionOf(c);
-  d.channels = c.discriminator_channels();
+  d.channels = c.discriminator_channels() == 0 ? c.channels() : c.discriminator_channels();
   d.train_episodes = c.discriminator_train_episodes();
   d.compute_threads = DiscriminatorThreadsOf(c);
   d.norm_groups = c.norm_groups();
@@ -252,6 +284,7 @@ discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
 }
 
 void ValidateTrainConfig(const TrainConfig& c) {
+  ParseRecipe(c.recipe());
   RequireThreads(c.learner_threads(), "learner_threads");
   RequireThreads(c.discriminator_threads(), "discriminator_threads");
   GridConfigOf(c);

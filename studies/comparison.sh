@@ -224,15 +224,18 @@ for ((k = 1; k <= total; k++)); do
     # with other ones is refused, not resumed as if it were this cell.
     want=("size: $size" "batch_episodes: $batch")
     [ "$method" = dense ] || [ "$method" = sparse ] || want+=("demos: \"$demos\"")
-    # Folders from before start_cells existed have no line for it: the left triangle.
-    have_starts=$(grep -E '^start_cells: ' "$out/config.pbtxt" || echo 'start_cells: "left-triangle"')
+    # Folders from before start_cells existed have no line for it, or "" once resumed: the
+    # left triangle.
+    have_starts=$(grep -E '^start_cells: ' "$out/config.pbtxt" || echo 'start_cells: ""')
+    [ "$have_starts" = 'start_cells: ""' ] && have_starts='start_cells: "left-triangle"'
     if [ "$map" = grid-f ] && [ "$have_starts" != "start_cells: \"$start_cells\"" ]; then
       echo "comparison.sh: $out was made with other settings (wants start cells $start_cells," \
         "has '$have_starts'); give another --runs folder" >&2
       exit 2
     fi
-    # ... and none for the wall rule: over-walls.
-    have_walls=$(grep -E '^wall_rule: ' "$out/config.pbtxt" || echo 'wall_rule: "over-walls"')
+    # ... and none (or "") for the wall rule: over-walls.
+    have_walls=$(grep -E '^wall_rule: ' "$out/config.pbtxt" || echo 'wall_rule: ""')
+    [ "$have_walls" = 'wall_rule: ""' ] && have_walls='wall_rule: "over-walls"'
     if [ "$map" = grid-p ] && [ "$have_walls" != "wall_rule: \"$wall_rule\"" ]; then
       echo "comparison.sh: $out was made with other settings (wants wall rule $wall_rule," \
         "has '$have_walls'); give another --runs folder" >&2

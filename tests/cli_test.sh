@@ -128,6 +128,13 @@ expect_fail "bogus_field" train --config "$tmp/bad.pbtxt" --out "$tmp/never"
 printf 'env: "grid-f"\nsize: 7\nchannels: 4\nhidden: 12\n' >"$tmp/good.pbtxt"
 "$rilo" train --config "$tmp/good.pbtxt" --hidden 16 --print-config | grep -q "^hidden: 16$" \
   && ok || bad "flags do not override the config file"
+# A printed config read back over the defaults is the same config, zeros included (0: wait
+# forever, no decay), as role processes read a run's config.pbtxt.
+"$rilo" train "${small[@]}" --peer-timeout 0 --lr-decay-steps 0 --print-config >"$tmp/zeros.pbtxt"
+grep -qx "  peer_timeout_s: 0" "$tmp/zeros.pbtxt" && grep -qx "learning_rate_decay_steps: 0" \
+  "$tmp/zeros.pbtxt" && ok || bad "--print-config left out zeros: $(cat "$tmp/zeros.pbtxt")"
+"$rilo" train --config "$tmp/zeros.pbtxt" --print-config | cmp -s - "$tmp/zeros.pbtxt" && ok ||
+  bad "a printed config read back differs: $("$rilo" train --config "$tmp/zeros.pbtxt" --print-config | diff - "$tmp/zeros.pbtxt")"
 # A section's fields have flags too (deployment.*), and its checks name the field.
 "$rilo" train "${small[@]}" --weights-endpoint tcp://node1:5002 --bind-host '*' \
   --print-config | tr -d '\n ' | grep -q 'weights:"tcp://node1:5002".*bind_host:"\*"' \
@@ -148,6 +155,29 @@ expect_ok env show --start-cells left-triangle --size 9
   bad "train's default wall rule is not the paper's"
 expect_fail "over-walls" train "${small[@]}" --wall-rule none --out "$run"
 expect_ok env show --env grid-p --moves knight --wall-rule over-walls --size 9
+# Recipes: paper sets what the paper states; the file's values and the flags override it.
+paper=$("$rilo" train "${small[@]}" --recipe paper --print-config)
+for line in 'recipe: "paper"' 'learning_rate: 0.0001' 'learning_rate_end: 0.0001' \
+  'input_encoding: "paper"' 'discriminator_learning_rate: 0.0001'; do
+  grep -qx "$line" <<<"$paper" && ok || bad "--recipe paper lacks $line: $paper"
+done
+# No decay steps (a constant rate), D as wide as the policy (0).
+for line in 'learning_rate_decay_steps: 0' 'discriminator_channels: 0'; do
+  grep -qx "$line" <<<"$paper" && ok || bad "--recipe paper lacks $line: $paper"
+done
+"$rilo" train "${small[@]}" --print-config | grep -qx 'recipe: "rilo"' && ok || bad "default recipe"
+"$rilo" train "${small[@]}" --recipe paper --lr 0.0003 --print-config |
+  grep -qx 'learning_rate: 0.0003' && ok || bad "--lr does not override --recipe paper"
+printf 'recipe: "paper"\nepsilon: 0.1\n' >"$tmp/paper.pbtxt"
+from_file=$("$rilo" train --config "$tmp/paper.pbtxt" --print-config)
+grep -qx 'learning_rate: 0.0001' <<<"$from_file" && grep -qx 'epsilon: 0.1' <<<"$from_file" &&
+  ok || bad "a config file's recipe and its own values: $from_file"
+"$rilo" train --config "$tmp/paper.pbtxt" --recipe rilo --print-config |
+  grep -qx 'learning_rate: 0.0003' && ok || bad "--recipe does not override the file's recipe"
+expect_fail "paper" train "${small[@]}" --recipe papr --out "$run"
+printf 'recipe: "tuned"\n' >"$tmp/tuned.pbtxt"
+expect_fail 'recipe = "tuned" is invalid; accepted: rilo, paper' train --config "$tmp/tuned.pbtxt" \
+  --out "$run"
 # "auto" trains wherever it runs: bf16 convolutions where the CPU has them, else fp32.
 expect_ok train "${small[@]}" --precision auto --steps 1000 --out "$tmp/auto-precision" --quiet
 expect_ok train "${small[@]}" --steps 3000 --out "$run"
@@ -179,11 +209,12 @@ printf 'garbage' >"$run/checkpoints/ckpt-9999999999.pt"
 # A row past the newest checkpoint, as a run killed between checkpoints leaves behind.
 tail -1 "$run/metrics.csv" | sed "s/^$last,/$((last + 1)),/" >>"$run/metrics.csv"
 # A run from before start_cells existed has none in its config; it resumes on the rule it
-# trained under (left-triangle) and keeps the field unset.
-sed -i '/^start_cells/d; /^wall_rule/d' "$run/config.pbtxt"
+# trained under (left-triangle) and keeps the field unset (written as "" from then on).
+sed -i '/^start_cells/d; /^wall_rule/d; /^recipe/d' "$run/config.pbtxt"
 resumed=$("$rilo" train --resume "$run" --steps 6000 --quiet 2>&1) && ok || bad "resume failed: $resumed"
-grep -q "^start_cells" "$run/config.pbtxt" && bad "resume set start_cells in an old run" || ok
-grep -q "^wall_rule" "$run/config.pbtxt" && bad "resume set wall_rule in an old run" || ok
+grep -qx 'start_cells: ""' "$run/config.pbtxt" && ok || bad "resume set start_cells in an old run"
+grep -qx 'wall_rule: ""' "$run/config.pbtxt" && ok || bad "resume set wall_rule in an old run"
+grep -qx 'recipe: ""' "$run/config.pbtxt" && ok || bad "resume set a recipe in an old run"
 grep -q "is damaged" <<<"$resumed" && ok || bad "damaged checkpoint not reported: $resumed"
 grep -q "resuming from .*$newest" <<<"$resumed" && ok || bad "did not resume from $newest: $resumed"
 first=$(awk -F, -v last="$last" 'NR > 1 && $1 == last + 1 {print $1; exit}' "$run/metrics.csv")
@@ -224,6 +255,8 @@ ls "$tmp/sigint/checkpoints/" | grep -q "ckpt-" && ok || bad "no checkpoint afte
 cp "$tmp/sigint/config.pbtxt" "$tmp/config-before.pbtxt"
 expect_fail "moves: the run has \"king\", asked \"knight\"" train --resume "$tmp/sigint" --moves knight --quiet
 expect_fail "channels: the run has 4, asked 8" train --resume "$tmp/sigint" --channels 8 --quiet
+expect_fail 'recipe: the run has "rilo", asked "paper"' train --resume "$tmp/sigint" --recipe paper \
+  --quiet
 cmp -s "$tmp/sigint/config.pbtxt" "$tmp/config-before.pbtxt" && ok || bad "a refused resume rewrote config.pbtxt"
 sig_steps=$(tail -1 "$tmp/sigint/metrics.csv" | cut -d, -f2)
 expect_ok train --resume "$tmp/sigint" --steps $((sig_steps + 500)) --checkpoint-every 3 --quiet
