@@ -9,7 +9,8 @@
 namespace rilo::runner {
 namespace {
 
-// Appendix B of the paper (grid worlds); every value here is stated there.
+// The paper's Method section and its appendices on the grid worlds (Environments Details,
+// Implementation Details); every value here is stated there.
 const std::vector<RecipeSetting>& PaperSettings() {
   static const std::vector<RecipeSetting> settings{
       {"learning_rate", "0.0001",
@@ -26,7 +27,7 @@ const std::vector<RecipeSetting>& PaperSettings() {
        "the policy's width: \"a state encoder that has identical architectures\""},
       {"discriminator_hidden", "256", "\"2-layer MLP with 256 hidden units\""},
       {"normalize", "\"fixed\"", "\"We used fixed value of -log 0.5\""},
-      {"imitation_weight", "1", "r_t = r_env + lambda tau r_imt with lambda 1"},
+      {"imitation_weight", "1", "\"In all our experiment we always used lambda = 1\""},
   };
   return settings;
 }
