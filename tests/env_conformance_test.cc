@@ -1,5 +1,6 @@
 // One conformance suite for every environment and move style: random rollouts must keep the
-// Environment contract, and the same seed must give the same bytes.
+// Environment contract, every move's reward must follow the world's own distances, and the
+// same seed must give the same bytes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -133,7 +134,7 @@ TEST_P(EnvConformanceTest, RandomRolloutsKeepTheContract) {
 // action there, give the distances to the goal by a plain breadth-first search. Against them,
 // cell by cell: the map is solvable within the action limit from its start, and the dense
 // reward of each move that goes on is -step_cost + scale * (min(d, cap) - min(d', cap)) (the
-// sparse one 0). Nothing of the planner is used.
+// sparse one 0). The reference uses nothing of the planner.
 TEST_P(EnvConformanceTest, RewardsFollowTheWorldsOwnDistancesCellByCell) {
   GridWorld generated(Config(), 321);
   GridWorld world(Config());
