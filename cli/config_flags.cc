@@ -206,10 +206,10 @@ TrainConfig LoadConfig(const ConfigFlags& flags, const std::string& resume) {
       runner::MergeTrainConfigFile(flags.config_file, &file);
       recipe = file.recipe();
     }
-    if (!recipe.empty()) runner::ApplyRecipe(runner::ParseRecipe(recipe), &config);
+    if (!recipe.empty()) runner::ApplyRecipe(recipe, &config);
     if (!flags.config_file.empty()) {
       runner::MergeTrainConfigFile(flags.config_file, &config);
-      config.set_recipe(std::string(runner::ParseRecipe(recipe.empty() ? "rilo" : recipe)));
+      config.set_recipe(std::string(runner::ParseRecipe(recipe)));  // the file may name another
     }
   }
   for (const auto& apply : flags.overrides) apply(&config);

@@ -44,8 +44,10 @@ std::string_view ParseRecipe(std::string_view name) {
   for (const std::string& known : RecipeNames()) {
     if (name == known) return known;
   }
+  std::string accepted;
+  for (const std::string& known : RecipeNames()) accepted += (accepted.empty() ? "" : ", ") + known;
   throw InputError("train config: recipe = \"" + std::string(name) +
-                   "\" is invalid; accepted: rilo, paper");
+                   "\" is invalid; accepted: " + accepted);
 }
 
 const std::vector<RecipeSetting>& RecipeSettings(std::string_view recipe) {
