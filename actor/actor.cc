@@ -22,6 +22,9 @@ void ValidateActorConfig(const ActorConfig& c) {
     throw InputError("actor config: epsilon = " + std::to_string(c.epsilon) +
                      " is invalid; accepted: 0 to 1");
   }
+  if (c.maps && c.maps->empty()) {
+    throw InputError("actor config: an empty list of maps; accepted: at least one, or none");
+  }
 }
 
 model::PolicyNetworkConfig NetworkConfigFor(const env::GridConfig& env,
@@ -91,7 +94,12 @@ void Actor::DrawTau(int i) {
 
 void Actor::StartEpisode(int i) {
   env::GridWorld& world = *envs_[i];
-  world.Reset();
+  if (config_.maps) {
+    world.ResetTo((*config_.maps)[episodes_started_ % config_.maps->size()]);
+  } else {
+    world.Reset();
+  }
+  ++episodes_started_;
   TrajectoryMessage& m = running_[i];
   trajlog::BeginGridTrajectory(world.map(), m.mutable_trajectory());
   m.clear_behaviour_log_probs();

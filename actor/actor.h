@@ -31,6 +31,10 @@ struct ActorConfig {
   bool tau = true;
   int actor_id = 0;
   uint64_t seed = 1;
+  // When set, episodes are played on these maps (agent at map.start) instead of drawn ones:
+  // the k-th episode the actor starts plays maps[k % size], so each is played before any is
+  // played again. For evaluating two policies on the same maps.
+  std::shared_ptr<const std::vector<env::GridMap>> maps;
 };
 
 // Throws InputError naming the field.
@@ -82,6 +86,7 @@ class Actor {
   int64_t version_ = -1;
   float success_rate_ = 0.0f;
   uint64_t env_steps_ = 0;
+  uint64_t episodes_started_ = 0;
 };
 
 }  // namespace rilo::actor

@@ -4,6 +4,8 @@
 
 #include <torch/torch.h>
 
+#include "actor/evaluation.h"
+#include "common/error.h"
 #include "model/policy_network.h"
 #include "model/weights.h"
 
@@ -186,6 +188,106 @@ TEST(ActorTest, EpisodesNotStartedTakeTheNewVersion) {
     EXPECT_EQ(m.trajectory().policy_version(), 40);
     EXPECT_FALSE(m.trajectory().tau());
   }
+}
+
+// Freshly initialised weights (seeded): a policy that wanders, reaching the goal sometimes.
+PolicyUpdate RandomPolicy(const model::PolicyNetworkConfig& config, uint64_t seed) {
+  torch::manual_seed(seed);
+  model::PolicyNetwork net(config);
+  PolicyUpdate update;
+  model::SaveWeights(*net, &update);
+  update.set_version(0);
+  return update;
+}
+
+env::GridConfig TrappedGrid(env::MoveStyle moves) {
+  env::GridConfig g;
+  g.size = 9;
+  g.moves = moves;
+  return env::ValidateGridConfig(g);
+}
+
+// Given maps are played once each, in their order, whatever the slot count (here fewer slots
+// than maps, so slots replay maps from the start of the list, and those plays are not counted).
+TEST(EvaluationTest, GivenMapsArePlayedOnceEachInTheirOrder) {
+  const env::GridConfig grid = TrappedGrid(env::MoveStyle::kFourWay);
+  EvaluationConfig own;
+  own.episodes = 100;
+  own.num_envs = 8;
+  own.seed = 7;
+  std::vector<EvaluatedEpisode> drawn;
+  const EvaluationResult first =
+      Evaluate(grid, Network(grid), RandomPolicy(Network(grid), 1), own, {}, &drawn);
+  ASSERT_EQ(drawn.size(), 100u);
+  EXPECT_EQ(first.episodes, 100u);
+  auto maps = std::make_shared<std::vector<env::GridMap>>();
+  for (const EvaluatedEpisode& e : drawn) maps->push_back(e.map);
+
+  const env::GridConfig king = TrappedGrid(env::MoveStyle::kKing);
+  EvaluationConfig same;
+  same.num_envs = 8;
+  same.seed = 99;  // ignored for the maps: they are given
+  same.maps = maps;
+  std::vector<EvaluatedEpisode> played;
+  const EvaluationResult second =
+      Evaluate(king, Network(king), RandomPolicy(Network(king), 2), same, {}, &played);
+  EXPECT_EQ(second.episodes, 100u);
+  ASSERT_EQ(played.size(), 100u);
+  uint64_t successes = 0;
+  for (size_t i = 0; i < played.size(); ++i) {
+    EXPECT_EQ(played[i].map.start, (*maps)[i].start) << i;
+    EXPECT_EQ(played[i].map.goal, (*maps)[i].goal) << i;
+    EXPECT_TRUE(played[i].map.traps == (*maps)[i].traps) << i;
+    successes += played[i].success;
+  }
+  EXPECT_EQ(successes, second.successes);
+}
+
+// A greedy policy played again on its own maps does exactly what it did: same outcome and
+// steps on every map, so the comparison finds no difference (it would on other maps).
+TEST(EvaluationTest, AGreedyPolicyOnItsOwnMapsMatchesItselfEpisodeByEpisode) {
+  const env::GridConfig grid = OpenGrid();
+  const PolicyUpdate weights = RandomPolicy(Network(grid), 3);
+  EvaluationConfig own;
+  own.episodes = 200;
+  own.greedy = true;
+  std::vector<EvaluatedEpisode> a;
+  const EvaluationResult ra = Evaluate(grid, Network(grid), weights, own, {}, &a);
+  ASSERT_GE(ra.successes, 5u) << "the wandering policy should reach some goals on open maps";
+  auto maps = std::make_shared<std::vector<env::GridMap>>();
+  for (const EvaluatedEpisode& e : a) maps->push_back(e.map);
+  EvaluationConfig same = own;
+  same.maps = maps;
+  same.num_envs = 5;
+  std::vector<EvaluatedEpisode> b;
+  Evaluate(grid, Network(grid), weights, same, {}, &b);
+  ASSERT_EQ(b.size(), a.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].success, b[i].success) << i;
+    EXPECT_EQ(a[i].steps, b[i].steps) << i;
+  }
+  const SameMapsComparison c = CompareOnSameMaps(a, b);
+  EXPECT_EQ(c.maps, 200u);
+  EXPECT_EQ(c.both_solved, ra.successes);
+  EXPECT_EQ(c.only_a, 0u);
+  EXPECT_EQ(c.only_b, 0u);
+  EXPECT_DOUBLE_EQ(c.a_mean_steps, c.b_mean_steps);
+  EXPECT_DOUBLE_EQ(c.a_mean_steps, ra.mean_steps_on_success);
+
+  // Episodes of other maps are refused, not compared.
+  std::vector<EvaluatedEpisode> other = b;
+  other[3].map.goal = other[3].map.goal == 10 ? 11 : 10;
+  EXPECT_THROW(CompareOnSameMaps(a, other), InputError);
+  other.pop_back();
+  EXPECT_THROW(CompareOnSameMaps(a, other), InputError);
+}
+
+TEST(EvaluationTest, AnEmptyListOfMapsIsRefused) {
+  const env::GridConfig grid = OpenGrid();
+  ActorConfig config;
+  config.env = grid;
+  config.maps = std::make_shared<std::vector<env::GridMap>>();
+  EXPECT_THROW(Actor(config, Network(grid)), InputError);
 }
 
 }  // namespace

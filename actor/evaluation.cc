@@ -1,21 +1,49 @@
 #include "actor/evaluation.h"
 
+#include <iterator>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "actor/actor.h"
+#include "common/error.h"
 #include "env/planner.h"
 
 namespace rilo::actor {
 
+namespace {
+
+// A map's identity among the evaluated ones: its cells and the agent's start.
+std::string MapKey(int width, int height, const std::string& cells, int start) {
+  return std::to_string(width) + "x" + std::to_string(height) + ":" + std::to_string(start) + ":" +
+         cells;
+}
+
+}  // namespace
+
 EvaluationResult Evaluate(const env::GridConfig& env_config,
                           const model::PolicyNetworkConfig& network, const PolicyUpdate& weights,
                           const EvaluationConfig& config,
-                          const std::function<void(uint64_t)>& progress) {
+                          const std::function<void(uint64_t)>& progress,
+                          std::vector<EvaluatedEpisode>* episodes) {
+  const uint64_t wanted = config.maps ? config.maps->size() : config.episodes;
+  // With given maps: the indices of each map not yet counted (a map may repeat); the actor
+  // replays maps once all have started, and those replays are not counted.
+  std::unordered_map<std::string, std::vector<size_t>> pending;
+  std::vector<EvaluatedEpisode> by_map;
+  if (config.maps) {
+    for (size_t i = config.maps->size(); i-- > 0;) {
+      const env::GridMap& map = (*config.maps)[i];
+      pending[MapKey(map.width, map.height, env::EncodeCells(map), map.start)].push_back(i);
+    }
+    by_map.resize(config.maps->size());
+  }
   ActorConfig actor_config;
   actor_config.env = env_config;
   actor_config.env.reward = env::RewardKind::kSparse;
   actor_config.num_envs = static_cast<int>(std::min<uint64_t>(
-      static_cast<uint64_t>(config.num_envs), std::max<uint64_t>(config.episodes, 1)));
+      static_cast<uint64_t>(config.num_envs), std::max<uint64_t>(wanted, 1)));
+  actor_config.maps = config.maps;
   actor_config.epsilon = config.epsilon;
   actor_config.greedy = config.greedy;
   actor_config.seed = config.seed;
@@ -30,20 +58,34 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
   std::vector<TrajectoryMessage> finished;
   env::DistanceField distances;
   // Every environment plays its episodes to the end; the first `episodes` finished count.
-  while (result.episodes < config.episodes) {
+  while (result.episodes < wanted) {
     actor.Step(&finished);
     for (const TrajectoryMessage& m : finished) {
-      if (result.episodes == config.episodes) break;
+      if (result.episodes == wanted) break;
       const Trajectory& t = m.trajectory();
-      ++result.episodes;
       const auto n = static_cast<uint64_t>(t.actions_size());
+      const bool success = t.outcome() == OUTCOME_GOAL;
+      if (config.maps) {
+        const auto it = pending.find(
+            MapKey(t.layout().width(), t.layout().height(), t.layout().cells(), t.positions(0)));
+        if (it == pending.end() || it->second.empty()) continue;  // a replay
+        const size_t index = it->second.back();
+        it->second.pop_back();
+        by_map[index] = {(*config.maps)[index], success, static_cast<int>(n)};
+      } else if (episodes != nullptr) {
+        env::GridMap map =
+            env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
+        map.start = t.positions(0);
+        episodes->push_back({std::move(map), success, static_cast<int>(n)});
+      }
+      ++result.episodes;
       if (config.expert_moves) {
         for (int a : t.actions()) {
           result.moves_outside_expert += !env::HasMove(*config.expert_moves, env::Moves(moves)[a]);
         }
         result.moves += n;
       }
-      if (t.outcome() == OUTCOME_GOAL) {
+      if (success) {
         ++result.successes;
         success_steps += n;
         const env::GridMap map =
@@ -66,7 +108,43 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
         static_cast<double>(optimal_steps) / static_cast<double>(result.successes);
     result.steps_to_optimum = result.mean_steps_on_success / result.mean_optimal_steps;
   }
+  if (config.maps && episodes != nullptr) {
+    episodes->insert(episodes->end(), std::make_move_iterator(by_map.begin()),
+                     std::make_move_iterator(by_map.end()));
+  }
   return result;
+}
+
+SameMapsComparison CompareOnSameMaps(const std::vector<EvaluatedEpisode>& a,
+                                     const std::vector<EvaluatedEpisode>& b) {
+  if (a.size() != b.size()) {
+    throw InputError("compared evaluations differ in length: " + std::to_string(a.size()) +
+                     " and " + std::to_string(b.size()) + " episodes");
+  }
+  SameMapsComparison c;
+  uint64_t a_steps = 0;
+  uint64_t b_steps = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].map.start != b[i].map.start || a[i].map.goal != b[i].map.goal ||
+        !(a[i].map.traps == b[i].map.traps)) {
+      throw InputError("compared evaluations played other maps at episode " + std::to_string(i));
+    }
+    ++c.maps;
+    if (a[i].success && b[i].success) {
+      ++c.both_solved;
+      a_steps += static_cast<uint64_t>(a[i].steps);
+      b_steps += static_cast<uint64_t>(b[i].steps);
+    } else if (a[i].success) {
+      ++c.only_a;
+    } else if (b[i].success) {
+      ++c.only_b;
+    }
+  }
+  if (c.both_solved > 0) {
+    c.a_mean_steps = static_cast<double>(a_steps) / static_cast<double>(c.both_solved);
+    c.b_mean_steps = static_cast<double>(b_steps) / static_cast<double>(c.both_solved);
+  }
+  return c;
 }
 
 }  // namespace rilo::actor

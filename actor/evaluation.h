@@ -7,9 +7,12 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
+#include <vector>
 
 #include "env/grid_config.h"
+#include "env/grid_map.h"
 #include "env/move_style.h"
 #include "model/network_config.h"
 #include "rilo/messages.pb.h"
@@ -26,6 +29,16 @@ struct EvaluationConfig {
   // trained), 0 = free of imitation (a self-exploring policy's env-reward mode).
   bool tau = true;
   std::optional<env::MoveStyle> expert_moves;  // for the share of moves outside its set
+  // When set, each of these maps is played once (agent at map.start) and `episodes` is
+  // ignored: how two policies are compared on the same maps.
+  std::shared_ptr<const std::vector<env::GridMap>> maps;
+};
+
+// One evaluated episode: its map (start included), whether it reached the goal, its actions.
+struct EvaluatedEpisode {
+  env::GridMap map;
+  bool success = false;
+  int steps = 0;
 };
 
 struct EvaluationResult {
@@ -46,12 +59,29 @@ struct EvaluationResult {
   }
 };
 
-// Plays `config.episodes` episodes of `env` with the given weights; `progress` (may be empty)
-// gets the count of finished episodes after every batched step. Throws InputError when the
-// weights do not fit the network.
+// Plays `config.episodes` episodes of `env` (or each of `config.maps` once) with the given
+// weights; `progress` (may be empty) gets the count of finished episodes after every batched
+// step. `episodes` (may be null) gets every counted episode: in the order of `config.maps`
+// where given, else in the order they finished. Throws InputError when the weights do not fit
+// the network or a map does not fit the env.
 EvaluationResult Evaluate(const env::GridConfig& env, const model::PolicyNetworkConfig& network,
                           const PolicyUpdate& weights, const EvaluationConfig& config,
-                          const std::function<void(uint64_t)>& progress = {});
+                          const std::function<void(uint64_t)>& progress = {},
+                          std::vector<EvaluatedEpisode>* episodes = nullptr);
+
+// Two evaluations on the same maps, episode by episode (a and b in the same order, as
+// Evaluate gives them with b's `maps` taken from a): the episodes both solved, and their mean
+// steps there. The fair comparison of a learner's paths with its expert's.
+struct SameMapsComparison {
+  uint64_t maps = 0;
+  uint64_t both_solved = 0;
+  uint64_t only_a = 0;
+  uint64_t only_b = 0;
+  double a_mean_steps = 0;  // on the maps both solved
+  double b_mean_steps = 0;
+};
+SameMapsComparison CompareOnSameMaps(const std::vector<EvaluatedEpisode>& a,
+                                     const std::vector<EvaluatedEpisode>& b);
 
 }  // namespace rilo::actor
 

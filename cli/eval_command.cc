@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include <torch/torch.h>
 
@@ -10,6 +12,7 @@
 #include "actor/evaluation.h"
 #include "cli/commands.h"
 #include "cli/number_flags.h"
+#include "common/error.h"
 #include "common/progress.h"
 #include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
@@ -26,6 +29,7 @@ struct EvalFlags {
   double epsilon = 0.0;
   std::string expert_moves;
   std::string tau = "auto";
+  std::string against;
   bool quiet = false;
 };
 
@@ -49,12 +53,27 @@ void RunEval(const EvalFlags& f) {
   config.tau = TauOf(f);
   if (!f.expert_moves.empty()) config.expert_moves = env::ParseMoveStyle(f.expert_moves);
   const model::PolicyNetworkConfig network = actor::NetworkConfigFor(policy.env, policy.network);
+  std::optional<model::LoadedPolicy> other;
+  if (!f.against.empty()) {
+    other = model::ReadSnapshot(f.against);
+    if (other->env.kind != policy.env.kind || other->env.size != policy.env.size) {
+      throw InputError("--against " + f.against + " plays " +
+                       std::string(env::GridKindName(other->env.kind)) + " " +
+                       std::to_string(other->env.size) + "x" + std::to_string(other->env.size) +
+                       "; accepted: a policy of this one's map, " +
+                       std::string(env::GridKindName(policy.env.kind)) + " " +
+                       std::to_string(policy.env.size) + "x" + std::to_string(policy.env.size));
+    }
+  }
   std::unique_ptr<ProgressReporter> progress;
   if (!f.quiet) progress = std::make_unique<ProgressReporter>("eval", f.episodes, "episodes");
-  const actor::EvaluationResult r =
-      actor::Evaluate(policy.env, network, policy.weights, config, [&](uint64_t done) {
+  std::vector<actor::EvaluatedEpisode> episodes;
+  const actor::EvaluationResult r = actor::Evaluate(
+      policy.env, network, policy.weights, config,
+      [&](uint64_t done) {
         if (progress) progress->Update(done);
-      });
+      },
+      other ? &episodes : nullptr);
   if (progress) progress->Finish(r.episodes);
   std::printf("policy %s: %s, %s moves, %dx%d, version %lld, %llu env steps learned\n",
               f.policy.c_str(), std::string(env::GridKindName(policy.env.kind)).c_str(),
@@ -76,6 +95,30 @@ void RunEval(const EvalFlags& f) {
     std::printf("moves outside the %s set: %.4f (%llu of %llu)\n", f.expert_moves.c_str(),
                 r.outside_expert_share(), static_cast<unsigned long long>(r.moves_outside_expert),
                 static_cast<unsigned long long>(r.moves));
+  }
+  if (other) {
+    // The other policy as an expert records its demos: greedy, no exploration, imitating.
+    auto maps = std::make_shared<std::vector<env::GridMap>>();
+    maps->reserve(episodes.size());
+    for (const actor::EvaluatedEpisode& e : episodes) maps->push_back(e.map);
+    actor::EvaluationConfig same;
+    same.greedy = true;
+    same.maps = maps;
+    std::vector<actor::EvaluatedEpisode> theirs;
+    actor::Evaluate(other->env, actor::NetworkConfigFor(other->env, other->network),
+                    other->weights, same, {}, &theirs);
+    const actor::SameMapsComparison c = actor::CompareOnSameMaps(episodes, theirs);
+    std::printf(
+        "against %s (%s moves, greedy) on the same %llu maps: both solved %llu, only this "
+        "policy %llu, only %s %llu\n",
+        f.against.c_str(), std::string(env::MoveStyleName(other->env.moves)).c_str(),
+        static_cast<unsigned long long>(c.maps), static_cast<unsigned long long>(c.both_solved),
+        static_cast<unsigned long long>(c.only_a), f.against.c_str(),
+        static_cast<unsigned long long>(c.only_b));
+    if (c.both_solved > 0) {
+      std::printf("mean steps where both solved: %.3f against %.3f, ratio %.3f\n", c.a_mean_steps,
+                  c.b_mean_steps, c.a_mean_steps / c.b_mean_steps);
+    }
   }
 }
 
@@ -105,6 +148,11 @@ void AddEvalCommand(CLI::App& app) {
                   "the policy's tau input: 1 imitating, 0 free; auto: 0 for a self-exploring run")
       ->check(CLI::IsMember({"auto", "0", "1"}))
       ->capture_default_str();
+  cmd->add_option("--against", f->against,
+                  "also play this policy (run folder or snapshot of the same map, e.g. the "
+                  "expert; greedy, as it records demos) on the same maps, and compare the "
+                  "steps where both reach the goal")
+      ->check(CLI::ExistingPath);
   cmd->callback([f] { RunEval(*f); });
 }
 

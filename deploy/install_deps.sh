@@ -2,8 +2,9 @@
 # Installs the Debian 12 packages rilo builds and tests with, skipping those already present.
 # Used by quickstart.sh and test.sh; safe to run again. Needs root (or sudo) only when
 # something is missing.
-#   --tests   also what only the tests use: a single-node SLURM cluster (slurm-wlm, munge)
-#             and network namespaces (iproute2)
+#   --tests   also what only the tests use: a single-node SLURM cluster (slurm-wlm, munge),
+#             network namespaces (iproute2) and gnuplot (the study figures' test)
+#   --studies also what the studies use beyond the build: gnuplot (studies/figures.sh)
 set -euo pipefail
 
 packages=(
@@ -20,9 +21,10 @@ packages=(
 )
 case "${1:-}" in
   "") ;;
-  --tests) packages+=(slurm-wlm munge iproute2) ;;
-  -h | --help) sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-  *) echo "install_deps: unknown option $1; accepted: --tests" >&2; exit 2 ;;
+  --tests) packages+=(slurm-wlm munge iproute2 gnuplot-nox) ;;
+  --studies) packages+=(gnuplot-nox) ;;
+  -h | --help) sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  *) echo "install_deps: unknown option $1; accepted: --tests, --studies" >&2; exit 2 ;;
 esac
 
 missing=()

@@ -1,13 +1,20 @@
 #!/usr/bin/env bash
 # The paper's grid-world comparison (its Table 2 / Figure 3 setting) at a budget of our
-# choosing: a 4-way expert's state-only demos, each learner move style, each imitation method,
+# choosing: each expert's state-only demos (an A2C agent trained on the dense reward, as the
+# paper's, or the shortest-path planner), each learner move style, each imitation method,
 # without and with self-exploration, on grid-f and grid-p, over seeds. Each cell trains
 # `rilo train --demos ... --method M [--self-explore]` on the sparse env reward for a fixed
 # env-step budget and is evaluated on 1,000 fresh maps (seed 12345) for success rate, mean
-# steps on success against the planner's optimum, and the share of moves outside the 4-way set.
+# steps on success against the planner's optimum, and the share of moves outside the expert's set.
+# With --plateau W a cell trains until its training success over the last W env steps is less
+# than 1 point above the W before (the paper's rule, over a window these cores can afford),
+# or to --steps; the table says which ended each cell.
+# A trained expert that is missing or short of --expert-steps is trained first, by
+# studies/experts.sh into --expert-runs (once, by whichever cell needs it first).
 # Resumable: a cell whose run folder exists continues from its newest checkpoint (a finished
 # cell only re-evaluates), so the study can be stopped with Ctrl-C and started again; cell
-# results are kept in RUNS/cells.tsv and the table is rebuilt from it every time.
+# results are kept in RUNS/cells.tsv (their learning curves in RUNS/curves.tsv, for
+# studies/figures.sh) and the table is rebuilt from it every time.
 # Writes RUNS/results.md (mean and spread over seeds).
 # With --slurm it submits the cells that have not finished as one SLURM job array, a cell per
 # task (each resumable as above, each rebuilding the table from whatever has finished), and
@@ -19,6 +26,8 @@ source studies/lib.sh
 usage() {
   cat <<'EOF'
 usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
+                             [--expert a2c|planner] [--experts "4-way king knight 16-way"]
+                             [--expert-steps N] [--expert-runs DIR] [--plateau W]
                              [--learners "4-way king knight 16-way"]
                              [--methods "csd ssd rtgd atd dense sparse"] [--se "off on"]
                              [--seeds "1 2 3"]
@@ -27,25 +36,38 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                              [--train-flags "FLAGS"] [--runs DIR] [--rilo PATH]
                              [--slurm [--slurm-args "SBATCH OPTIONS"]] [--cell K] [--table-only]
   --steps N       env steps per learner (default 250000, the quickstart's)
+  --plateau W     train each cell a window of W env steps at a time until its training
+                  success over the last W is less than 1 point above the W before, or
+                  --steps is reached (the cap); default 0: --steps for every cell. The paper
+                  stops after 1M episodes without a 1% gain, a window beyond these cores
   --size N        map side (default 9; the paper's is 13)
   --maps LIST     maps (default "grid-f grid-p")
+  --expert KIND   a2c (default: the paper's, an agent trained on the dense reward by
+                  studies/experts.sh, under the paper's start cells and wall rule) or planner
+                  (the shortest paths of the expert's moves; the tables in docs/results.md
+                  before 2026-12-17 used the 4-way planner)
+  --experts LIST  the experts' move styles (default all four, the paper's Figure 3)
+  --expert-steps N  env steps of each trained expert (default 5000000 on 13x13 maps, the
+                  experts of docs/learning.md; 1000000 below)
+  --expert-runs DIR the trained experts' run folders (default: studies/experts.sh's for the
+                  size: runs/experts for 13x13, else runs/experts-NxN)
   --learners LIST learner move styles (default all four)
   --methods LIST  imitation methods csd ssd rtgd atd, and the references without demos:
                   dense (the dense reward: the paper's upper bound) and sparse (the sparse
                   reward alone, which the paper says fails); default all six
   --se LIST       self-exploration settings, off and/or on (default both)
   --seeds LIST    training seeds (default "1 2")
-  --demos-f N     planner demos of the 4-way expert on grid-f (default 10000, the paper's)
+  --demos-f N     demos of each expert on grid-f (default 10000, the paper's)
   --demos-p N     ... on grid-p (default 1000, the paper's)
   --batch-p N     episodes per learner update on grid-p (default 64, grid-f's; its episodes
                   are longer, so 16 gives it grid-f's updates per env step: docs/learning.md)
   --episodes N    evaluation episodes per cell (default 1000)
   --start-cells R grid-f start cells for demos and learners: paper (default) or
-                  left-triangle, the rule the tables in docs/results.md were made under
-                  (docs/environments.md)
+                  left-triangle, the rule the older tables in docs/results.md were made
+                  under (docs/environments.md; with --expert planner only)
   --wall-rule R   grid-p learners: paper (default: walls stop knight and 16-way jumps) or
-                  over-walls, the rule the tables in docs/results.md were made under (the
-                  4-way expert's demos are the same under both)
+                  over-walls, the rule the older tables in docs/results.md were made under
+                  (with --expert planner only)
   --train-flags F more `rilo train` flags for every new cell, e.g. "--disc-channels 16
                   --disc-train-episodes 4" (stored in each cell's config.pbtxt; give each
                   set of flags its own --runs)
@@ -58,14 +80,19 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --slurm-args A  more sbatch options for the array, e.g. "--partition=cpu --time=12:00:00"
   --cell K        run only the K-th cell of the list (1-based; what each array task does)
   --table-only    rebuild RUNS/results.md from RUNS/cells.tsv and train nothing
-The expert is the 4-way shortest-path planner (an optimal 4-way expert; trained grid-p
-experts do not reach it yet, see docs/learning.md).
+A cell with a row in RUNS/cells.tsv and no run folder counts as finished: a study carried to
+another machine goes on with RUNS/cells.tsv (and the experts' folders) alone.
 EOF
 }
 
 steps=250000
 size=9
 maps="grid-f grid-p"
+expert_kind=a2c
+experts="4-way king knight 16-way"
+expert_steps=""
+expert_runs=""
+plateau=0
 learners="4-way king knight 16-way"
 methods="csd ssd rtgd atd dense sparse"
 se_list="off on"
@@ -85,6 +112,11 @@ while [ $# -gt 0 ]; do
     --steps) steps=$2; shift 2 ;;
     --size) size=$2; shift 2 ;;
     --maps) maps=$2; shift 2 ;;
+    --expert) expert_kind=$2; shift 2 ;;
+    --experts) experts=$2; shift 2 ;;
+    --expert-steps) expert_steps=$2; shift 2 ;;
+    --expert-runs) expert_runs=$2; shift 2 ;;
+    --plateau) plateau=$2; shift 2 ;;
     --learners) learners=$2; shift 2 ;;
     --methods) methods=$2; shift 2 ;;
     --se) se_list=$2; shift 2 ;;
@@ -114,16 +146,38 @@ case "$wall_rule" in
   paper | over-walls) ;;
   *) echo "comparison.sh: --wall-rule '$wall_rule': accepted: paper, over-walls" >&2; exit 2 ;;
 esac
-for n in "$steps" "$size" "$demos_f" "$demos_p" "$batch_p" "$episodes" ${only_cell:+"$only_cell"}; do
+case "$expert_kind" in
+  a2c | planner) ;;
+  *) echo "comparison.sh: --expert '$expert_kind': accepted: a2c, planner" >&2; exit 2 ;;
+esac
+if [ "$expert_kind" = a2c ] && { [ "$start_cells" != paper ] || [ "$wall_rule" != paper ]; }; then
+  echo "comparison.sh: --start-cells $start_cells / --wall-rule $wall_rule: the trained experts" \
+    "are made under the paper's rules; give --expert planner for the older ones" >&2
+  exit 2
+fi
+for moves in $experts $learners; do
+  case "$moves" in
+    4-way | king | knight | 16-way) ;;
+    *) echo "comparison.sh: unknown move style '$moves' (4-way king knight 16-way)" >&2; exit 2 ;;
+  esac
+done
+if [ -z "$expert_steps" ]; then
+  expert_steps=1000000
+  [ "$size" -ge 13 ] 2>/dev/null && expert_steps=5000000
+fi
+for n in "$steps" "$size" "$demos_f" "$demos_p" "$batch_p" "$episodes" "$expert_steps" "$plateau" ${only_cell:+"$only_cell"}; do
   [[ "$n" =~ ^[0-9]+$ ]] || { echo "comparison.sh: '$n' is not a count" >&2; exit 2; }
 done
 for se in $se_list; do
   [[ "$se" == off || "$se" == on ]] || { echo "comparison.sh: --se takes off and/or on, not '$se'" >&2; exit 2; }
 done
 [ -x "$rilo" ] || { echo "comparison.sh: no rilo binary at $rilo (run ./deploy/build.sh)" >&2; exit 2; }
+[ -n "$expert_runs" ] || { [ "$size" = 13 ] && expert_runs=runs/experts || expert_runs=runs/experts-${size}x${size}; }
 mkdir -p "$runs"
 cells_tsv="$runs/cells.tsv"
 touch "$cells_tsv"
+curves_tsv="$runs/curves.tsv"
+touch "$curves_tsv"
 # Cells finishing at once (array tasks) take turns at cells.tsv and the table.
 lock="$runs/.cells.lock"
 
@@ -135,23 +189,36 @@ for method in $methods; do
 done
 # The references without demos have no self-exploration (nothing to explore from).
 se_of() { if [ "$1" = dense ] || [ "$1" = sparse ]; then echo off; else echo "$se_list"; fi; }
-# The cells, in the order they run: "map learner method se seed" each.
+# The cells, in the order they run: "map expert learner method se seed" each. The references
+# without demos do not depend on the expert: they run once per learner, under the first expert.
 cells=()
-for map in $maps; do for learner in $learners; do for method in $methods; do
-  for se in $(se_of "$method"); do for seed in $seeds; do
-    cells+=("$map $learner $method $se $seed")
-  done; done
+for map in $maps; do for expert in $experts; do for learner in $learners; do
+  for method in $methods; do
+    if { [ "$method" = dense ] || [ "$method" = sparse ]; } && [ "$expert" != "${experts%% *}" ]; then
+      continue
+    fi
+    for se in $(se_of "$method"); do for seed in $seeds; do
+      cells+=("$map $expert $learner $method $se $seed")
+    done; done
+  done
 done; done; done
 total=${#cells[@]}
 if [ -n "$only_cell" ] && { [ "$only_cell" -lt 1 ] || [ "$only_cell" -gt "$total" ]; }; then
   echo "comparison.sh: --cell $only_cell is invalid; accepted: 1 to $total (the cells of this list)" >&2
   exit 2
 fi
-cell_name() { # MAP LEARNER METHOD SE SEED
-  local name="$1-$2-$3"
-  [ "$4" = on ] && name="$name-se"
-  echo "$name-s$5"
+# A cell's folder: MAP-LEARNER-METHOD[-se]-sSEED for the 4-way planner (the names the older
+# tables were made with) and the references, MAP-KIND-EXPERT-to-LEARNER-... otherwise.
+cell_name() { # MAP EXPERT LEARNER METHOD SE SEED
+  local name="$1-$3-$4"
+  if [ "$4" != dense ] && [ "$4" != sparse ] && { [ "$expert_kind" != planner ] || [ "$2" != 4-way ]; }; then
+    name="$1-$expert_kind-$2-to-$3-$4"
+  fi
+  [ "$5" = on ] && name="$name-se"
+  echo "$name-s$6"
 }
+# cells.tsv rows without the 12th column (the expert) were made with the 4-way planner.
+expert_label() { [ "$1" = dense ] || [ "$1" = sparse ] && echo "-" || echo "$expert_kind:$2"; }
 
 # --slurm: the unfinished cells as one job array of this script with --cell, and return.
 if [ "$slurm" -eq 1 ]; then
@@ -160,8 +227,8 @@ if [ "$slurm" -eq 1 ]; then
   for ((k = 1; k <= total; k++)); do
     # shellcheck disable=SC2086 # the cell's words
     name=$(cell_name ${cells[k - 1]})
-    if grep -q "^$name	" "$cells_tsv" && [ -f "$runs/$name/metrics.csv" ] &&
-      [ "$(last_metric "$runs/$name" env_steps)" -ge "$steps" ]; then
+    if grep -q "^$name	" "$cells_tsv" && { [ ! -d "$runs/$name" ] || {
+      [ -f "$runs/$name/metrics.csv" ] && [ "$(last_metric "$runs/$name" env_steps)" -ge "$steps" ]; }; }; then
       continue
     fi
     todo+=("$k")
@@ -173,7 +240,8 @@ if [ "$slurm" -eq 1 ]; then
   mkdir -p "$runs/slurm"
   here=$(pwd)
   again=("$here/studies/comparison.sh" --steps "$steps" --size "$size" --maps "$maps"
-    --learners "$learners" --methods "$methods" --se "$se_list" --seeds "$seeds"
+    --expert "$expert_kind" --experts "$experts" --expert-steps "$expert_steps"
+    --expert-runs "$(realpath "$expert_runs")" --learners "$learners" --methods "$methods" --se "$se_list" --seeds "$seeds"
     --demos-f "$demos_f" --demos-p "$demos_p" --batch-p "$batch_p" --episodes "$episodes"
     --start-cells "$start_cells" --wall-rule "$wall_rule" --train-flags "$train_flags" --runs "$(realpath "$runs")" --rilo "$(realpath "$rilo")")
   list=$(IFS=,; echo "${todo[*]}")
@@ -187,18 +255,78 @@ if [ "$slurm" -eq 1 ]; then
   exit 0
 fi
 
-# demos MAP COUNT: the planner's demos for the map, made once (by whichever cell needs them
-# first). grid-f demos under the paper's start cells are named for them; the left triangle's
-# keep the name they had before the setting existed, so older run folders stay whole.
+# stop_reason RUN: why the cell is done ("cap", or "plateau" with the gain), or nothing when it
+# should train on.
+stop_reason() {
+  [ -f "$1/metrics.csv" ] || return 0
+  local learned gain
+  learned=$(last_metric "$1" env_steps)
+  if [ "$learned" -ge "$steps" ]; then
+    echo cap
+  elif [ "$plateau" -gt 0 ] && [ "$learned" -ge $((2 * plateau)) ]; then
+    gain=$(window_gain "$1" "$plateau")
+    if awk -v g="$gain" 'BEGIN {exit !(g < 1)}'; then echo "plateau (gain $gain points)"; fi
+  fi
+}
+# next_target RUN [EXTRA]: the env steps to train RUN to next (a new cell: ""): --steps, or with
+# --plateau two windows first and one more at a time after; EXTRA 0 gives the target the run
+# last trained to.
+next_target() {
+  local learned=0 target
+  [ -n "$1" ] && [ -f "$1/metrics.csv" ] && learned=$(last_metric "$1" env_steps)
+  if [ "$plateau" -eq 0 ]; then
+    target=$steps
+  elif [ "${2:-1}" = 0 ]; then
+    target=$(( learned < 2 * plateau ? 2 * plateau : learned ))
+  else
+    target=$(( learned < 2 * plateau ? 2 * plateau : learned + plateau ))
+  fi
+  echo $(( target > steps ? steps : target ))
+}
+
+# The trained expert MAP MOVES: its run folder, trained first (studies/experts.sh) where it is
+# missing or short of --expert-steps, once, by whichever cell needs it first.
+expert_of() {
+  local folder="$expert_runs/$1-$2"
+  mkdir -p "$expert_runs"
+  (
+    flock 9
+    if [ ! -f "$folder/metrics.csv" ] || [ "$(last_metric "$folder" env_steps)" -lt "$expert_steps" ]; then
+      echo "   training the $1 $2 expert first ($expert_steps env steps, $folder)" >&2
+      studies/experts.sh --size "$size" --cells "$1:$2" --runs "$expert_runs" \
+        --steps "$expert_steps" --rilo "$rilo" --quiet >&2
+    fi
+  ) 9>"$expert_runs/.$1-$2.lock" || exit 1
+  echo "$folder"
+}
+
+# demos MAP MOVES COUNT: the expert's demos for the map, made once (by whichever cell needs
+# them first). The 4-way planner's grid-f demos under the paper's start cells are named for
+# them; the left triangle's keep the name they had before the setting existed, so older run
+# folders stay whole. A trained expert's demos hold its failures too (the paper's experts
+# were agents, not planners); DEMOS.txt keeps `rilo demos`'s summary of them.
 demos_of() {
-  local suffix=""
-  [ "$1" = grid-f ] && [ "$start_cells" = paper ] && suffix="-paper-starts"
-  local demos="$runs/demos-$1$size-4way-$2$suffix.tfrecord"
+  local demos
+  if [ "$expert_kind" = planner ]; then
+    local suffix=""
+    [ "$1" = grid-f ] && [ "$start_cells" = paper ] && suffix="-paper-starts"
+    local style=${2//-/}
+    demos="$runs/demos-$1$size-$style-$3$suffix.tfrecord"
+  else
+    demos="$runs/demos-$1$size-a2c-$2-$3.tfrecord"
+  fi
   (
     flock 9
     if [ ! -f "$demos" ]; then
-      "$rilo" demos --env "$1" --size "$size" --moves 4-way --expert planner --episodes "$2" \
-        --start-cells "$start_cells" --seed 1 --out "$demos.tmp" --force --quiet >&2
+      if [ "$expert_kind" = planner ]; then
+        "$rilo" demos --env "$1" --size "$size" --moves "$2" --expert planner --episodes "$3" \
+          --start-cells "$start_cells" --seed 1 --out "$demos.tmp" --force --quiet >"$demos.txt"
+      else
+        local expert
+        expert=$(expert_of "$1" "$2")
+        "$rilo" demos --expert "$expert" --episodes "$3" --seed 1 --out "$demos.tmp" --force \
+          --quiet >"$demos.txt"
+      fi
       mv "$demos.tmp" "$demos"
     fi
   ) 9>"$demos.lock" || exit 1
@@ -208,16 +336,23 @@ demos_of() {
 for ((k = 1; k <= total; k++)); do
   [ "$table_only" -eq 1 ] && break
   [ -n "$only_cell" ] && [ "$k" -ne "$only_cell" ] && continue
-  read -r map learner method se seed <<<"${cells[k - 1]}"
+  read -r map expert learner method se seed <<<"${cells[k - 1]}"
   count=$demos_f
   batch=64
   [ "$map" = grid-p ] && count=$demos_p && batch=$batch_p
-  demos=$(demos_of "$map" "$count")
-  name=$(cell_name "$map" "$learner" "$method" "$se" "$seed")
-  flags=(--demos "$demos" --method "$method")
-  [ "$method" = dense ] || [ "$method" = sparse ] && flags=(--reward "$method")
-  [ "$se" = on ] && flags+=(--self-explore)
+  name=$(cell_name "$map" "$expert" "$learner" "$method" "$se" "$seed")
   out="$runs/$name"
+  if [ ! -d "$out" ] && grep -q "^$name	" "$cells_tsv"; then
+    echo "== cell $k/$total: $name: finished earlier (its row is in $cells_tsv, its folder is elsewhere)"
+    continue
+  fi
+  if [ "$method" = dense ] || [ "$method" = sparse ]; then
+    flags=(--reward "$method")
+  else
+    demos=$(demos_of "$map" "$expert" "$count")
+    flags=(--demos "$demos" --method "$method")
+  fi
+  [ "$se" = on ] && flags+=(--self-explore)
   echo "== cell $k/$total: $name ($steps env steps)"
   if [ -f "$out/config.pbtxt" ]; then
     # A cell's folder name does not hold the map size, demo count or batch: a folder made
@@ -248,73 +383,126 @@ for ((k = 1; k <= total; k++)); do
         exit 2
       fi
     done
-    "$rilo" train --resume "$out" --steps "$steps" --quiet
+    stop=$(stop_reason "$out")
+    [ -n "$stop" ] || "$rilo" train --resume "$out" --steps "$(next_target "$out")" --quiet
   else
     # shellcheck disable=SC2086 # the extra flags are words to split
     "$rilo" train --env "$map" --size "$size" --moves "$learner" --batch "$batch" "${flags[@]}" \
-      --start-cells "$start_cells" --wall-rule "$wall_rule" $train_flags --steps "$steps" --seed "$seed" --out "$out" --quiet
+      --start-cells "$start_cells" --wall-rule "$wall_rule" $train_flags --steps "$(next_target "")" \
+      --seed "$seed" --out "$out" --quiet
   fi
+  # With --plateau, train on a window at a time until the gain stops (or the cap).
+  while stop=$(stop_reason "$out") && [ -z "$stop" ]; do
+    learned=$(last_metric "$out" env_steps)
+    if [ "$learned" -lt "$(next_target "$out" 0)" ]; then
+      echo "comparison.sh: $out stopped at $learned env steps, short of its target; run again to continue" >&2
+      exit 1
+    fi
+    "$rilo" train --resume "$out" --steps "$(next_target "$out")" --quiet
+  done
   learned=$(last_metric "$out" env_steps)
-  if [ "$learned" -lt "$steps" ]; then
-    echo "comparison.sh: $out stopped at $learned of $steps env steps; run again to continue" >&2
-    exit 1
+  # A trained expert also plays the learner's eval maps: claim 4 compares the learner's steps
+  # with the expert's where both reached the goal.
+  against=()
+  if [ "$expert_kind" = a2c ] && [ "$method" != dense ] && [ "$method" != sparse ]; then
+    against=(--against "$expert_runs/$map-$expert")
   fi
-  result=$("$rilo" eval --policy "$out" --episodes "$episodes" --expert-moves 4-way)
-  read -r success _ mean optimum _ outside < <(eval_fields <<<"$result")
+  result=$("$rilo" eval --policy "$out" --episodes "$episodes" --expert-moves "$expert" \
+    "${against[@]}" --quiet)
+  read -r success _ mean optimum _ outside both mine theirs < <(eval_fields <<<"$result")
   seconds=$(printf '%.0f' "$(last_metric "$out" elapsed_s)")
   (
     flock 9
     grep -v "^$name	" "$cells_tsv" >"$cells_tsv.tmp" || true
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$map" "$learner" "$method" \
-      "$se" "$seed" "$success" "$mean" "$optimum" "$outside" "$seconds" >>"$cells_tsv.tmp"
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$map" "$learner" "$method" \
+      "$se" "$seed" "$success" "$mean" "$optimum" "$outside" "$seconds" \
+      "$(expert_label "$method" "$expert")" "$both" "$mine" "$theirs" "$learned" "${stop%% *}" \
+      >>"$cells_tsv.tmp"
     mv "$cells_tsv.tmp" "$cells_tsv"
+    # The learning curve, 50 spans, for studies/figures.sh.
+    grep -v "^$name	" "$curves_tsv" >"$curves_tsv.tmp" || true
+    curve_rows "$out" "$name" "$learned" 50 >>"$curves_tsv.tmp"
+    mv "$curves_tsv.tmp" "$curves_tsv"
   ) 9>"$lock"
-  echo "   success $success, steps on success $mean (planner $optimum), outside 4-way $outside, $seconds s"
+  echo "   success $success, steps on success $mean (planner $optimum), outside $expert $outside," \
+    "where the expert also solved ($both maps): $mine against its $theirs, $seconds s," \
+    "$learned env steps (ended by $stop)"
 done
 
-# The table, one row per (map, learner, method, se), mean and spread (min-max) over seeds.
+# cells.tsv with every row's expert (column 12) filled in: the 4-way planner where it is
+# missing (rows from before the column existed).
+cells_rows() { awk -F'\t' -v OFS='\t' '{ if (NF < 12) $12 = "planner:4-way"; print }' "$cells_tsv"; }
+
+# The table, one row per (map, expert, learner, method, se), mean and spread (min-max) over
+# seeds; the references (expert "-") first.
 table() {
-  echo "| map | learner | method | SE | seeds | success mean (min-max) | steps on success | planner | outside 4-way | train s |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
-  sort -t$'\t' -k2,2 -k3,3 -k4,4 -k5,5 "$cells_tsv" | awk -F'\t' '
+  echo "| map | expert | learner | method | SE | seeds | success mean (min-max) | steps on success | planner | outside expert's moves | steps where the expert also solved: learner / expert | env steps (min-max), ended by | train s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  cells_rows | sort -t$'\t' -k2,2 -k12,12 -k3,3 -k4,4 -k5,5 | awk -F'\t' '
     function flush() {
       if (n == 0) return
-      printf "| %s | %s | %s | %s | %d | %.1f%% (%.1f-%.1f) | %s | %s | %s | %.0f |\n", k2, k3, k4, k5, n,
+      printf "| %s | %s | %s | %s | %s | %d | %.1f%% (%.1f-%.1f) | %s | %s | %s | %s | %s | %.0f |\n", k2, k12, k3, k4, k5, n,
              100 * s / n, 100 * lo, 100 * hi, (ms > 0 ? sprintf("%.2f", m / ms) : "-"),
-             (ms > 0 ? sprintf("%.2f", p / ms) : "-"), (xs > 0 ? sprintf("%.3f", x / xs) : "-"), t / n
+             (ms > 0 ? sprintf("%.2f", p / ms) : "-"), (xs > 0 ? sprintf("%.3f", x / xs) : "-"),
+             (bs > 0 ? sprintf("%.2f / %.2f (%d maps)", bm / bs, bt / bs, bn / bs) : "-"),
+             (es > 0 ? sprintf("%.2fM-%.2fM, %s", elo / 1e6, ehi / 1e6, ended) : "-"), t / n
     }
     {
-      key = $2 FS $3 FS $4 FS $5
-      if (key != last) { flush(); n = s = m = ms = p = x = xs = t = 0; lo = 1; hi = 0; last = key;
-                         k2 = $2; k3 = $3; k4 = $4; k5 = $5 }
+      key = $2 FS $12 FS $3 FS $4 FS $5
+      if (key != last) { flush(); n = s = m = ms = p = x = xs = t = bs = bm = bt = bn = es = 0; lo = 1; hi = 0;
+                         ended = ""; delete why; last = key;
+                         k2 = $2; k12 = $12; k3 = $3; k4 = $4; k5 = $5 }
       n++; s += $7; if ($7 < lo) lo = $7; if ($7 > hi) hi = $7; t += $11
       if ($8 != "-") { m += $8; p += $9; ms++ }
       if ($10 != "-") { x += $10; xs++ }
+      if ($13 != "" && $14 != "-") { bn += $13; bm += $14; bt += $15; bs++ }
+      if ($16 != "") {
+        if (es == 0 || $16 < elo) elo = $16; if (es == 0 || $16 > ehi) ehi = $16; es++
+        why[$17]++; ended = ""; for (w in why) ended = ended (ended == "" ? "" : ", ") w " " why[w]
+      }
     }
     END { flush() }'
   echo
-  echo "Success at a glance (mean over seeds, %; - where a cell has not run):"
+  echo "Success at a glance (mean over seeds, %; - where a cell has not run; dense and sparse do"
+  echo "not depend on the expert):"
   echo
-  echo "| map | learner | csd | csd-se | ssd | ssd-se | rtgd | rtgd-se | atd | atd-se | dense | sparse |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
-  sort -t$'\t' -k2,2 -k3,3 "$cells_tsv" | awk -F'\t' '
+  echo "| map | expert | learner | csd | csd-se | ssd | ssd-se | rtgd | rtgd-se | atd | atd-se | dense | sparse |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  cells_rows | awk -F'\t' '
     BEGIN { ncols = split("csd csd-se ssd ssd-se rtgd rtgd-se atd atd-se dense sparse", cols, " ") }
-    function flush(  i, line) {
-      if (row == "") return
-      line = "| " row_map " | " row_learner " |"
-      for (i = 1; i <= ncols; i++)
-        line = line " " (n[cols[i]] > 0 ? sprintf("%.1f", 100 * s[cols[i]] / n[cols[i]]) : "-") " |"
-      print line
-      delete n; delete s
-    }
     {
-      if ($2 FS $3 != row) { flush(); row = $2 FS $3; row_map = $2; row_learner = $3 }
-      col = $4 ($5 == "on" ? "-se" : ""); n[col]++; s[col] += $7
+      col = $4 ($5 == "on" ? "-se" : "")
+      if ($12 == "-") { rn[$2 FS $3 FS col]++; rs[$2 FS $3 FS col] += $7; next }
+      row = $2 FS $12 FS $3; rows[row] = 1; n[row FS col]++; s[row FS col] += $7
     }
-    END { flush() }'
+    END {
+      for (row in rows) {
+        split(row, f, FS); line = "| " f[1] " | " f[2] " | " f[3] " |"
+        for (i = 1; i <= ncols; i++) {
+          c = cols[i]; ref = f[1] FS f[3] FS c
+          if (c == "dense" || c == "sparse")
+            v = (rn[ref] > 0 ? sprintf("%.1f", 100 * rs[ref] / rn[ref]) : "-")
+          else
+            v = (n[row FS c] > 0 ? sprintf("%.1f", 100 * s[row FS c] / n[row FS c]) : "-")
+          line = line " " v " |"
+        }
+        print line
+      }
+    }' | sort
+  local demos_summaries=("$runs"/demos-*.tfrecord.txt)
+  if [ -f "${demos_summaries[0]}" ]; then
+    echo
+    echo "The experts' demos (\`rilo demos\`'s summary of each file):"
+    echo
+    for f in "${demos_summaries[@]}"; do
+      echo "- $(basename "${f%.txt}"): $(grep -h '^success rate' "$f")"
+    done
+  fi
   echo
-  echo "(studies/comparison.sh: 4-way planner expert, ${size}x${size} maps, $steps env steps per"
-  echo "cell, sparse env reward + lambda 1 imitation reward, fixed normalization; dense and"
+  local budget="$steps env steps per cell"
+  [ "$plateau" -gt 0 ] && budget="cells to a 1-point plateau over $plateau env steps, capped at $steps"
+  echo "(studies/comparison.sh: $expert_kind experts, ${size}x${size} maps, $budget,"
+  echo "sparse env reward + lambda 1 imitation reward, fixed normalization; dense and"
   echo "sparse: no demos, that reward alone; eval on $episodes sampled episodes, seed 12345, a"
   if [ -n "$train_flags" ]; then
     echo "self-exploring policy with tau = 0; grid-f start cells: $start_cells; grid-p wall"

@@ -6,15 +6,45 @@ last_metric() {
                         END {print $c}' "$1/metrics.csv"
 }
 
-# Fields of `rilo eval` output on stdin, as "success outcomes mean optimum ratio outside":
-# success rate, "goal G, trap T, timeout O" with spaces replaced by _, mean steps on success,
-# the planner's optimum on the same maps, their ratio, the share of moves outside the expert's
-# set ("-" where the output has none).
+# Fields of `rilo eval` output on stdin, as "success outcomes mean optimum ratio outside both
+# mine theirs": success rate, "goal G, trap T, timeout O" with spaces replaced by _, mean steps
+# on success, the planner's optimum on the same maps, their ratio, the share of moves outside
+# the expert's set; with --against, the maps both policies solved and the mean steps of each
+# there ("-" where the output has none).
 eval_fields() {
   awk '
     /^success rate/ {s = $3; o = $0; sub(/^[^(]*\(/, "", o); sub(/\)$/, "", o); gsub(/ /, "_", o)}
     /^mean steps on success/ {m = $5; p = $8; r = $NF; gsub(/,/, "", m); gsub(/,/, "", p)}
     /^moves outside the/ {x = $6}
-    END {printf "%s %s %s %s %s %s\n", s, o, (m == "" ? "-" : m), (p == "" ? "-" : p),
-                (r == "" ? "-" : r), (x == "" ? "-" : x)}'
+    /^against .* on the same [0-9]+ maps: both solved/ {b = $0; sub(/^.*: both solved /, "", b); sub(/,.*$/, "", b)}
+    /^mean steps where both solved:/ {mine = $6; theirs = $8; gsub(/,/, "", theirs)}
+    END {printf "%s %s %s %s %s %s %s %s %s\n", s, o, (m == "" ? "-" : m), (p == "" ? "-" : p),
+                (r == "" ? "-" : r), (x == "" ? "-" : x), (b == "" ? "-" : b),
+                (mine == "" ? "-" : mine), (theirs == "" ? "-" : theirs)}'
+}
+
+# A run's learning curve in BINS equal spans of env steps up to STEPS, as "NAME<TAB>env steps at
+# the span's end<TAB>mean training success over the span" lines (spans without a row are
+# left out): curve_rows RUN_DIR NAME STEPS BINS. Small enough to keep with a study's table.
+curve_rows() {
+  awk -F, -v name="$2" -v steps="$3" -v bins="$4" '
+    NR == 1 {for (i = 1; i <= NF; i++) {if ($i == "env_steps") e = i; if ($i == "success") c = i}; next}
+    $c != "nan" {b = int($e * bins / steps); if (b >= bins) b = bins - 1; s[b] += $c; n[b]++}
+    END {for (b = 0; b < bins; b++) if (n[b] > 0) printf "%s\t%d\t%.4f\n", name, (b + 1) * steps / bins, s[b] / n[b]}' \
+    "$1/metrics.csv"
+}
+
+# window_gain RUN W: the mean training success (in points) over the run's last W env steps less
+# the mean over the W before.
+window_gain() {
+  awk -F, -v w="$2" '
+    NR == 1 {for (i = 1; i <= NF; i++) {if ($i == "env_steps") e = i; if ($i == "success") c = i}; next}
+    $c != "nan" {steps[++n] = $e; value[n] = $c}
+    END {
+      last = steps[n]
+      for (i = 1; i <= n; i++) {
+        if (steps[i] > last - w) {a += value[i]; na++} else if (steps[i] > last - 2 * w) {b += value[i]; nb++}
+      }
+      printf "%.3f\n", (na > 0 && nb > 0) ? 100 * (a / na - b / nb) : 100
+    }' "$1/metrics.csv"
 }

@@ -38,6 +38,10 @@ rilo_sanitizer_environment(secured_job_test)
 # single-node SLURM cluster the test starts (skipped, exit 77, where SLURM cannot start). These
 # two test the scripts and the network set-up, so they run once, in the plain build.
 if(NOT RILO_SANITIZE)
+  # The study scripts (studies/) at a toy size: experts, a comparison with a trained expert,
+  # the figures.
+  add_test(NAME studies_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/studies_test.sh $<TARGET_FILE:rilo>)
+  set_tests_properties(studies_test PROPERTIES TIMEOUT 600)
   add_test(NAME slurm_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:rilo>)
   set_tests_properties(slurm_test PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
   # Three hosts as network namespaces joined by a bridge: learner and discriminator in one,

@@ -105,7 +105,7 @@ grep -q "port 80 is invalid; accepted: 1024 to 65533" "$tmp/bad-flag.out" && ok 
   bad "--port 80: $(cat "$tmp/bad-flag.out")"
 
 # 5. The study as a job array: two cells, each a task; the table from both.
-study=(--maps grid-f --learners king --methods "csd sparse" --se off --seeds 1 --steps 3000
+study=(--maps grid-f --expert planner --experts 4-way --learners king --methods "csd sparse" --se off --seeds 1 --steps 3000
   --size 7 --demos-f 50 --episodes 20 --runs "$tmp/study" --rilo "$rilo"
   --train-flags "--channels 4 --hidden 16")
 (cd "$repo" && studies/comparison.sh --slurm "${study[@]}") >"$tmp/submit.out" 2>&1
@@ -116,8 +116,8 @@ squeue --noheader 2>/dev/null | grep -q . && bad "the study array still runs aft
 for cell in grid-f-king-csd-s1 grid-f-king-sparse-s1; do
   grep -q "^$cell	" "$tmp/study/cells.tsv" && ok || bad "no row of $cell: $(cat "$tmp/study"/slurm/*.out)"
 done
-grep -q "^| grid-f | king | csd | off | 1 |" "$tmp/study/results.md" &&
-  grep -q "^| grid-f | king | sparse | off | 1 |" "$tmp/study/results.md" && ok ||
+grep -q "^| grid-f | planner:4-way | king | csd | off | 1 |" "$tmp/study/results.md" &&
+  grep -q "^| grid-f | - | king | sparse | off | 1 |" "$tmp/study/results.md" && ok ||
   bad "the table lacks a cell: $(cat "$tmp/study/results.md")"
 (cd "$repo" && studies/comparison.sh --slurm "${study[@]}") >"$tmp/again.out" 2>&1
 grep -q "all 2 cells have finished" "$tmp/again.out" && ok || bad "resubmitted: $(cat "$tmp/again.out")"

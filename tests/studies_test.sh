@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# The study scripts end to end at a toy size (7x7 maps, a few thousand env steps, tiny nets):
+# studies/experts.sh trains and tabulates an expert and refuses its folder for another seed;
+# studies/comparison.sh makes a trained (a2c) expert's demos, runs an imitation cell and a
+# reference, keeps the expert in every row and table, counts a cell whose row is kept and
+# whose folder is gone as finished (a study carried to another machine), and refuses bad
+# settings by name; studies/figures.sh draws the bar chart and the learning curves as PNG.
+# The figures need gnuplot (./deploy/install_deps.sh --tests installs it).
+# usage: studies_test.sh RILO_BINARY
+set -u
+rilo=$(realpath "$1")
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(cd "$here/.." && pwd)
+# shellcheck source=tests/testing/scratch.sh
+. "$here/testing/scratch.sh"
+# shellcheck source=tests/testing/cli_helpers.sh
+. "$here/testing/cli_helpers.sh"
+
+tiny=(--channels 4 --hidden 16)
+# 1. An expert, its table row, and a refusal of its folder for another seed.
+"$repo/studies/experts.sh" --size 7 --steps 3000 --cells grid-f:4-way --episodes 20 \
+  --train-flags "${tiny[*]}" --runs "$tmp/experts" --rilo "$rilo" --quiet >"$tmp/experts.out" 2>&1 ||
+  bad "experts.sh failed: $(tail -5 "$tmp/experts.out")"
+[ "$(cut -f1-5 "$tmp/experts/experts.tsv")" = "$(printf 'grid-f\t4-way\t7\t1\trilo')" ] && ok ||
+  bad "experts.tsv: $(cat "$tmp/experts/experts.tsv")"
+grep -qE '^\| grid-f \| 4-way \| [0-9.]+ \| goal [0-9]+, trap [0-9]+, timeout [0-9]+ \| [0-9.]+ \|' \
+  "$tmp/experts/experts.md" && ok || bad "experts.md: $(cat "$tmp/experts/experts.md")"
+"$repo/studies/experts.sh" --size 7 --seed 2 --steps 3000 --cells grid-f:4-way --runs "$tmp/experts" \
+  --rilo "$rilo" --quiet >"$tmp/seed2.out" 2>&1 && bad "experts.sh resumed a seed-1 folder as seed 2" || ok
+grep -q "was made with other settings (wants 'seed: 2', has 'seed: 1')" "$tmp/seed2.out" && ok ||
+  bad "seed 2: $(cat "$tmp/seed2.out")"
+for args in "--recipe fast" "--cells grid-q:4-way" "--cells grid-f:queen" "--steps many"; do
+  # shellcheck disable=SC2086 # the arguments are words
+  out=$("$repo/studies/experts.sh" $args --rilo "$rilo" 2>&1) && bad "experts.sh $args exited 0" || ok
+  grep -qF "'${args#* }'" <<<"$out" && ok || bad "experts.sh $args does not name the value: $out"
+done
+
+# 2. A study with that expert: an imitation cell and the dense reference.
+study=(--size 7 --maps grid-f --expert a2c --experts 4-way --expert-steps 3000
+  --expert-runs "$tmp/experts" --learners king --methods "csd dense" --se off --seeds 1
+  --steps 3000 --demos-f 50 --episodes 20 --runs "$tmp/study" --rilo "$rilo"
+  --train-flags "${tiny[*]}")
+"$repo/studies/comparison.sh" "${study[@]}" >"$tmp/study.out" 2>&1 ||
+  bad "comparison.sh failed: $(tail -5 "$tmp/study.out")"
+demos="$tmp/study/demos-grid-f7-a2c-4-way-50.tfrecord"
+"$rilo" log stat "$demos" >"$tmp/stat.out" 2>&1 && grep -q "rilo demos --expert $tmp/experts/grid-f-4-way" \
+  "$tmp/stat.out" && ok || bad "the demos are not the trained expert's: $(cat "$tmp/stat.out")"
+grep -q '^success rate' "$demos.txt" && ok || bad "no summary of the demos: $(cat "$demos.txt")"
+[ "$(cut -f1 "$tmp/study/cells.tsv" | sort | tr '\n' ' ')" = "grid-f-a2c-4-way-to-king-csd-s1 grid-f-king-dense-s1 " ] &&
+  ok || bad "cells: $(cat "$tmp/study/cells.tsv")"
+[ "$(awk -F'\t' '{print $1 ":" $12}' "$tmp/study/cells.tsv" | sort | tr '\n' ' ')" = \
+  "grid-f-a2c-4-way-to-king-csd-s1:a2c:4-way grid-f-king-dense-s1:- " ] && ok ||
+  bad "the expert column: $(cat "$tmp/study/cells.tsv")"
+grep -q '^| grid-f | a2c:4-way | king | csd | off | 1 | ' "$tmp/study/results.md" &&
+  grep -q '^| grid-f | - | king | dense | off | 1 | ' "$tmp/study/results.md" &&
+  grep -qE '^\| grid-f \| a2c:4-way \| king \| [0-9.]+ \| - \| - \| - \| - \| - \| - \| - \| [0-9.]+ \| - \|$' \
+    "$tmp/study/results.md" && ok || bad "the tables: $(cat "$tmp/study/results.md")"
+[ "$(cut -f1 "$tmp/study/curves.tsv" | sort -u | wc -l)" -eq 2 ] && ok ||
+  bad "curves.tsv lacks a cell: $(cut -f1 "$tmp/study/curves.tsv" | sort | uniq -c)"
+
+# 3. A kept row without its folder is finished; the row stays.
+before=$(sort "$tmp/study/cells.tsv")
+rm -rf "$tmp/study/grid-f-king-dense-s1"
+"$repo/studies/comparison.sh" "${study[@]}" >"$tmp/carried.out" 2>&1 || bad "rerun: $(tail -5 "$tmp/carried.out")"
+grep -q "grid-f-king-dense-s1: finished earlier" "$tmp/carried.out" && ok || bad "carried: $(cat "$tmp/carried.out")"
+[ ! -d "$tmp/study/grid-f-king-dense-s1" ] && [ "$(sort "$tmp/study/cells.tsv")" = "$before" ] && ok ||
+  bad "the carried cell was run again or its row changed"
+
+# 4. Bad settings, each named.
+fails() { # NEEDLE ARGS...
+  local needle=$1 out
+  shift
+  if out=$("$repo/studies/comparison.sh" "$@" 2>&1); then bad "comparison.sh $* exited 0"
+  elif grep -qF -- "$needle" <<<"$out"; then ok
+  else bad "comparison.sh $*: lacks '$needle': $out"; fi
+}
+fails "--expert 'oracle': accepted: a2c, planner" "${study[@]}" --expert oracle
+fails "--start-cells left-triangle / --wall-rule paper: the trained experts" "${study[@]}" \
+  --start-cells left-triangle
+fails "unknown move style 'queen'" "${study[@]}" --experts queen
+fails "'lots' is not a count" "${study[@]}" --expert-steps lots
+
+# 5. The plateau rule: the window gain on a known curve, then a cell that stops by it or at
+# its cap, and says which.
+# shellcheck source=studies/lib.sh
+. "$repo/studies/lib.sh"
+mkdir -p "$tmp/curve"
+{
+  echo "step,env_steps,success"
+  i=0
+  for v in 0.1 0.1 0.1 0.1 0.5 0.5 0.5 0.6; do i=$((i + 1)); echo "$i,$((500 * i)),$v"; done
+} >"$tmp/curve/metrics.csv"
+[ "$(window_gain "$tmp/curve" 1000)" = "5.000" ] && [ "$(window_gain "$tmp/curve" 2000)" = "42.500" ] &&
+  ok || bad "window_gain: $(window_gain "$tmp/curve" 1000), $(window_gain "$tmp/curve" 2000)"
+"$repo/studies/comparison.sh" "${study[@]}" --methods dense --learners 4-way --steps 12000 \
+  --plateau 2000 --runs "$tmp/plateau" >"$tmp/plateau.out" 2>&1 || bad "plateau: $(tail -5 "$tmp/plateau.out")"
+read -r learned ended < <(awk -F'\t' '{print $16, $17}' "$tmp/plateau/cells.tsv")
+trained=$(last_metric "$tmp/plateau/grid-f-4-way-dense-s1" env_steps)
+if [ "$ended" = cap ]; then
+  [ "$learned" -ge 12000 ] && ok || bad "ended by the cap at $learned env steps"
+elif [ "$ended" = plateau ]; then
+  [ "$learned" -ge 4000 ] && [ "$learned" -lt 12000 ] && [ "$learned" = "$trained" ] &&
+    grep -q "ended by plateau (gain" "$tmp/plateau.out" && ok ||
+    bad "ended by a plateau at $learned env steps (trained $trained): $(cat "$tmp/plateau.out")"
+else
+  bad "no reason the cell ended: $(cat "$tmp/plateau/cells.tsv")"
+fi
+grep -qE "^\| grid-f \| - \| 4-way \| dense \| off \| 1 \| .* \| 0\.[0-9]+M-0\.[0-9]+M, $ended 1 \|" \
+  "$tmp/plateau/results.md" && ok || bad "the table's ended-by column: $(cat "$tmp/plateau/results.md")"
+
+# 6. The figures.
+if command -v gnuplot >/dev/null; then
+  "$repo/studies/figures.sh" --runs "$tmp/study" --out "$tmp/figures" >"$tmp/figures.out" 2>&1 ||
+    bad "figures.sh failed: $(cat "$tmp/figures.out")"
+  for f in study-bars-grid-f-a2c-4-way.png study-curves-grid-f-a2c-4-way-king.png; do
+    [ "$(head -c 4 "$tmp/figures/$f" 2>/dev/null | od -An -c | tr -d ' ')" = "211PNG" ] && ok ||
+      bad "$f is not a PNG: $(cat "$tmp/figures.out")"
+  done
+  out=$("$repo/studies/figures.sh" --runs "$tmp/nothing" 2>&1) && bad "figures.sh of nothing exited 0" || ok
+  grep -q "$tmp/nothing/cells.tsv is missing or empty" <<<"$out" && ok || bad "figures.sh of nothing: $out"
+else
+  bad "gnuplot is not installed (./deploy/install_deps.sh --tests)"
+fi
+finish
