@@ -41,8 +41,8 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
   ActorConfig actor_config;
   actor_config.env = env_config;
   actor_config.env.reward = env::RewardKind::kSparse;
-  actor_config.num_envs = static_cast<int>(std::min<uint64_t>(
-      static_cast<uint64_t>(config.num_envs), std::max<uint64_t>(wanted, 1)));
+  actor_config.num_envs = static_cast<int>(
+      std::min<uint64_t>(static_cast<uint64_t>(config.num_envs), std::max<uint64_t>(wanted, 1)));
   actor_config.maps = config.maps;
   actor_config.epsilon = config.epsilon;
   actor_config.greedy = config.greedy;

@@ -105,8 +105,8 @@ void RunEval(const EvalFlags& f) {
     same.greedy = true;
     same.maps = maps;
     std::vector<actor::EvaluatedEpisode> theirs;
-    actor::Evaluate(other->env, actor::NetworkConfigFor(other->env, other->network),
-                    other->weights, same, {}, &theirs);
+    actor::Evaluate(other->env, actor::NetworkConfigFor(other->env, other->network), other->weights,
+                    same, {}, &theirs);
     const actor::SameMapsComparison c = actor::CompareOnSameMaps(episodes, theirs);
     std::printf(
         "against %s (%s moves, greedy) on the same %llu maps: both solved %llu, only this "
