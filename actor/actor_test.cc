@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+
 #include <torch/torch.h>
 
+#include "actor/evaluated_paths.h"
 #include "actor/evaluation.h"
 #include "common/error.h"
 #include "model/policy_network.h"
@@ -280,6 +284,52 @@ TEST(EvaluationTest, AGreedyPolicyOnItsOwnMapsMatchesItselfEpisodeByEpisode) {
   EXPECT_THROW(CompareOnSameMaps(a, other), InputError);
   other.pop_back();
   EXPECT_THROW(CompareOnSameMaps(a, other), InputError);
+}
+
+// The paths table keeps every map and path; read back, its maps replay exactly.
+TEST(EvaluatedPathsTest, TheTableRoundTripsMapsAndRefusesDamage) {
+  const env::GridConfig grid = TrappedGrid(env::MoveStyle::kKnight);
+  EvaluationConfig own;
+  own.episodes = 30;
+  own.greedy = true;
+  std::vector<EvaluatedEpisode> played;
+  Evaluate(grid, Network(grid), RandomPolicy(Network(grid), 4), own, {}, &played);
+  const std::string table = FormatPaths("runs/a", played) + FormatPaths("runs/b", {played[0]});
+  const std::string path = testing::TempDir() + "/paths.tsv";
+  const auto write = [&](const std::string& text) {
+    std::FILE* out = std::fopen(path.c_str(), "w");
+    ASSERT_NE(out, nullptr);
+    std::fputs(text.c_str(), out);
+    std::fclose(out);
+  };
+  write("# a comment\n" + table);
+  const std::vector<env::GridMap> maps = ReadPathsMaps(path);
+  ASSERT_EQ(maps.size(), 30u);  // the first policy's only
+  for (size_t i = 0; i < maps.size(); ++i) {
+    EXPECT_EQ(maps[i].start, played[i].map.start);
+    EXPECT_EQ(maps[i].goal, played[i].map.goal);
+    EXPECT_TRUE(maps[i].traps == played[i].map.traps);
+    ASSERT_FALSE(played[i].positions.empty());
+    EXPECT_EQ(played[i].positions.front(), played[i].map.start);
+    EXPECT_EQ(static_cast<int>(played[i].positions.size()), played[i].steps + 1);
+  }
+  // The line of the first episode holds its outcome, steps and positions as written.
+  const std::string first = table.substr(0, table.find('\n'));
+  EXPECT_EQ(first.rfind("runs/a\t0\t" + std::string(env::OutcomeName(played[0].outcome)) + "\t" +
+                            std::to_string(played[0].steps) + "\t9\t9\t",
+                        0),
+            0u)
+      << first;
+
+  std::string damaged = table;
+  damaged[damaged.find("\t9\t9\t") + 5] = '7';  // a cell code that does not exist
+  write(damaged);
+  EXPECT_THROW(ReadPathsMaps(path), InputError);
+  write("runs/a\t0\tgoal\t3\n");
+  EXPECT_THROW(ReadPathsMaps(path), InputError);
+  write("# nothing\n");
+  EXPECT_THROW(ReadPathsMaps(path), InputError);
+  EXPECT_THROW(FormatPaths("a\tb", played), InputError);
 }
 
 TEST(EvaluationTest, AnEmptyListOfMapsIsRefused) {

@@ -19,6 +19,18 @@ std::string MapKey(int width, int height, const std::string& cells, int start) {
          cells;
 }
 
+EvaluatedEpisode Episode(const Trajectory& t, env::GridMap map) {
+  EvaluatedEpisode e;
+  e.map = std::move(map);
+  e.success = t.outcome() == OUTCOME_GOAL;
+  e.steps = t.actions_size();
+  e.outcome = t.outcome() == OUTCOME_GOAL   ? env::Outcome::kGoal
+              : t.outcome() == OUTCOME_TRAP ? env::Outcome::kTrap
+                                            : env::Outcome::kTimeout;
+  e.positions.assign(t.positions().begin(), t.positions().end());
+  return e;
+}
+
 }  // namespace
 
 EvaluationResult Evaluate(const env::GridConfig& env_config,
@@ -71,12 +83,12 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
         if (it == pending.end() || it->second.empty()) continue;  // a replay
         const size_t index = it->second.back();
         it->second.pop_back();
-        by_map[index] = {(*config.maps)[index], success, static_cast<int>(n)};
+        by_map[index] = Episode(t, (*config.maps)[index]);
       } else if (episodes != nullptr) {
         env::GridMap map =
             env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
         map.start = t.positions(0);
-        episodes->push_back({std::move(map), success, static_cast<int>(n)});
+        episodes->push_back(Episode(t, std::move(map)));
       }
       ++result.episodes;
       if (config.expert_moves) {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "env/environment.h"
 #include "env/grid_config.h"
 #include "env/grid_map.h"
 #include "env/move_style.h"
@@ -34,11 +35,14 @@ struct EvaluationConfig {
   std::shared_ptr<const std::vector<env::GridMap>> maps;
 };
 
-// One evaluated episode: its map (start included), whether it reached the goal, its actions.
+// One evaluated episode: its map (start included), how it ended, its actions, and the cells
+// the agent stood on (the start first).
 struct EvaluatedEpisode {
   env::GridMap map;
   bool success = false;
   int steps = 0;
+  env::Outcome outcome = env::Outcome::kRunning;
+  std::vector<int> positions;
 };
 
 struct EvaluationResult {

@@ -9,10 +9,12 @@
 #include <torch/torch.h>
 
 #include "actor/actor.h"
+#include "actor/evaluated_paths.h"
 #include "actor/evaluation.h"
 #include "cli/commands.h"
 #include "cli/number_flags.h"
 #include "common/error.h"
+#include "common/file_util.h"
 #include "common/progress.h"
 #include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
@@ -30,6 +32,8 @@ struct EvalFlags {
   std::string expert_moves;
   std::string tau = "auto";
   std::string against;
+  std::string paths_out;
+  std::string maps_from;
   bool quiet = false;
 };
 
@@ -52,6 +56,12 @@ void RunEval(const EvalFlags& f) {
   config.epsilon = f.epsilon;
   config.tau = TauOf(f);
   if (!f.expert_moves.empty()) config.expert_moves = env::ParseMoveStyle(f.expert_moves);
+  if (!f.maps_from.empty()) {
+    config.maps = std::make_shared<std::vector<env::GridMap>>(actor::ReadPathsMaps(f.maps_from));
+  }
+  if (!f.paths_out.empty() && std::filesystem::exists(f.paths_out)) {
+    throw InputError("--paths-out " + f.paths_out + " exists; accepted: a new file");
+  }
   const model::PolicyNetworkConfig network = actor::NetworkConfigFor(policy.env, policy.network);
   std::optional<model::LoadedPolicy> other;
   if (!f.against.empty()) {
@@ -66,14 +76,15 @@ void RunEval(const EvalFlags& f) {
     }
   }
   std::unique_ptr<ProgressReporter> progress;
-  if (!f.quiet) progress = std::make_unique<ProgressReporter>("eval", f.episodes, "episodes");
+  const uint64_t total = config.maps ? config.maps->size() : f.episodes;
+  if (!f.quiet) progress = std::make_unique<ProgressReporter>("eval", total, "episodes");
   std::vector<actor::EvaluatedEpisode> episodes;
   const actor::EvaluationResult r = actor::Evaluate(
       policy.env, network, policy.weights, config,
       [&](uint64_t done) {
         if (progress) progress->Update(done);
       },
-      other ? &episodes : nullptr);
+      other || !f.paths_out.empty() ? &episodes : nullptr);
   if (progress) progress->Finish(r.episodes);
   std::printf("policy %s: %s, %s moves, %dx%d, version %lld, %llu env steps learned\n",
               f.policy.c_str(), std::string(env::GridKindName(policy.env.kind)).c_str(),
@@ -96,6 +107,7 @@ void RunEval(const EvalFlags& f) {
                 r.outside_expert_share(), static_cast<unsigned long long>(r.moves_outside_expert),
                 static_cast<unsigned long long>(r.moves));
   }
+  std::vector<actor::EvaluatedEpisode> theirs;
   if (other) {
     // The other policy as an expert records its demos: greedy, no exploration, imitating.
     auto maps = std::make_shared<std::vector<env::GridMap>>();
@@ -104,7 +116,6 @@ void RunEval(const EvalFlags& f) {
     actor::EvaluationConfig same;
     same.greedy = true;
     same.maps = maps;
-    std::vector<actor::EvaluatedEpisode> theirs;
     actor::Evaluate(other->env, actor::NetworkConfigFor(other->env, other->network), other->weights,
                     same, {}, &theirs);
     const actor::SameMapsComparison c = actor::CompareOnSameMaps(episodes, theirs);
@@ -119,6 +130,15 @@ void RunEval(const EvalFlags& f) {
       std::printf("mean steps where both solved: %.3f against %.3f, ratio %.3f\n", c.a_mean_steps,
                   c.b_mean_steps, c.a_mean_steps / c.b_mean_steps);
     }
+  }
+  if (!f.paths_out.empty()) {
+    std::string text =
+        "# rilo eval paths: POLICY EPISODE OUTCOME STEPS WIDTH HEIGHT CELLS POSITIONS\n";
+    text += actor::FormatPaths(f.policy, episodes);
+    if (other) text += actor::FormatPaths(f.against, theirs);
+    WriteFileAtomically(f.paths_out, text);
+    std::printf("paths of %zu episodes written to %s\n", episodes.size() + theirs.size(),
+                f.paths_out.c_str());
   }
 }
 
@@ -153,6 +173,13 @@ void AddEvalCommand(CLI::App& app) {
                   "expert; greedy, as it records demos) on the same maps, and compare the "
                   "steps where both reach the goal")
       ->check(CLI::ExistingPath);
+  cmd->add_option("--paths-out", f->paths_out,
+                  "write every episode's map and path (and --against's) to this new file, a "
+                  "line each (actor/evaluated_paths.h)");
+  cmd->add_option("--maps-from", f->maps_from,
+                  "play the maps of a --paths-out file (its first policy's), once each, "
+                  "instead of --episodes drawn ones")
+      ->check(CLI::ExistingFile);
   cmd->callback([f] { RunEval(*f); });
 }
 

@@ -50,7 +50,9 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --expert-steps N  env steps of each trained expert (default 5000000 on 13x13 maps, the
                   experts of docs/learning.md; 1000000 below)
   --expert-runs DIR the trained experts' run folders (default: studies/experts.sh's for the
-                  size: runs/experts for 13x13, else runs/experts-NxN)
+                  size: runs/experts for 13x13, else runs/experts-NxN), MAP-MOVES each; a
+                  folder with policy.pb and config.pbtxt alone is a kept expert, used as
+                  it is (studies/kept/: the experts docs/results.md's tables used)
   --learners LIST learner move styles (default all four)
   --methods LIST  imitation methods csd ssd rtgd atd, and the references without demos:
                   dense (the dense reward: the paper's upper bound) and sparse (the sparse
@@ -284,10 +286,16 @@ next_target() {
   echo $(( target > steps ? steps : target ))
 }
 
-# The trained expert MAP MOVES: its run folder, trained first (studies/experts.sh) where it is
+# The trained expert MAP MOVES: its folder, trained first (studies/experts.sh) where it is
 # missing or short of --expert-steps, once, by whichever cell needs it first.
 expert_of() {
   local folder="$expert_runs/$1-$2"
+  # A kept expert (policy.pb and config.pbtxt without the run's metrics, as the studies keep
+  # them in git) is used as it is.
+  if [ -f "$folder/policy.pb" ] && [ ! -f "$folder/metrics.csv" ]; then
+    echo "$folder"
+    return
+  fi
   mkdir -p "$expert_runs"
   (
     flock 9

@@ -4,7 +4,8 @@
 # studies/comparison.sh makes a trained (a2c) expert's demos, runs an imitation cell and a
 # reference, keeps the expert in every row and table, counts a cell whose row is kept and
 # whose folder is gone as finished (a study carried to another machine), and refuses bad
-# settings by name; studies/figures.sh draws the bar chart and the learning curves as PNG.
+# settings by name; studies/figures.sh draws the bar chart and the learning curves as PNG, and
+# studies/path_strip.sh the paths of two policies on the same maps.
 # The figures need gnuplot (./deploy/install_deps.sh --tests installs it).
 # usage: studies_test.sh RILO_BINARY
 set -u
@@ -66,6 +67,16 @@ grep -q "grid-f-king-dense-s1: finished earlier" "$tmp/carried.out" && ok || bad
 [ ! -d "$tmp/study/grid-f-king-dense-s1" ] && [ "$(sort "$tmp/study/cells.tsv")" = "$before" ] && ok ||
   bad "the carried cell was run again or its row changed"
 
+# A kept expert (policy.pb and config.pbtxt alone) is used as it is, not trained again.
+mkdir -p "$tmp/kept/grid-f-4-way"
+cp "$tmp/experts/grid-f-4-way/policy.pb" "$tmp/experts/grid-f-4-way/config.pbtxt" "$tmp/kept/grid-f-4-way/"
+"$repo/studies/comparison.sh" "${study[@]}" --expert-runs "$tmp/kept" --methods csd \
+  --expert-steps 999999 --runs "$tmp/kept-study" >"$tmp/kept.out" 2>&1 ||
+  bad "kept expert: $(tail -5 "$tmp/kept.out")"
+! grep -q "training the grid-f 4-way expert" "$tmp/kept.out" && [ ! -e "$tmp/kept/grid-f-4-way/metrics.csv" ] &&
+  "$rilo" log stat "$tmp/kept-study/demos-grid-f7-a2c-4-way-50.tfrecord" 2>&1 |
+  grep -q "rilo demos --expert $tmp/kept/grid-f-4-way" && ok || bad "the kept expert: $(cat "$tmp/kept.out")"
+
 # 4. Bad settings, each named.
 fails() { # NEEDLE ARGS...
   local needle=$1 out
@@ -116,6 +127,21 @@ if command -v gnuplot >/dev/null; then
     [ "$(head -c 4 "$tmp/figures/$f" 2>/dev/null | od -An -c | tr -d ' ')" = "211PNG" ] && ok ||
       bad "$f is not a PNG: $(cat "$tmp/figures.out")"
   done
+  # The path strip: the expert and a learner on the same maps; maps that differ are refused.
+  "$rilo" eval --policy "$tmp/experts/grid-f-4-way" --greedy --episodes 5 --paths-out "$tmp/e.tsv" \
+    --quiet >/dev/null && "$rilo" eval --policy "$tmp/study/grid-f-a2c-4-way-to-king-csd-s1" \
+    --maps-from "$tmp/e.tsv" --paths-out "$tmp/l.tsv" --quiet >/dev/null &&
+    "$rilo" eval --policy "$tmp/study/grid-f-a2c-4-way-to-king-csd-s1" --episodes 5 --seed 9 \
+      --paths-out "$tmp/other.tsv" --quiet >/dev/null || bad "eval --paths-out / --maps-from failed"
+  [ "$(grep -vc '^#' "$tmp/l.tsv")" -eq 5 ] && [ "$(grep -v '^#' "$tmp/l.tsv" | cut -f5-6 | sort -u)" = "$(printf '7\t7')" ] &&
+    ok || bad "the learner's paths: $(cat "$tmp/l.tsv")"
+  "$repo/studies/path_strip.sh" --paths "expert=$tmp/e.tsv king=$tmp/l.tsv" --maps 3 \
+    --out "$tmp/strip.png" >"$tmp/strip.out" 2>&1 &&
+    [ "$(head -c 4 "$tmp/strip.png" | od -An -c | tr -d ' ')" = "211PNG" ] && ok ||
+    bad "path_strip.sh: $(cat "$tmp/strip.out")"
+  out=$("$repo/studies/path_strip.sh" --paths "expert=$tmp/e.tsv other=$tmp/other.tsv" --maps 3 \
+    --out "$tmp/never.png" 2>&1) && bad "path_strip.sh drew paths of other maps" || ok
+  grep -q "differ at map 0" <<<"$out" && [ ! -e "$tmp/never.png" ] && ok || bad "other maps: $out"
   out=$("$repo/studies/figures.sh" --runs "$tmp/nothing" 2>&1) && bad "figures.sh of nothing exited 0" || ok
   grep -q "$tmp/nothing/cells.tsv is missing or empty" <<<"$out" && ok || bad "figures.sh of nothing: $out"
 else
