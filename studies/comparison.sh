@@ -243,7 +243,7 @@ if [ "$slurm" -eq 1 ]; then
   here=$(pwd)
   again=("$here/studies/comparison.sh" --steps "$steps" --size "$size" --maps "$maps"
     --expert "$expert_kind" --experts "$experts" --expert-steps "$expert_steps"
-    --expert-runs "$(realpath "$expert_runs")" --learners "$learners" --methods "$methods" --se "$se_list" --seeds "$seeds"
+    --expert-runs "$(realpath -m "$expert_runs")" --plateau "$plateau" --learners "$learners" --methods "$methods" --se "$se_list" --seeds "$seeds"
     --demos-f "$demos_f" --demos-p "$demos_p" --batch-p "$batch_p" --episodes "$episodes"
     --start-cells "$start_cells" --wall-rule "$wall_rule" --train-flags "$train_flags" --runs "$(realpath "$runs")" --rilo "$(realpath "$rilo")")
   list=$(IFS=,; echo "${todo[*]}")
@@ -437,16 +437,12 @@ for ((k = 1; k <= total; k++)); do
     "$learned env steps (ended by $stop)"
 done
 
-# cells.tsv with every row's expert (column 12) filled in: the 4-way planner where it is
-# missing (rows from before the column existed).
-cells_rows() { awk -F'\t' -v OFS='\t' '{ if (NF < 12) $12 = "planner:4-way"; print }' "$cells_tsv"; }
-
 # The table, one row per (map, expert, learner, method, se), mean and spread (min-max) over
 # seeds; the references (expert "-") first.
 table() {
   echo "| map | expert | learner | method | SE | seeds | success mean (min-max) | steps on success | planner | outside expert's moves | steps where the expert also solved: learner / expert | env steps (min-max), ended by | train s |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-  cells_rows | sort -t$'\t' -k2,2 -k12,12 -k3,3 -k4,4 -k5,5 | awk -F'\t' '
+  cells_rows "$cells_tsv" | sort -t$'\t' -k2,2 -k12,12 -k3,3 -k4,4 -k5,5 | awk -F'\t' '
     function flush() {
       if (n == 0) return
       printf "| %s | %s | %s | %s | %s | %d | %.1f%% (%.1f-%.1f) | %s | %s | %s | %s | %s | %.0f |\n", k2, k12, k3, k4, k5, n,
@@ -476,7 +472,7 @@ table() {
   echo
   echo "| map | expert | learner | csd | csd-se | ssd | ssd-se | rtgd | rtgd-se | atd | atd-se | dense | sparse |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-  cells_rows | awk -F'\t' '
+  cells_rows "$cells_tsv" | awk -F'\t' '
     BEGIN { ncols = split("csd csd-se ssd ssd-se rtgd rtgd-se atd atd-se dense sparse", cols, " ") }
     {
       col = $4 ($5 == "on" ? "-se" : "")

@@ -8,6 +8,7 @@
 # (Debian's gnuplot-nox: ./deploy/install_deps.sh --studies).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source studies/lib.sh
 
 usage() {
   cat <<'EOF_USAGE'
@@ -45,8 +46,7 @@ mkdir -p "$out"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# Rows with the expert filled in (cells.tsv rows from before column 12: the 4-way planner).
-awk -F'\t' -v OFS='\t' '{ if (NF < 12) $12 = "planner:4-way"; print }' "$cells_tsv" >"$work/cells"
+cells_rows "$cells_tsv" >"$work/cells"
 columns="csd csd-se ssd ssd-se rtgd rtgd-se atd atd-se dense sparse"
 learners="4-way king knight 16-way"
 # Light and dark of one hue per method; the references grey.

@@ -48,3 +48,7 @@ window_gain() {
       printf "%.3f\n", (na > 0 && nb > 0) ? 100 * (a / na - b / nb) : 100
     }' "$1/metrics.csv"
 }
+
+# A study's cells.tsv with every row's expert (column 12) filled in: the 4-way planner where it
+# is missing (rows from before the column existed): cells_rows CELLS_TSV.
+cells_rows() { awk -F'\t' -v OFS='\t' '{ if (NF < 12) $12 = "planner:4-way"; print }' "$1"; }
