@@ -334,6 +334,15 @@ demos_of() {
         expert=$(expert_of "$1" "$2")
         "$rilo" demos --expert "$expert" --episodes "$3" --seed 1 --out "$demos.tmp" --force \
           --quiet >"$demos.txt"
+        # The paper's experts solve their task; say so when this one falls short of the targets
+        # (docs/learning.md: 95% on grid-f, 90% on grid-p).
+        local rate target=0.95
+        [ "$1" = grid-p ] && target=0.90
+        rate=$(awk '/^success rate/ {print $3}' "$demos.txt")
+        if awk -v r="$rate" -v t="$target" 'BEGIN {exit !(r < t)}'; then
+          echo "comparison.sh: warning: the $1 $2 expert ($expert) reached the goal in only" \
+            "$rate of its demos (target $target); its failures are in the demos too" >&2
+        fi
       fi
       mv "$demos.tmp" "$demos"
     fi
