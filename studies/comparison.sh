@@ -375,7 +375,15 @@ for ((k = 1; k <= total; k++)); do
     # A cell's folder name does not hold the map size, demo count or batch: a folder made
     # with other ones is refused, not resumed as if it were this cell.
     want=("size: $size" "batch_episodes: $batch")
-    [ "$method" = dense ] || [ "$method" = sparse ] || want+=("demos: \"$demos\"")
+    # rilo train stores the demos' absolute path (older folders: the path as given).
+    if [ "$method" != dense ] && [ "$method" != sparse ]; then
+      have_demos=$(sed -n 's/^demos: "\(.*\)"$/\1/p' "$out/config.pbtxt")
+      if [ "$(realpath -m "$have_demos")" != "$(realpath -m "$demos")" ]; then
+        echo "comparison.sh: $out was made with other settings (wants demos $demos, has" \
+          "'$have_demos'); give another --runs folder" >&2
+        exit 2
+      fi
+    fi
     # Folders from before start_cells existed have no line for it, or "" once resumed: the
     # left triangle.
     have_starts=$(grep -E '^start_cells: ' "$out/config.pbtxt" || echo 'start_cells: ""')

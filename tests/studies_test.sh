@@ -16,6 +16,8 @@ repo=$(cd "$here/.." && pwd)
 . "$here/testing/scratch.sh"
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
+# shellcheck source=studies/lib.sh
+. "$repo/studies/lib.sh"
 
 tiny=(--channels 4 --hidden 16)
 # 1. An expert, its table row, and a refusal of its folder for another seed.
@@ -80,6 +82,14 @@ cp "$tmp/experts/grid-f-4-way/policy.pb" "$tmp/experts/grid-f-4-way/config.pbtxt
   "$rilo" log stat "$tmp/kept-study/demos-grid-f7-a2c-4-way-50.tfrecord" 2>&1 |
   grep -q "rilo demos --expert $tmp/kept/grid-f-4-way" && ok || bad "the kept expert: $(cat "$tmp/kept.out")"
 
+# A stopped imitation cell resumes when --runs is relative (to the repository, where the
+# script works): the config holds the demos' absolute path.
+rel=$(realpath --relative-to="$repo" "$tmp/relative")
+"$repo/studies/comparison.sh" "${study[@]}" --methods csd --steps 1500 --runs "$rel" >"$tmp/rel1.out" 2>&1 &&
+  "$repo/studies/comparison.sh" "${study[@]}" --methods csd --steps 3000 --runs "$rel" >"$tmp/rel2.out" 2>&1 &&
+  [ "$(last_metric "$tmp/relative/grid-f-a2c-4-way-to-king-csd-s1" env_steps)" -ge 3000 ] && ok ||
+  bad "resuming with a relative --runs: $(tail -3 "$tmp/rel1.out" "$tmp/rel2.out")"
+
 # 4. Bad settings, each named.
 fails() { # NEEDLE ARGS...
   local needle=$1 out
@@ -96,8 +106,6 @@ fails "'lots' is not a count" "${study[@]}" --expert-steps lots
 
 # 5. The plateau rule: the window gain on a known curve, then a cell that stops by it or at
 # its cap, and says which.
-# shellcheck source=studies/lib.sh
-. "$repo/studies/lib.sh"
 mkdir -p "$tmp/curve"
 {
   echo "step,env_steps,success"
