@@ -444,9 +444,10 @@ for ((k = 1; k <= total; k++)); do
       "$(expert_label "$method" "$expert")" "$both" "$mine" "$theirs" "$learned" "${stop%% *}" \
       >>"$cells_tsv.tmp"
     mv "$cells_tsv.tmp" "$cells_tsv"
-    # The learning curve, 50 spans, for studies/figures.sh.
+    # The learning curve in 50 spans of the budget (the same spans for every seed, so that
+    # studies/figures.sh can average them), for studies/figures.sh.
     grep -v "^$name	" "$curves_tsv" >"$curves_tsv.tmp" || true
-    curve_rows "$out" "$name" "$learned" 50 >>"$curves_tsv.tmp"
+    curve_rows "$out" "$name" "$steps" 50 >>"$curves_tsv.tmp"
     mv "$curves_tsv.tmp" "$curves_tsv"
   ) 9>"$lock"
   echo "   success $success, steps on success $mean (planner $optimum), outside $expert $outside," \

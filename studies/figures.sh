@@ -145,7 +145,7 @@ for map in $(cut -f2 "$work/cells" | sort -u); do
         echo "set yrange [0:105]"
         echo "set ylabel 'training success (%)'"
         echo "set xlabel 'env steps'"
-        echo "set format x '%.0s%c'"
+        echo "set format x '%.1s%c'"
         echo "set key outside right top vertical"
         echo "set grid"
         printf "plot "

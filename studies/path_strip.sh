@@ -80,7 +80,7 @@ done
 width=$(head -1 "$work/width")
 colours=("#1f77b4" "#d62728" "#2ca02c" "#9467bd" "#ff7f0e" "#8c564b")
 {
-  echo "set terminal pngcairo size $((320 * maps)),380 font 'sans,9'"
+  echo "set terminal pngcairo size $((320 * maps)),$((400 + 14 * ${#labels[@]})) font 'sans,9'"
   echo "set output '$out'"
   echo "set multiplot layout 1,$maps title \"${title:-paths on the same maps}\""
   echo "set palette defined (0 'white', 1 '#404040', 2 '#41ab5d')"
@@ -95,9 +95,9 @@ colours=("#1f77b4" "#d62728" "#2ca02c" "#9467bd" "#ff7f0e" "#8c564b")
     ends=""
     for i in "${!labels[@]}"; do
       read -r outcome steps <"$work/end-$i-$m"
-      ends="$ends${ends:+, }${labels[i]} $outcome in $steps"
+      ends="$ends${ends:+\\n}${labels[i]}: $outcome in $steps"
     done
-    echo "set title \"map $((m + 1)): $ends\" font 'sans,8'"
+    echo "set title \"map $((m + 1))\\n$ends\" font 'sans,8'"
     printf "plot '%s' matrix with image notitle" "$work/cells-$m"
     first=$(head -1 "$work/path-0-$m")
     printf ", '-' using 1:2 with points pt 6 ps 2.5 lc rgb 'black' notitle"
