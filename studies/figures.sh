@@ -18,6 +18,7 @@ usage: studies/figures.sh [--runs DIR] [--out DIR] [--prefix NAME] [--title TEXT
   --prefix NAME  start of every file name (default the --runs folder's name)
   --title TEXT   added to every figure's title (e.g. "9x9, 250k env steps")
 Writes PREFIX-bars-MAP-EXPERT.png and PREFIX-curves-MAP-EXPERT-LEARNER.png, and lists them.
+Relative paths are taken from the repository's root, as studies/comparison.sh takes them.
 EOF_USAGE
 }
 
