@@ -52,7 +52,7 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --expert-runs DIR the trained experts' run folders (default: studies/experts.sh's for the
                   size: runs/experts for 13x13, else runs/experts-NxN), MAP-MOVES each; a
                   folder with policy.pb and config.pbtxt alone is a kept expert, used as
-                  it is (studies/kept/: the experts docs/results.md's tables used)
+                  it is (studies/kept/README.md)
   --learners LIST learner move styles (default all four)
   --methods LIST  imitation methods csd ssd rtgd atd, and the references without demos:
                   dense (the dense reward: the paper's upper bound) and sparse (the sparse
@@ -290,8 +290,7 @@ next_target() {
 # missing or short of --expert-steps, once, by whichever cell needs it first.
 expert_of() {
   local folder="$expert_runs/$1-$2"
-  # A kept expert (policy.pb and config.pbtxt without the run's metrics, as the studies keep
-  # them in git) is used as it is.
+  # A kept expert (policy.pb and config.pbtxt without the run's metrics) is used as it is.
   if [ -f "$folder/policy.pb" ] && [ ! -f "$folder/metrics.csv" ]; then
     echo "$folder"
     return
