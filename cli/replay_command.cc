@@ -108,6 +108,8 @@ std::string Counts(const replay::ReplaySummary& s) {
 }
 
 void RunReplay(const ReplayFlags& f) {
+  // Handlers first: a Ctrl-C while the logs open still ends with the count (0 sent).
+  const std::atomic<bool>& stop = StopOnSignals();
   const replay::ReplayConfig config = ConfigOf(f);
   zmq::context_t context;
   replay::Replayer replayer(context, config);
@@ -118,7 +120,6 @@ void RunReplay(const ReplayFlags& f) {
                config.weights_endpoint.empty()
                    ? " (no weights endpoint: recorded policy versions, nothing confirmed)"
                    : (", following the learner at " + config.weights_endpoint).c_str());
-  const std::atomic<bool>& stop = StopOnSignals();
   const replay::ReplaySummary s = replayer.Run(stop, [&](const replay::ReplaySummary& now) {
     if (!f.quiet) std::fprintf(stderr, "replay: %s\n", Counts(now).c_str());
   });

@@ -158,6 +158,13 @@ actor=$started
 start learner3 learner --out "$run" "${small[@]}" --steps 60000 --checkpoint-every 1 --quiet
 learner=$started
 mid_write=0
+# The first kill waits for the first checkpoint: a slow start (sanitizers) is no run to resume.
+for _ in $(seq 1200); do
+  compgen -G "$run/checkpoints/ckpt-*" >/dev/null && break
+  sleep 0.1
+done
+compgen -G "$run/checkpoints/ckpt-*" >/dev/null && ok ||
+  bad "no checkpoint within 120 s: $(cat "$tmp/learner3.log")"
 for kill in 1 2 3; do
   sleep "$(awk -v r=$RANDOM 'BEGIN {print 1.5 + r / 32768 * 1.5}')"
   kill -KILL "$learner"

@@ -79,14 +79,22 @@ grep -q "; damage: .*torn tail" <<<"$out" && ok || bad "damage not said: $out"
 [ "$whole" -lt "$count" ] && [ "$whole" -gt 0 ] && ok || bad "$whole of $count records survived"
 
 # 4. Ctrl-C stops a looping replay: exit 130 with its count.
-timeout 120 "$rilo" replay "$recorded" --to "$job" --loop --rate 500 --quiet >"$tmp/loop.log" 2>&1 &
+# The signal goes once it has sent (a progress line, every 2 s): a slow start (sanitizers) must
+# not meet the signal before the handler.
+timeout 120 "$rilo" replay "$recorded" --to "$job" --loop --rate 500 >"$tmp/loop.log" 2>&1 &
 loop=$!
 pids+=("$loop")
-sleep 2
+for _ in $(seq 1 600); do
+  grep -q "^replay: [1-9][0-9]* sent" "$tmp/loop.log" && break
+  sleep 0.1
+done
 kill -INT "$loop"
 finishes "$loop" 30
 [ "$code" -eq 130 ] && ok || bad "looping replay after SIGINT exited $code: $(cat "$tmp/loop.log")"
-grep -q "^replay: [1-9][0-9]* sent" "$tmp/loop.log" && ok || bad "no count: $(cat "$tmp/loop.log")"
+# The final count (after the log's own line), not only a progress line.
+grep -A1 "^$recorded: [0-9]* trajectories" "$tmp/loop.log" | grep -q "^replay: [1-9][0-9]* sent" &&
+  ok || bad "no final count: $(cat "$tmp/loop.log")"
+grep -q "replay stopped by a signal" "$tmp/loop.log" && ok || bad "no stop said: $(cat "$tmp/loop.log")"
 
 kill -INT "$learner" "$disc"
 finishes "$learner" 60
