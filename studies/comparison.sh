@@ -344,6 +344,9 @@ demos_of() {
         fi
       fi
       mv "$demos.tmp" "$demos"
+      local summary
+      summary=$(<"$demos.txt")
+      printf '%s\n' "${summary//"$demos.tmp"/"$demos"}" >"$demos.txt"  # the name it has now
     fi
   ) 9>"$demos.lock" || exit 1
   echo "$demos"

@@ -49,6 +49,7 @@ demos="$tmp/study/demos-grid-f7-a2c-4-way-50.tfrecord"
 "$rilo" log stat "$demos" >"$tmp/stat.out" 2>&1 && grep -q "rilo demos --expert $tmp/experts/grid-f-4-way" \
   "$tmp/stat.out" && ok || bad "the demos are not the trained expert's: $(cat "$tmp/stat.out")"
 grep -q '^success rate' "$demos.txt" && ok || bad "no summary of the demos: $(cat "$demos.txt")"
+grep -q "^wrote $demos: 50 " "$demos.txt" && ok || bad "the summary names another file: $(cat "$demos.txt")"
 # The toy expert is far from the target, and the study says so.
 grep -q "warning: the grid-f 4-way expert ($tmp/experts/grid-f-4-way) reached the goal in only" \
   "$tmp/study.out" && ok || bad "no warning of a weak expert: $(cat "$tmp/study.out")"
