@@ -71,6 +71,11 @@ for map in $(cut -f2 "$work/cells" | sort -u); do
         seen[$3] = 1
       }
       END {
+        # The fewest and most seeds behind one bar, for the title (before the table reads n[]
+        # for the cells that have not run, which adds them).
+        few = 0; most = 0
+        for (k in n) { if (few == 0 || n[k] < few) few = n[k]; if (n[k] > most) most = n[k] }
+        print few, most >seeds_file
         for (l = 1; l <= nl; l++) {
           if (!(ls[l] in seen)) continue
           line = ls[l]
@@ -80,13 +85,15 @@ for map in $(cut -f2 "$work/cells" | sort -u); do
           }
           print line
         }
-      }' "$work/cells" >"$work/bars"
-    seeds=$(awk -F'\t' -v map="$map" -v expert="$expert" '$2 == map && $12 == expert {print $6}' "$work/cells" | sort -u | wc -l)
+      }' seeds_file="$work/seeds" "$work/cells" >"$work/bars"
+    read -r few most <"$work/seeds"
+    seeds="$most seed(s) per bar"
+    [ "$few" = "$most" ] || seeds="$few to $most seeds per bar"
     png="$out/$prefix-bars-$map-$tag.png"
     {
       echo "set terminal pngcairo size 1100,420 font 'sans,10'"
       echo "set output '$png'"
-      echo "set title \"$map, ${expert/:/ } expert${title:+, $title}: evaluation success (bars: mean over seeds, $seeds seed(s); error bars: lowest to highest seed)\""
+      echo "set title \"$map, ${expert/:/ } expert${title:+, $title}: evaluation success (bars: mean over seeds, $seeds; error bars: lowest to highest seed)\""
       echo "set style data histograms"
       echo "set style histogram errorbars gap 2 lw 1"
       echo "set style fill solid 1.0 border rgb '#333333'"
