@@ -295,6 +295,13 @@ expert_of() {
     echo "$folder"
     return
   fi
+  # A kept config whose snapshot stayed behind (git keeps only configs: studies/kept/README.md).
+  if [ -f "$folder/config.pbtxt" ] && [ ! -f "$folder/metrics.csv" ]; then
+    echo "comparison.sh: $folder holds config.pbtxt but no policy.pb (a kept expert without" \
+      "its snapshot): copy the snapshot in (cp EXPERT_RUN/policy.pb $folder/), or train the" \
+      "expert into another --expert-runs" >&2
+    exit 2
+  fi
   mkdir -p "$expert_runs"
   (
     flock 9

@@ -83,6 +83,19 @@ cp "$tmp/experts/grid-f-4-way/policy.pb" "$tmp/experts/grid-f-4-way/config.pbtxt
   "$rilo" log stat "$tmp/kept-study/demos-grid-f7-a2c-4-way-50.tfrecord" 2>&1 |
   grep -q "rilo demos --expert $tmp/kept/grid-f-4-way" && ok || bad "the kept expert: $(cat "$tmp/kept.out")"
 
+# A kept expert's config without its snapshot (git holds only configs) is refused by name,
+# before anything trains into the kept folder.
+mkdir -p "$tmp/configs-only/grid-f-4-way"
+cp "$tmp/experts/grid-f-4-way/config.pbtxt" "$tmp/configs-only/grid-f-4-way/"
+if "$repo/studies/comparison.sh" "${study[@]}" --expert-runs "$tmp/configs-only" --methods csd \
+  --runs "$tmp/configs-only-study" >"$tmp/configs-only.out" 2>&1; then
+  bad "a kept config without policy.pb was accepted"
+else
+  grep -q "$tmp/configs-only/grid-f-4-way holds config.pbtxt but no policy.pb" "$tmp/configs-only.out" &&
+    [ "$(ls "$tmp/configs-only/grid-f-4-way")" = config.pbtxt ] && ok ||
+    bad "config without policy.pb: $(cat "$tmp/configs-only.out"; ls "$tmp/configs-only/grid-f-4-way")"
+fi
+
 # A stopped imitation cell resumes when --runs is relative (to the repository, where the
 # script works): the config holds the demos' absolute path.
 rel=$(realpath --relative-to="$repo" "$tmp/relative")
