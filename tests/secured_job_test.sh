@@ -13,7 +13,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
 
-# config KEYS PORT: a small job over tcp loopback at PORT and PORT+1, secured with KEYS.
+# config KEYS PORT [PEER_TIMEOUT_S]: a small job over tcp loopback at PORT and PORT+1,
+# secured with KEYS; its roles give up on a silent peer after PEER_TIMEOUT_S (default 6).
 config() {
   cat <<CONFIG
 env: "grid-f" moves: "king" size: 7 channels: 4 hidden: 16 batch_episodes: 8 envs_per_actor: 8
@@ -21,7 +22,7 @@ deployment {
   trajectories: "tcp://127.0.0.1:$2"
   weights: "tcp://127.0.0.1:$(($2 + 1))"
   curve_keys: "$1"
-  peer_timeout_s: 6
+  peer_timeout_s: ${3:-6}
 }
 CONFIG
 }
@@ -83,8 +84,10 @@ expect_fail "no-such-keys/server.key" learner --config "$tmp/nokeys.pbtxt" --out
 [ ! -e "$tmp/nokeys" ] && ok || bad "a refused learner made its folder"
 expect_fail "no-such-keys/clients/actor.key" actor --config "$tmp/nokeys.pbtxt" --out "$tmp/nokeys" --id 0
 
-# Replay into a secured job with the job's replay key (from the run's config).
-"$rilo" learner --config "$tmp/job.pbtxt" --out "$tmp/replayed" --steps 100000 --quiet \
+# Replay into a secured job with the job's replay key (from the run's config). Its learner
+# waits 60 s for the replay's first episode: a slow start (sanitizers) is no lost peer.
+config "$tmp/keys" "$port" 60 >"$tmp/replayed.pbtxt"
+"$rilo" learner --config "$tmp/replayed.pbtxt" --out "$tmp/replayed" --steps 100000 --quiet \
   >"$tmp/replayed.log" 2>&1 &
 learner=$!
 pids+=("$learner")
@@ -92,7 +95,7 @@ for _ in $(seq 100); do [ -f "$tmp/replayed/config.pbtxt" ] && break; sleep 0.1;
 out=$(timeout 120 "$rilo" replay "$tmp/job/records/learner_trajectories-000000.tfrecord" \
   --to "$tmp/replayed" --quiet 2>&1)
 code=$?
-[ "$code" -eq 0 ] && ok || bad "secured replay exited $code: $out"
+[ "$code" -eq 0 ] && ok || bad "secured replay exited $code: $out; the learner: $(cat "$tmp/replayed.log")"
 grep -q "^replay: \([0-9]*\) sent .* \1 confirmed by the learner" <<<"$out" && ok ||
   bad "secured replay not confirmed: $out"
 # rilo status --endpoint on a secured job: with the job's keys it sees the learner (and the
