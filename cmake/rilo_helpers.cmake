@@ -45,6 +45,14 @@ function(rilo_sanitizer_environment test)
   if(RILO_SANITIZE)
     set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT
                  "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
+    # Half as long again under ASan: a rilo start takes about 3x as long (`rilo --version`:
+    # 2.8 s against 0.9 s here), the shell tests start it many times, and every step is
+    # slower. A hang still ends at the limit.
+    get_test_property(${test} TIMEOUT timeout)
+    if(timeout)
+      math(EXPR timeout "${timeout} * 3 / 2")
+      set_tests_properties(${test} PROPERTIES TIMEOUT ${timeout})
+    endif()
   endif()
 endfunction()
 

@@ -11,6 +11,11 @@ add_test(NAME cli_test
                  ${PROJECT_SOURCE_DIR}/proto ${RILO_SYSTEM_PYTHON})
 set_tests_properties(cli_test PROPERTIES TIMEOUT 600)
 rilo_sanitizer_environment(cli_test)
+add_test(NAME train_cli_test
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh $<TARGET_FILE:rilo>
+                 ${PROJECT_SOURCE_DIR}/proto ${RILO_SYSTEM_PYTHON})
+set_tests_properties(train_cli_test PROPERTIES TIMEOUT 600)
+rilo_sanitizer_environment(train_cli_test)
 
 # The roles as processes over ipc:// (rilo learner / discriminator / actor).
 add_test(NAME role_processes_test

@@ -155,7 +155,11 @@ finishes "$actor" 60
 run="$tmp/kills"
 start actor3 actor --out "$run" --id 0 "${small[@]}"
 actor=$started
-start learner3 learner --out "$run" "${small[@]}" --steps 60000 --checkpoint-every 1 --quiet
+# The budget outlasts the three kills (about 10 s in); under the sanitizers, 3-5x slower, half
+# of it does (30k env steps took 71 s there, checkpointing every update).
+kill_budget=60000
+[ -n "${LSAN_OPTIONS:-}" ] && kill_budget=30000
+start learner3 learner --out "$run" "${small[@]}" --steps "$kill_budget" --checkpoint-every 1 --quiet
 learner=$started
 mid_write=0
 # The first kill waits for the first checkpoint: a slow start (sanitizers) is no run to resume.
@@ -177,7 +181,7 @@ for kill in 1 2 3; do
   grep -q "resuming from" "$tmp/learner3-$kill.log" && ok ||
     bad "resume $kill: $(cat "$tmp/learner3-$kill.log")"
 done
-finishes "$learner" 180
+finishes "$learner" 240
 [ "$code" -eq 0 ] && ok || bad "the learner after three kills exited $code: $(cat "$tmp/learner3-3.log")"
 grep -q "^learner done after" "$tmp/learner3-3.log" && ok || bad "no budget: $(cat "$tmp/learner3-3.log")"
 echo "learner kills: 3, of them $mid_write left a half-written checkpoint behind"
