@@ -86,7 +86,9 @@ ip netns exec "${hosts[2]}" bash -c "$(declare -f reachable); reachable $learner
 . "$here/testing/small_job.sh"
 small_config "$tmp/small.pbtxt"
 small_demos "$tmp/demos.tfrecord"
-job_flags=(--demos "$tmp/demos.tfrecord" --method csd --disc-batch 8 --peer-timeout 5
+# 15 s without a peer ends a role: the joined actors' end after the budget, and long enough
+# for every role of a job to start on a busy machine (5 s was not, beside another test).
+job_flags=(--demos "$tmp/demos.tfrecord" --method csd --disc-batch 8 --peer-timeout 15
   --trajectories-endpoint "tcp://$learner_host:5601" --scored-endpoint "tcp://$learner_host:5602"
   --weights-endpoint "tcp://$learner_host:5603" --bind-host "$learner_host"
   --curve-keys "$tmp/keys")
