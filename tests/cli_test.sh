@@ -9,8 +9,8 @@ rilo=$1
 proto_dir=$2
 python=$3
 here=$(cd "$(dirname "$0")" && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+# shellcheck source=tests/testing/scratch.sh
+. "$here/testing/scratch.sh"
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
 
@@ -57,6 +57,7 @@ grep -q "complete:    yes (500 of 500 requested" <<<"$stat" && ok || bad "log st
 # Ctrl-C on demos: exit 130, a whole log that says it is partial.
 "$rilo" demos --episodes 100000000 --out "$tmp/partial.tfrecord" --quiet >"$tmp/partial.out" 2>&1 &
 pid=$!
+pids+=("$pid")
 for _ in $(seq 1 200); do [ -s "$tmp/partial.tfrecord" ] && break; sleep 0.1; done
 kill -INT "$pid"
 wait "$pid"

@@ -10,8 +10,8 @@ rilo=$1
 proto_dir=$2
 python=$3
 here=$(cd "$(dirname "$0")" && pwd)
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+# shellcheck source=tests/testing/scratch.sh
+. "$here/testing/scratch.sh"
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
 
@@ -141,6 +141,7 @@ grep -q "learned already; nothing to train" <<<"$again" && ok || bad "finished r
 # has one writer: a second train in it is refused with the first one's pid.
 "$rilo" train "${small[@]}" --steps 100000000 --out "$tmp/sigint" --quiet >"$tmp/sigint.log" 2>&1 &
 pid=$!
+pids+=("$pid")
 for _ in $(seq 1 300); do [ -s "$tmp/sigint/metrics.csv" ] && [ "$(wc -l <"$tmp/sigint/metrics.csv")" -gt 3 ] && break; sleep 0.1; done
 expect_fail "in use by another rilo run (pid $pid)" train --resume "$tmp/sigint" --quiet
 expect_fail "in use by another rilo run (pid $pid)" train "${small[@]}" --out "$tmp/sigint" --force --quiet
