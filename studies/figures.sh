@@ -146,7 +146,7 @@ for map in $(cut -f2 "$work/cells" | sort -u); do
       [ -s "$work/curves" ] || continue
       png="$out/$prefix-curves-$map-$tag-$learner.png"
       {
-        echo "set terminal pngcairo size 800,420 font 'sans,10'"
+        echo "set terminal pngcairo size 1000,420 font 'sans,10'"
         echo "set output '$png'"
         echo "set title \"$map, ${expert/:/ } expert, $learner learner${title:+, $title}: training success (mean over seeds)\""
         echo "set datafile missing 'NaN'"
