@@ -91,7 +91,7 @@ for map in $(cut -f2 "$work/cells" | sort -u); do
     [ "$few" = "$most" ] || seeds="$few to $most seeds per bar"
     png="$out/$prefix-bars-$map-$tag.png"
     {
-      echo "set terminal pngcairo size 1100,420 font 'sans,10'"
+      echo "set terminal pngcairo size 1300,420 font 'sans,10'"
       echo "set output '$png'"
       echo "set title \"$map, ${expert/:/ } expert${title:+, $title}: evaluation success (bars: mean over seeds, $seeds; error bars: lowest to highest seed)\""
       echo "set style data histograms"
