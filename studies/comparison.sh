@@ -170,6 +170,13 @@ fi
 for n in "$steps" "$size" "$demos_f" "$demos_p" "$batch_p" "$episodes" "$expert_steps" "$plateau" ${only_cell:+"$only_cell"}; do
   [[ "$n" =~ ^[0-9]+$ ]] || { echo "comparison.sh: '$n' is not a count" >&2; exit 2; }
 done
+for seed in $seeds; do
+  [[ "$seed" =~ ^[0-9]+$ ]] || {
+    echo "comparison.sh: --seeds '$seeds': '$seed' is not a seed; give whole numbers separated by spaces (\"1 2 3\")" >&2
+    exit 2
+  }
+done
+[ -n "${seeds// /}" ] || { echo "comparison.sh: --seeds is empty; give whole numbers separated by spaces (\"1 2 3\")" >&2; exit 2; }
 for se in $se_list; do
   [[ "$se" == off || "$se" == on ]] || { echo "comparison.sh: --se takes off and/or on, not '$se'" >&2; exit 2; }
 done

@@ -117,6 +117,10 @@ fails "--start-cells left-triangle / --wall-rule paper: the trained experts" "${
   --start-cells left-triangle
 fails "unknown move style 'queen'" "${study[@]}" --experts queen
 fails "'lots' is not a count" "${study[@]}" --expert-steps lots
+# A comma list is refused before any cell folder is made (it used to make "...-s2,3").
+fails "--seeds '2,3': '2,3' is not a seed" "${study[@]}" --runs "$tmp/seeds" --seeds 2,3
+[ ! -e "$tmp/seeds" ] && ok || bad "--seeds 2,3 left $(ls "$tmp/seeds")"
+fails "--seeds is empty" "${study[@]}" --seeds " "
 
 # 5. The plateau rule: the window gain on a known curve, then a cell that stops by it or at
 # its cap, and says which.
