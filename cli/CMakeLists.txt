@@ -5,7 +5,7 @@ add_executable(rilo main.cc grid_flags.cc number_flags.cc env_command.cc demos_c
                     status_command.cc keys_command.cc)
 target_include_directories(rilo PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rilo PRIVATE rilo_runner rilo_replay rilo_discriminator rilo_actor rilo_learner rilo_policy_demos rilo_expert rilo_trajectory_log
-                      rilo_env rilo_common CLI11::CLI11)
+                      rilo_doom_env rilo_env rilo_common CLI11::CLI11)
 rilo_target_settings(rilo)
 target_compile_definitions(rilo PRIVATE RILO_VERSION="${PROJECT_VERSION}"
                                         RILO_BUILD_TYPE="${CMAKE_BUILD_TYPE}")

@@ -43,7 +43,9 @@ struct GridFlags {
     return false;
   }
 };
-void AddGridFlags(CLI::App* command, GridFlags* flags);
+// `other_envs`: names --env accepts beside the grids (env show: doom-myway).
+void AddGridFlags(CLI::App* command, GridFlags* flags,
+                  const std::vector<std::string>& other_envs = {});
 // The environment the flags name (not yet validated).
 env::GridConfig GridConfigOf(const GridFlags& flags);
 

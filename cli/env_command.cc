@@ -1,4 +1,5 @@
-// rilo env show: draw one map of an environment as text, and optionally as a PNG.
+// rilo env show: draw one map of an environment as text, and optionally as a PNG; for
+// doom-myway, the player's spawn as text and optionally its view beside the top-down map.
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -6,6 +7,9 @@
 #include "cli/commands.h"
 #include "cli/number_flags.h"
 #include "common/file_util.h"
+#include "env/doom/distance_field.h"
+#include "env/doom/doom_world.h"
+#include "env/doom/picture.h"
 #include "env/grid_world.h"
 #include "env/planner.h"
 #include "env/render.h"
@@ -13,13 +17,46 @@
 namespace rilo::cli {
 namespace {
 
+constexpr const char* kDoomEnv = "doom-myway";
+
 struct EnvShowFlags {
   GridFlags grid;
   uint64_t seed = 1;
   std::string png;
+  std::string spawn = "sparse";  // doom-myway
+  int width = 160;               // doom-myway: the picture's frame
+  int height = 120;
 };
 
+void RunDoomShow(const EnvShowFlags& flags) {
+  env::doom::DoomConfig config;
+  config.spawn = env::doom::ParseSpawnRule(flags.spawn);
+  env::doom::DoomWorld world(config, flags.seed);
+  world.Reset();
+  const env::doom::Level& level = world.level();
+  const env::doom::Pose pose = world.pose();
+  std::printf("%s, %s spawn, seed %llu\n", kDoomEnv, flags.spawn.c_str(),
+              static_cast<unsigned long long>(flags.seed));
+  std::printf(
+      "player at (%.1f, %.1f) facing %.1f deg, sector %d; vest at (%.0f, %.0f); geodesic distance "
+      "to touching it %.0f units; limit %d actions of %d tics (%d tics)\n",
+      pose.position.x(), pose.position.y(), pose.angle, level.SectorAt(pose.position),
+      level.vest.x(), level.vest.y(), world.distances().At(pose.position), world.max_actions(),
+      config.action_repeat, config.timeout_tics);
+  if (!flags.png.empty()) {
+    env::doom::Renderer renderer(level, flags.width, flags.height);
+    const RgbImage image = env::doom::DrawView(level, pose, renderer);
+    WriteStringToFile(flags.png, EncodePng(image));
+    std::printf("wrote %s (%dx%d px: the %dx%d view, enlarged, beside the map)\n",
+                flags.png.c_str(), image.width, image.height, flags.width, flags.height);
+  }
+}
+
 void RunEnvShow(const EnvShowFlags& flags) {
+  if (flags.grid.env == kDoomEnv) {
+    RunDoomShow(flags);
+    return;
+  }
   const env::GridConfig config = GridConfigOf(flags.grid);
   env::GridWorld world(config, flags.seed);
   world.Reset();
@@ -53,13 +90,23 @@ void RunEnvShow(const EnvShowFlags& flags) {
 void AddEnvCommand(CLI::App& app) {
   CLI::App* env_cmd = app.add_subcommand("env", "inspect the environments");
   env_cmd->require_subcommand(1);
-  CLI::App* show = env_cmd->add_subcommand("show", "draw the first map a seed gives");
+  CLI::App* show = env_cmd->add_subcommand(
+      "show", "draw the first map (grids) or spawn (doom-myway) a seed gives");
   auto flags = std::make_shared<EnvShowFlags>();
-  AddGridFlags(show, &flags->grid);
+  AddGridFlags(show, &flags->grid, {kDoomEnv});
   show->add_option("--seed", flags->seed, "random seed of the map")
       ->check(UnsignedIn(0, UINT64_MAX))
       ->capture_default_str();
   show->add_option("--png", flags->png, "also write the map as a PNG picture to this file");
+  show->add_option("--spawn", flags->spawn, "doom-myway: where the player starts")
+      ->check(CLI::IsMember(env::doom::SpawnRuleNames()))
+      ->capture_default_str();
+  show->add_option("--width", flags->width, "doom-myway: the picture's frame width")
+      ->check(IntegerIn(env::doom::kMinFrameSide, env::doom::kMaxFrameSide))
+      ->capture_default_str();
+  show->add_option("--height", flags->height, "doom-myway: the picture's frame height")
+      ->check(IntegerIn(env::doom::kMinFrameSide, env::doom::kMaxFrameSide))
+      ->capture_default_str();
   show->callback([flags] { RunEnvShow(*flags); });
 }
 

@@ -5,9 +5,11 @@
 
 namespace rilo::cli {
 
-void AddGridFlags(CLI::App* command, GridFlags* flags) {
+void AddGridFlags(CLI::App* command, GridFlags* flags, const std::vector<std::string>& other_envs) {
+  std::vector<std::string> envs = env::GridKindNames();
+  envs.insert(envs.end(), other_envs.begin(), other_envs.end());
   flags->options.push_back(command->add_option("--env", flags->env, "environment")
-                               ->check(CLI::IsMember(env::GridKindNames()))
+                               ->check(CLI::IsMember(envs))
                                ->capture_default_str());
   flags->options.push_back(command->add_option("--moves", flags->moves, "move style of the agent")
                                ->check(CLI::IsMember(env::MoveStyleNames()))

@@ -14,3 +14,5 @@ rilo_test(env_test
 # note that their ABI differs under AVX concerns no call across files, and for some template
 # instances it comes without a source line, where the file's pragma cannot silence it.
 set_source_files_properties(planner.cc PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
+
+add_subdirectory(doom)  # the doom-myway environment

@@ -1,6 +1,9 @@
 #include "env/environment.h"
 
+#include <string>
+
 #include "common/check.h"
+#include "common/error.h"
 
 namespace rilo::env {
 
@@ -16,6 +19,16 @@ const char* OutcomeName(Outcome outcome) {
       return "timeout";
   }
   return "?";
+}
+
+std::string_view RewardKindName(RewardKind kind) {
+  return kind == RewardKind::kSparse ? "sparse" : "dense";
+}
+
+RewardKind ParseRewardKind(std::string_view name) {
+  if (name == "sparse") return RewardKind::kSparse;
+  if (name == "dense") return RewardKind::kDense;
+  throw InputError("unknown reward '" + std::string(name) + "'; accepted: sparse, dense");
 }
 
 Environment::Environment(ObservationSpec spec, int num_actions, int max_actions,

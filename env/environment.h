@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 #include "common/rng.h"
 
@@ -22,6 +23,17 @@ enum class Outcome : uint8_t {
 };
 
 const char* OutcomeName(Outcome outcome);
+
+// The reward an environment pays: the task's own, or that plus a shaping toward the goal that
+// only experts train on (grids: DenseRewardParams; doom-myway: DoomConfig.dense_scale).
+enum class RewardKind {
+  kSparse,  // the task's own reward (grids: +1 goal, -1 trap or timeout; doom-myway: +1 vest)
+  kDense,   // sparse plus distance shaping
+};
+
+std::string_view RewardKindName(RewardKind kind);
+// Throws InputError naming the value and the accepted names.
+RewardKind ParseRewardKind(std::string_view name);
 
 struct StepResult {
   float reward = 0.0f;

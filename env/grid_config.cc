@@ -28,16 +28,6 @@ GridKind ParseGridKind(std::string_view name) {
   throw InputError("unknown environment '" + std::string(name) + "'; accepted: grid-f, grid-p");
 }
 
-std::string_view RewardKindName(RewardKind kind) {
-  return kind == RewardKind::kSparse ? "sparse" : "dense";
-}
-
-RewardKind ParseRewardKind(std::string_view name) {
-  if (name == "sparse") return RewardKind::kSparse;
-  if (name == "dense") return RewardKind::kDense;
-  throw InputError("unknown reward '" + std::string(name) + "'; accepted: sparse, dense");
-}
-
 std::string_view StartCellsName(StartCells rule) {
   return rule == StartCells::kPaper ? "paper" : "left-triangle";
 }

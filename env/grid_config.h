@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "env/environment.h"
 #include "env/move_style.h"
 
 namespace rilo::env {
@@ -21,14 +22,6 @@ std::string_view GridKindName(GridKind kind);
 // Throws InputError naming the value and the accepted names.
 GridKind ParseGridKind(std::string_view name);
 const std::vector<std::string>& GridKindNames();
-
-enum class RewardKind {
-  kSparse,  // +1 goal, -1 trap or timeout, 0 otherwise (the task's own reward)
-  kDense,   // sparse plus distance shaping, for training experts (DenseRewardParams)
-};
-
-std::string_view RewardKindName(RewardKind kind);
-RewardKind ParseRewardKind(std::string_view name);
 
 // Where a grid-f episode may start (appendix A: "one of the locations covered by a triangle
 // made out of the three left corners (a total of 30 possible initial locations per goal

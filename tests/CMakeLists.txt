@@ -1,6 +1,6 @@
 # Cross-cutting tests: the environment conformance suite, allocation checks, and end-to-end
 # tests of the `rilo` command with an independent log reader.
-rilo_test(env_conformance_test SRCS env_conformance_test.cc DEPS rilo_env)
+rilo_test(env_conformance_test SRCS env_conformance_test.cc DEPS rilo_env rilo_doom_env)
 rilo_test(env_no_alloc_test SRCS env_no_alloc_test.cc DEPS rilo_env)
 
 # The independent reader needs Debian's python3 with python3-protobuf (installed by

@@ -119,6 +119,17 @@ grep -q "knight moves, 13x13" <<<"$show" && ok || bad "env show: $show"
 [ "$(head -c 8 "$tmp/map.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] && ok \
   || bad "env show --png wrote no PNG"
 expect_ok env show --env grid-p --moves 16-way --seed 3
+# doom-myway: the sparse spawn, and its view beside the map (672x294: the 160x120 frame
+# doubled and the level at a third, with margins).
+show=$("$rilo" env show --env doom-myway --seed 2 --png "$tmp/doom.png")
+grep -q "doom-myway, sparse spawn, seed 2" <<<"$show" && grep -q "player at (240.0, -176.0)" <<<"$show" &&
+  grep -q "limit 525 actions of 4 tics" <<<"$show" && ok || bad "env show doom-myway: $show"
+[ "$(head -c 24 "$tmp/doom.png" | od -An -tx1 -j16 | tr -d ' \n')" = "000002a000000126" ] && ok ||
+  bad "env show doom-myway --png: not a 672x294 PNG"
+expect_ok env show --env doom-myway --spawn dense --seed 5 --width 64 --height 48 --png "$tmp/doom2.png"
+expect_fail "far" env show --env doom-myway --spawn far
+expect_fail "--width" env show --env doom-myway --width 4
+expect_fail "doom-myway" demos --env doom-myway --out "$tmp/x.tfrecord"  # not yet
 
 # The top level: help, version, the exit codes.
 "$rilo" help | grep -q "train" && ok || bad "rilo help lists no commands"

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "env/doom/doom_world.h"
 #include "env/grid_world.h"
 #include "env/planner.h"
 
@@ -225,6 +226,102 @@ std::vector<Case> AllCases() {
 
 INSTANTIATE_TEST_SUITE_P(AllGridWorlds, EnvConformanceTest, ::testing::ValuesIn(AllCases()),
                          CaseName);
+
+// doom-myway under every action space, spawn rule and reward.
+struct DoomCase {
+  doom::ActionSpace actions;
+  doom::SpawnRule spawn;
+  RewardKind reward;
+};
+
+std::string DoomCaseName(const ::testing::TestParamInfo<DoomCase>& info) {
+  std::string name = std::string(doom::ActionSpaceName(info.param.actions)) + "_" +
+                     std::string(doom::SpawnRuleName(info.param.spawn)) + "_" +
+                     std::string(RewardKindName(info.param.reward));
+  for (char& c : name) {
+    if (c == '-') c = '_';
+  }
+  return name;
+}
+
+class DoomConformanceTest : public ::testing::TestWithParam<DoomCase> {
+ protected:
+  doom::DoomConfig Config() const {
+    doom::DoomConfig c;
+    c.actions = GetParam().actions;
+    c.spawn = GetParam().spawn;
+    c.reward = GetParam().reward;
+    c.frame_stack = 2;
+    return c;
+  }
+};
+
+// Random episodes keep the contract: observations in [0, 1], rewards finite and of the
+// reward's kind, +1 only at the vest (which the player then touches), episodes that end by
+// the vest or at exactly timeout_tics, never more actions than max_actions(), and the player
+// where it fits.
+TEST_P(DoomConformanceTest, RandomRolloutsKeepTheContract) {
+  doom::DoomWorld world(Config(), 123);
+  const ObservationSpec spec = world.observation_spec();
+  EXPECT_EQ(spec.channels, 6);
+  EXPECT_EQ(spec.num_features, 0);
+  EXPECT_EQ(world.num_actions(), static_cast<int>(doom::ActionButtons(GetParam().actions).size()));
+  std::vector<float> map(spec.map_floats());
+  Rng rng(9);
+  for (int episode = 0; episode < 3; ++episode) {
+    world.Reset();
+    ASSERT_EQ(world.steps(), 0);
+    ASSERT_EQ(world.tics(), 0);
+    StepResult r;
+    do {
+      world.WriteObservation(map.data(), nullptr);
+      for (float v : map) ASSERT_TRUE(v >= 0.0f && v <= 1.0f);
+      r = world.Step(static_cast<int>(rng.Uniform(static_cast<uint32_t>(world.num_actions()))));
+      ASSERT_TRUE(std::isfinite(r.reward));
+      ASSERT_FALSE(world.level().BoxHitsWall(world.player().position));
+      const bool at_vest = world.level().TouchesVest(world.player().position);
+      ASSERT_EQ(r.outcome == Outcome::kGoal, at_vest);
+      if (GetParam().reward == RewardKind::kSparse) {
+        ASSERT_EQ(r.reward, at_vest ? 1.0f : 0.0f);
+      } else {
+        // Shaping is at most a step's walk (4 tics of at most 8.4 units) over the scale.
+        ASSERT_LE(std::fabs(r.reward - (at_vest ? 1.0f : 0.0f)), 4 * 8.4 / 1000.0 + 1e-6);
+      }
+      ASSERT_LE(world.steps(), world.max_actions());
+    } while (!r.done());
+    if (r.outcome == Outcome::kTimeout) {
+      ASSERT_EQ(world.tics(), world.config().timeout_tics);
+    }
+  }
+}
+
+TEST_P(DoomConformanceTest, SameSeedGivesIdenticalBytesOtherSeedsDiffer) {
+  doom::DoomWorld a(Config());
+  doom::DoomWorld b(Config());
+  // 600 steps: at least one whole episode (a random walk times out at 525) and the next
+  // one's spawn draw.
+  const std::string first = Rollout(a, 77, 600);
+  EXPECT_EQ(first, Rollout(b, 77, 600));
+  EXPECT_EQ(first, Rollout(a, 77, 600));
+  EXPECT_NE(first, Rollout(b, 78, 600));
+}
+
+std::vector<DoomCase> AllDoomCases() {
+  std::vector<DoomCase> cases;
+  for (doom::ActionSpace actions :
+       {doom::ActionSpace::kSingle, doom::ActionSpace::kMulti, doom::ActionSpace::kRight}) {
+    for (doom::SpawnRule spawn :
+         {doom::SpawnRule::kDense, doom::SpawnRule::kSparse, doom::SpawnRule::kVerySparse}) {
+      for (RewardKind reward : {RewardKind::kSparse, RewardKind::kDense}) {
+        cases.push_back({actions, spawn, reward});
+      }
+    }
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(DoomMyway, DoomConformanceTest, ::testing::ValuesIn(AllDoomCases()),
+                         DoomCaseName);
 
 }  // namespace
 }  // namespace rilo::env
