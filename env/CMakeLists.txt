@@ -7,7 +7,7 @@ rilo_library(rilo_env
   DEPS rilo_common)
 
 rilo_test(env_test
-  SRCS grid_world_test.cc map_generator_test.cc move_style_test.cc planner_test.cc
+  SRCS grid_observation_test.cc grid_world_test.cc map_generator_test.cc move_style_test.cc planner_test.cc
   DEPS rilo_env)
 
 # planner.cc passes 32-byte board vectors between functions of internal linkage only; GCC's

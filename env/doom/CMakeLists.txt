@@ -12,12 +12,12 @@ endforeach()
 configure_file(${RILO_DOOM_DATA}/level_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/level_data.cc @ONLY)
 
 rilo_library(rilo_doom_env
-  SRCS distance_field.cc doom_config.cc doom_world.cc level.cc picture.cc player.cc renderer.cc
+  SRCS distance_field.cc doom_config.cc doom_observation.cc doom_world.cc level.cc picture.cc player.cc renderer.cc
        ${CMAKE_CURRENT_BINARY_DIR}/level_data.cc
   DEPS rilo_env rilo_common Eigen3::Eigen)
 
 rilo_test(doom_env_test
-  SRCS distance_field_test.cc doom_world_test.cc level_test.cc player_test.cc renderer_test.cc
+  SRCS distance_field_test.cc doom_observation_test.cc doom_world_test.cc level_test.cc player_test.cc renderer_test.cc
   DEPS rilo_doom_env)
 # The renderer's fill loop vectorizes at -O3 only (renderer.cc, Renderer::Fill).
 set_source_files_properties(renderer.cc PROPERTIES COMPILE_OPTIONS "-O3")

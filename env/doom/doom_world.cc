@@ -22,10 +22,6 @@ const DoomConfig& Checked(const DoomConfig& config) {
 
 }  // namespace
 
-ObservationSpec DoomObservationSpec(const DoomConfig& config) {
-  return {(config.grey ? 1 : 3) * config.frame_stack, config.frame_height, config.frame_width, 0};
-}
-
 DoomWorld::DoomWorld(const DoomConfig& config, uint64_t seed)
     : DoomWorld(Checked(config), seed, Validated{}) {}
 
@@ -95,7 +91,8 @@ void DoomWorld::StartAt(const Pose& pose) {
 }
 
 void DoomWorld::PushFrame() {
-  renderer_.Render(pose(), &frames_[static_cast<size_t>(newest_) * frame_bytes_]);
+  // From the pose as a log keeps it, so that DoomObservationCodec rebuilds these bytes.
+  renderer_.Render(RecordedPose(pose()), &frames_[static_cast<size_t>(newest_) * frame_bytes_]);
 }
 
 StepResult DoomWorld::DoStep(int action) {
@@ -125,22 +122,11 @@ StepResult DoomWorld::DoStep(int action) {
 
 void DoomWorld::WriteObservation(float* map, float* /*features*/) const {
   const size_t pixels = static_cast<size_t>(config_.frame_width) * config_.frame_height;
-  constexpr float kScale = 1.0f / 255.0f;
+  const size_t planes = config_.grey ? 1 : 3;
   for (int k = 0; k < config_.frame_stack; ++k) {
     const int slot = (newest_ + 1 + k) % config_.frame_stack;  // oldest first
-    const uint8_t* frame = &frames_[static_cast<size_t>(slot) * frame_bytes_];
-    if (config_.grey) {
-      float* plane = map + static_cast<size_t>(k) * pixels;
-      for (size_t p = 0; p < pixels; ++p) {
-        const uint8_t* px = frame + p * 3;
-        plane[p] = (0.299f * px[0] + 0.587f * px[1] + 0.114f * px[2]) * kScale;
-      }
-    } else {
-      float* planes = map + static_cast<size_t>(k) * 3 * pixels;
-      for (size_t p = 0; p < pixels; ++p) {
-        for (size_t c = 0; c < 3; ++c) planes[c * pixels + p] = frame[p * 3 + c] * kScale;
-      }
-    }
+    WriteFramePlanes(&frames_[static_cast<size_t>(slot) * frame_bytes_], pixels, config_.grey,
+                     map + static_cast<size_t>(k) * planes * pixels);
   }
 }
 

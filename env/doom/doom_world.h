@@ -12,14 +12,13 @@
 
 #include "env/doom/distance_field.h"
 #include "env/doom/doom_config.h"
+#include "env/doom/doom_observation.h"
 #include "env/doom/level.h"
 #include "env/doom/player.h"
 #include "env/doom/renderer.h"
 #include "env/environment.h"
 
 namespace rilo::env::doom {
-
-ObservationSpec DoomObservationSpec(const DoomConfig& config);
 
 class DoomWorld final : public Environment {
  public:
