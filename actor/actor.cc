@@ -7,6 +7,7 @@
 
 #include "common/check.h"
 #include "common/error.h"
+#include "env/observation_codec.h"
 #include "model/policy_network.h"
 #include "model/weights.h"
 #include "trajectory_log/trajectory_log.h"
@@ -33,7 +34,7 @@ model::PolicyNetworkConfig NetworkConfigFor(const env::GridConfig& env,
   const env::ObservationSpec spec = env::GridObservationSpec(valid);
   sizes.height = spec.height;
   sizes.width = spec.width;
-  sizes.num_features = spec.num_features + 1;  // (x, y) and the tau bit
+  sizes.num_features = env::PolicyFeatures(spec);  // (x, y) and the tau bit
   sizes.num_actions = env::NumActions(valid.moves);
   return sizes;
 }
@@ -54,7 +55,7 @@ Actor::Actor(const ActorConfig& config, const model::PolicyNetworkConfig& networ
   impl_ = std::make_unique<Impl>(network);
   impl_->net->eval();
   const env::ObservationSpec spec = env::GridObservationSpec(config_.env);
-  RILO_CHECK_EQ(network.num_features, spec.num_features + 1);
+  RILO_CHECK_EQ(network.num_features, env::PolicyFeatures(spec));
   RILO_CHECK_EQ(network.num_actions, env::NumActions(config_.env.moves));
   const int n = config_.num_envs;
   impl_->maps = torch::zeros({n, spec.height, spec.width});
@@ -117,9 +118,10 @@ void Actor::Step(std::vector<TrajectoryMessage>* finished) {
   float* features = impl_->features.data_ptr<float>();
   const size_t map_floats = static_cast<size_t>(impl_->maps[0].numel());
   const int64_t f = impl_->features.size(1);
+  const int64_t tau = env::TauFeature(envs_[0]->observation_spec());
   for (int i = 0; i < n; ++i) {
     envs_[i]->WriteObservation(maps + i * map_floats, features + i * f);
-    features[i * f + f - 1] = running_[i].trajectory().tau() ? 1.0f : 0.0f;
+    features[i * f + tau] = running_[i].trajectory().tau() ? 1.0f : 0.0f;
   }
   torch::Tensor probs;
   {

@@ -3,12 +3,14 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/commands.h"
 #include "cli/number_flags.h"
 #include "common/file_util.h"
 #include "env/doom/distance_field.h"
 #include "env/doom/doom_world.h"
+#include "env/doom/geodesic_agent.h"
 #include "env/doom/picture.h"
 #include "env/grid_world.h"
 #include "env/planner.h"
@@ -24,13 +26,16 @@ struct EnvShowFlags {
   uint64_t seed = 1;
   std::string png;
   std::string spawn = "sparse";  // doom-myway
-  int width = 160;               // doom-myway: the picture's frame
+  std::string actions = "single";
+  std::string episode_png;
+  int width = 160;  // doom-myway: the picture's frame
   int height = 120;
 };
 
 void RunDoomShow(const EnvShowFlags& flags) {
   env::doom::DoomConfig config;
   config.spawn = env::doom::ParseSpawnRule(flags.spawn);
+  config.actions = env::doom::ParseActionSpace(flags.actions);
   env::doom::DoomWorld world(config, flags.seed);
   world.Reset();
   const env::doom::Level& level = world.level();
@@ -49,6 +54,26 @@ void RunDoomShow(const EnvShowFlags& flags) {
     WriteStringToFile(flags.png, EncodePng(image));
     std::printf("wrote %s (%dx%d px: the %dx%d view, enlarged, beside the map)\n",
                 flags.png.c_str(), image.width, image.height, flags.width, flags.height);
+  }
+  if (!flags.episode_png.empty()) {
+    // The geodesic agent's episode from this spawn: what a person can watch until a trained
+    // doom-myway policy can be drawn the same way.
+    std::vector<env::doom::Pose> poses{pose};
+    double walked = 0.0;
+    env::StepResult r;
+    while (!r.done()) {
+      r = world.Step(env::doom::GeodesicAction(world));
+      walked += (world.pose().position - poses.back().position).norm();
+      poses.push_back(world.pose());
+    }
+    std::printf("geodesic agent (%s actions): %s after %d actions (%d tics), %.0f units walked\n",
+                flags.actions.c_str(), env::OutcomeName(r.outcome), world.steps(), world.tics(),
+                walked);
+    env::doom::Renderer renderer(level, flags.width, flags.height);
+    const RgbImage image = env::doom::DrawEpisode(level, poses, renderer);
+    WriteStringToFile(flags.episode_png, EncodePng(image));
+    std::printf("wrote %s (%dx%d px: the path on the map, then every 8th frame and the last)\n",
+                flags.episode_png.c_str(), image.width, image.height);
   }
 }
 
@@ -101,6 +126,13 @@ void AddEnvCommand(CLI::App& app) {
   show->add_option("--spawn", flags->spawn, "doom-myway: where the player starts")
       ->check(CLI::IsMember(env::doom::SpawnRuleNames()))
       ->capture_default_str();
+  show->add_option("--actions", flags->actions,
+                   "doom-myway: the action space (single, multi, right)")
+      ->check(CLI::IsMember(env::doom::ActionSpaceNames()))
+      ->capture_default_str();
+  show->add_option("--episode-png", flags->episode_png,
+                   "doom-myway: also write the geodesic agent's episode from the spawn (path and "
+                   "frames) as a PNG");
   show->add_option("--width", flags->width, "doom-myway: the picture's frame width")
       ->check(IntegerIn(env::doom::kMinFrameSide, env::doom::kMaxFrameSide))
       ->capture_default_str();

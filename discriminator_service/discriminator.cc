@@ -10,10 +10,11 @@
 #include "common/shard_pool.h"
 #include "discriminator_service/discriminator_network.h"
 #include "env/grid_map.h"
-#include "env/grid_observation.h"
+#include "env/grid_observation_codec.h"
 #include "model/fused_adam.h"
 #include "model/replicas.h"
 #include "model/weights.h"
+#include "trajectory_log/state_record.h"
 #include "trajectory_log/trajectory_log.h"
 
 namespace rilo::discriminator {
@@ -33,23 +34,9 @@ DiscriminatorNetworkConfig NetworkConfigOf(const env::ObservationSpec& spec,
   return c;
 }
 
-// Checks what scoring relies on: the layout is the run's map size, every position lies on it.
-void CheckStates(const Trajectory& t, const env::GridConfig& env) {
-  const int64_t cells = int64_t{t.layout().width()} * t.layout().height();
-  if (t.layout().width() != env.size || t.layout().height() != env.size ||
-      static_cast<int64_t>(t.layout().cells().size()) != cells) {
-    throw InputError("trajectory layout is " + std::to_string(t.layout().width()) + "x" +
-                     std::to_string(t.layout().height()) + " with " +
-                     std::to_string(t.layout().cells().size()) + " cells; the run's maps are " +
-                     std::to_string(env.size) + "x" + std::to_string(env.size));
-  }
-  if (t.positions_size() < 1) throw InputError("trajectory has no states");
-  for (int i = 0; i < t.positions_size(); ++i) {
-    if (t.positions(i) < 0 || t.positions(i) >= cells) {
-      throw InputError("trajectory state " + std::to_string(i) + " is at cell " +
-                       std::to_string(t.positions(i)) + ", outside the map");
-    }
-  }
+// Checks what scoring relies on, by the environment's codec: the states fit the run's env.
+void CheckStates(const Trajectory& t, const env::ObservationCodec& codec) {
+  codec.Check(trajlog::StateRecordOf(t));
 }
 
 }  // namespace
@@ -140,44 +127,40 @@ torch::Tensor Concatenated(const std::vector<ShardPart>& parts, torch::Tensor Sh
 struct Discriminator::Impl {
   Impl(const env::GridConfig& grid, const DiscriminatorConfig& config)
       : env(grid),
-        encoder(grid),
-        spec(encoder.spec()),
-        net(NetworkConfigOf(encoder.spec(), config)),
+        codec(std::make_unique<env::GridObservationCodec>(grid)),
+        spec(codec->spec()),
+        net(NetworkConfigOf(spec, config)),
         optimizer(net->parameters(), torch::optim::AdamOptions(config.learning_rate)),
         pool(config.compute_threads, "rilo-disc") {
     for (int s = 1; s < config.compute_threads; ++s) {
-      replicas.emplace_back(NetworkConfigOf(encoder.spec(), config));
-      shard_encoders.emplace_back(grid);
+      replicas.emplace_back(NetworkConfigOf(spec, config));
+      shard_codecs.push_back(std::make_unique<env::GridObservationCodec>(grid));
     }
   }
 
-  // Shard 0 computes on the master, shard s > 0 on replica s - 1, each with its own encoder.
+  // Shard 0 computes on the master, shard s > 0 on replica s - 1, each with its own codec.
   DiscriminatorNetworkImpl& NetOf(int shard) {
     return shard == 0 ? *net : *replicas[static_cast<size_t>(shard - 1)];
   }
-  env::GridObservationEncoder& EncoderOf(int shard) {
-    return shard == 0 ? encoder : shard_encoders[static_cast<size_t>(shard - 1)];
+  env::ObservationCodec& ObservationsOf(int shard) {
+    return shard == 0 ? *codec : *shard_codecs[static_cast<size_t>(shard - 1)];
   }
 
   // Observations of every state of `t`, written at row `at` of maps [N, H, W] / features [N, F].
   void Write(const Trajectory& t, int64_t at, float* maps, float* features,
-             env::GridObservationEncoder& observations) {
-    const env::GridMap map =
-        env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
-    observations.SetMap(map);
+             env::ObservationCodec& observations) {
+    const int states = observations.Begin(trajlog::StateRecordOf(t));
     const auto map_floats = static_cast<int64_t>(spec.map_floats());
     const int64_t f = spec.num_features;
-    for (int i = 0; i < t.positions_size(); ++i) {
-      const int cell = t.positions(i);
-      observations.Write(cell / map.width, cell % map.width, maps + (at + i) * map_floats,
-                         features + (at + i) * f);
+    for (int i = 0; i < states; ++i) {
+      observations.Write(i, maps + (at + i) * map_floats, features + (at + i) * f);
     }
   }
 
   // `d`'s logits for the pairs of `batch`, in order (each state embedded once). Each shard
-  // thread encodes with an encoder of its own (the encoder's map is per call).
+  // thread encodes with a codec of its own (a codec's trajectory is per call).
   torch::Tensor Logits(DiscriminatorNetworkImpl& d, const PairBatch& batch,
-                       env::GridObservationEncoder& observations) {
+                       env::ObservationCodec& observations) {
     const int64_t n = batch.rows();
     torch::Tensor maps = torch::zeros({n, spec.height, spec.width});
     torch::Tensor features = torch::zeros({n, spec.num_features});
@@ -190,12 +173,12 @@ struct Discriminator::Impl {
   }
 
   env::GridConfig env;
-  env::GridObservationEncoder encoder;
+  std::unique_ptr<env::ObservationCodec> codec;  // D never sees tau
   env::ObservationSpec spec;
   DiscriminatorNetwork net;
   model::FusedAdam optimizer;
   std::vector<DiscriminatorNetwork> replicas;  // shards 1 ...: copies taken at each update
-  std::vector<env::GridObservationEncoder> shard_encoders;
+  std::vector<std::unique_ptr<env::ObservationCodec>> shard_codecs;
   ShardPool pool;
 };
 
@@ -204,9 +187,9 @@ Discriminator::Discriminator(const env::GridConfig& env, const DiscriminatorConf
     : config_(config), demos_(std::move(expert_demos)), rng_(DeriveSeed(config.seed, 0)) {
   ValidateDiscriminatorConfig(config_);
   if (demos_.empty()) throw InputError("the discriminator needs at least one expert demo");
-  for (const Trajectory& t : demos_) CheckStates(t, env);
   torch::manual_seed(config_.seed);
   impl_ = std::make_unique<Impl>(env, config_);
+  for (const Trajectory& t : demos_) CheckStates(t, *impl_->codec);
 }
 
 Discriminator::Discriminator(const env::GridConfig& env, const DiscriminatorConfig& config,
@@ -223,7 +206,7 @@ std::unique_ptr<Discriminator> Discriminator::ForScoring(const env::GridConfig& 
 
 Discriminator::~Discriminator() = default;
 
-void Discriminator::CheckTrajectory(const Trajectory& t) const { CheckStates(t, impl_->env); }
+void Discriminator::CheckTrajectory(const Trajectory& t) const { CheckStates(t, *impl_->codec); }
 
 ScoreMetrics Discriminator::ScoreAndTrain(std::vector<TrajectoryMessage>* batch) {
   return Update(batch, /*score=*/true, /*train=*/true);
@@ -335,7 +318,7 @@ ScoreMetrics Discriminator::Update(std::vector<TrajectoryMessage>* batch, bool s
   impl_->pool.Run([&](int sh) {
     ShardPart& part = parts[static_cast<size_t>(sh)];
     DiscriminatorNetworkImpl& d = impl_->NetOf(sh);
-    env::GridObservationEncoder& observations = impl_->EncoderOf(sh);
+    env::ObservationCodec& observations = impl_->ObservationsOf(sh);
     d.train();
     if (!part.scored_only.empty()) {
       torch::NoGradGuard no_grad;
@@ -431,7 +414,7 @@ std::vector<double> Discriminator::PairProbabilities(const Trajectory& trajector
       BuildPairs(config_.method, trajectory.positions_size(), config_.pairs, rng);
   PairBatch one;
   one.Add(&trajectory, pairs);
-  const torch::Tensor p = torch::sigmoid(impl_->Logits(*impl_->net, one, impl_->encoder))
+  const torch::Tensor p = torch::sigmoid(impl_->Logits(*impl_->net, one, *impl_->codec))
                               .to(torch::kFloat64)
                               .contiguous();
   return {p.data_ptr<double>(), p.data_ptr<double>() + p.numel()};

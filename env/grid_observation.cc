@@ -1,9 +1,6 @@
 #include "env/grid_observation.h"
 
 #include <cstring>
-#include <string>
-
-#include "common/error.h"
 
 namespace rilo::env {
 namespace {
@@ -62,34 +59,6 @@ void GridObservationEncoder::Write(int row, int col, float* map, float* features
   }
   features[0] = (static_cast<float>(col) + 0.5f) / static_cast<float>(width_);
   features[1] = (static_cast<float>(row) + 0.5f) / static_cast<float>(height_);
-}
-
-GridObservationCodec::GridObservationCodec(const GridConfig& config)
-    : ObservationCodec(GridObservationSpec(config)), encoder_(config), size_(config.size) {}
-
-int GridObservationCodec::Begin(const StateRecord& states) {
-  if (states.layout_width != size_ || states.layout_height != size_) {
-    throw InputError("trajectory layout " + std::to_string(states.layout_width) + "x" +
-                     std::to_string(states.layout_height) + " does not fit the grid's " +
-                     std::to_string(size_) + "x" + std::to_string(size_));
-  }
-  if (!states.poses.empty()) throw InputError("a grid trajectory carries doom-myway poses");
-  if (states.positions.empty()) throw InputError("a grid trajectory without states");
-  encoder_.SetMap(DecodeCells(states.layout_width, states.layout_height, states.layout_cells));
-  const int cells = size_ * size_;
-  for (const int32_t cell : states.positions) {
-    if (cell < 0 || cell >= cells) {
-      throw InputError("trajectory position " + std::to_string(cell) + " outside the grid");
-    }
-  }
-  width_ = states.layout_width;
-  positions_ = states.positions;
-  return static_cast<int>(positions_.size());
-}
-
-void GridObservationCodec::Write(int s, float* map, float* features) {
-  const int cell = positions_[static_cast<size_t>(s)];
-  encoder_.Write(cell / width_, cell % width_, map, features);
 }
 
 }  // namespace rilo::env

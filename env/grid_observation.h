@@ -12,7 +12,6 @@
 #include "env/environment.h"
 #include "env/grid_config.h"
 #include "env/grid_map.h"
-#include "env/observation_codec.h"
 
 namespace rilo::env {
 
@@ -40,24 +39,6 @@ class GridObservationEncoder {
   int height_ = 0;
   // The map in the paper's encoding, without the agent; 16 floats of slack for SetMap.
   std::array<float, kMaxCells + 16> plane_{};
-};
-
-// The grids' codec: a StateRecord's layout and positions, through the encoder above.
-class GridObservationCodec final : public ObservationCodec {
- public:
-  // `config` must have passed ValidateGridConfig.
-  explicit GridObservationCodec(const GridConfig& config);
-
-  // Throws InputError for a layout of another size than the config's, a damaged layout
-  // (DecodeCells), no states, a position outside the grid, or poses.
-  int Begin(const StateRecord& states) override;
-  void Write(int s, float* map, float* features) override;
-
- private:
-  GridObservationEncoder encoder_;
-  int size_;
-  int width_ = 0;
-  std::span<const int32_t> positions_;
 };
 
 }  // namespace rilo::env

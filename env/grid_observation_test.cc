@@ -1,4 +1,4 @@
-#include "env/grid_observation.h"
+#include "env/grid_observation_codec.h"
 
 #include <gtest/gtest.h>
 
@@ -78,7 +78,8 @@ TEST(GridObservationCodecTest, BadRecordsAreRefusedByName) {
   };
   EXPECT_EQ(message({7, 7, cells, inside, {}}),
             "trajectory layout 7x7 does not fit the grid's 13x13");
-  EXPECT_EQ(message({13, 13, cells, outside, {}}), "trajectory position 169 outside the grid");
+  EXPECT_EQ(message({13, 13, cells, outside, {}}),
+            "trajectory state 1 is at cell 169, outside the grid");
   EXPECT_EQ(message({13, 13, cells, {}, {}}), "a grid trajectory without states");
   EXPECT_EQ(message({13, 13, cells, inside, poses}), "a grid trajectory carries doom-myway poses");
   EXPECT_NE(message({13, 13, std::string(168, '\0'), inside, {}}), "accepted");  // DecodeCells

@@ -28,6 +28,11 @@ struct StateRecord {
   std::span<const float> poses;
 };
 
+// The one convention for the self-exploration bit: the policy's features are the
+// environment's, then tau.
+inline int PolicyFeatures(const ObservationSpec& spec) { return spec.num_features + 1; }
+inline int TauFeature(const ObservationSpec& spec) { return spec.num_features; }
+
 class ObservationCodec {
  public:
   virtual ~ObservationCodec() = default;
@@ -37,12 +42,14 @@ class ObservationCodec {
   // The environment's own observation (its features exclude the tau bit).
   const ObservationSpec& spec() const { return spec_; }
   // The policy's features: the environment's, then the tau bit.
-  int num_features() const { return spec_.num_features + 1; }
+  int num_features() const { return PolicyFeatures(spec_); }
   // Where the tau bit sits among the policy's features.
-  int tau_feature() const { return spec_.num_features; }
+  int tau_feature() const { return TauFeature(spec_); }
 
-  // Checks `states` against this environment (throws InputError naming what is wrong) and makes
-  // it the trajectory Write reads. Returns the number of states.
+  // Checks `states` against this environment: throws InputError naming what is wrong, else
+  // returns the number of states. Touches nothing of the codec's, so any thread may call it.
+  virtual int Check(const StateRecord& states) const = 0;
+  // Checks `states` and makes them the trajectory Write reads; returns the number of states.
   virtual int Begin(const StateRecord& states) = 0;
   // Writes the observation of state `s` (0 <= s < Begin's count) of the current trajectory:
   // spec().map_floats() floats to `map`, and spec().num_features floats to `features`.

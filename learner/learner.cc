@@ -6,10 +6,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "common/check.h"
 #include "common/error.h"
 #include "common/shard_pool.h"
 #include "env/grid_map.h"
-#include "env/grid_observation.h"
+#include "env/grid_observation_codec.h"
 #include "learner/a2c_loss.h"
 #include "learner/returns.h"
 #include "learner/reward_assembly.h"
@@ -18,6 +19,7 @@
 #include "model/policy_network.h"
 #include "model/replicas.h"
 #include "model/weights.h"
+#include "trajectory_log/state_record.h"
 
 namespace rilo::learner {
 
@@ -96,10 +98,11 @@ struct Learner::Impl {
   Impl(const env::GridConfig& env_config, const model::PolicyNetworkConfig& network, double lr,
        int shards)
       : env(env::ValidateGridConfig(env_config)),
-        encoder(env),
+        observations(env),
         net(network),
         optimizer(net->parameters(), torch::optim::AdamOptions(lr)),
         pool(shards, "rilo-learner") {
+    RILO_CHECK_EQ(network.num_features, observations.num_features());
     for (int s = 1; s < shards; ++s) replicas.emplace_back(network);
   }
 
@@ -118,7 +121,8 @@ struct Learner::Impl {
   }
 
   env::GridConfig env;
-  env::GridObservationEncoder encoder;
+  // The environment's codec: observations of logged states, the tau bit in its slot.
+  env::GridObservationCodec observations;
   model::PolicyNetwork net;                    // the master: Adam steps it; shard 0 computes on it
   std::vector<model::PolicyNetwork> replicas;  // shards 1 ...: copies taken at each update
   model::FusedAdam optimizer;
@@ -151,20 +155,8 @@ void Learner::CheckTrajectory(const TrajectoryMessage& m) const {
                      " rewards, " + std::to_string(m.behaviour_log_probs_size()) +
                      " behaviour log-probs; expected n + 1, n, n, n with n >= 1");
   }
-  if (t.layout().width() != impl_->env.size || t.layout().height() != impl_->env.size) {
-    throw InputError("trajectory layout " + std::to_string(t.layout().width()) + "x" +
-                     std::to_string(t.layout().height()) + " does not fit the learner's " +
-                     std::to_string(impl_->env.size) + "x" + std::to_string(impl_->env.size));
-  }
-  env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());  // throws
-  const int cells = t.layout().width() * t.layout().height();
+  impl_->observations.Check(trajlog::StateRecordOf(t));  // the env's states: throws
   const int num_actions = impl_->net->config().num_actions;
-  for (int s = 0; s <= n; ++s) {
-    if (t.positions(s) < 0 || t.positions(s) >= cells) {
-      throw InputError("trajectory position " + std::to_string(t.positions(s)) +
-                       " outside the grid");
-    }
-  }
   for (int s = 0; s < n; ++s) {
     if (t.actions(s) < 0 || t.actions(s) >= num_actions) {
       throw InputError("trajectory action " + std::to_string(t.actions(s)) + " outside [0, " +
@@ -246,7 +238,8 @@ std::map<std::string, int64_t> Learner::LoadCheckpoint(const std::string& bytes)
 
 UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   if (batch.empty()) throw InputError("learner update needs at least one trajectory");
-  const env::ObservationSpec spec = impl_->encoder.spec();
+  env::ObservationCodec& observations = impl_->observations;
+  const env::ObservationSpec spec = observations.spec();
   const int64_t b_size = static_cast<int64_t>(batch.size());
   int64_t t_len = 0;
   for (const TrajectoryMessage& m : batch) {
@@ -278,19 +271,14 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   for (int64_t b = 0; b < b_size; ++b) {
     const TrajectoryMessage& m = batch[static_cast<size_t>(b)];
     const Trajectory& t = m.trajectory();
-    const env::GridMap map =
-        env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
-    impl_->encoder.SetMap(map);
+    observations.Begin(trajlog::StateRecordOf(t));  // checked by CheckTrajectory
     const int n = t.actions_size();
     const bool has_imitation = t.imitation_rewards_size() == n;
     taus += t.tau();
     imitated += t.tau() && has_imitation;
     for (int s = 0; s < n; ++s) {
       const int64_t at = s * b_size + b;
-      const int cell = t.positions(s);  // range checked by CheckTrajectory
-      impl_->encoder.Write(cell / map.width, cell % map.width, map_data + at * map_floats,
-                           feature_data + at * f);
-      feature_data[at * f + f - 1] = t.tau() ? 1.0f : 0.0f;
+      observations.WriteWithTau(s, t.tau(), map_data + at * map_floats, feature_data + at * f);
       action_data[at] = t.actions(s);
       reward_data[at] = static_cast<float>(AssembledReward(weights, t, s));
       if (t.tau() && has_imitation) total_imitation += t.imitation_rewards(s);

@@ -127,6 +127,11 @@ grep -q "doom-myway, sparse spawn, seed 2" <<<"$show" && grep -q "player at (240
 [ "$(head -c 24 "$tmp/doom.png" | od -An -tx1 -j16 | tr -d ' \n')" = "000002a000000126" ] && ok ||
   bad "env show doom-myway --png: not a 672x294 PNG"
 expect_ok env show --env doom-myway --spawn dense --seed 5 --width 64 --height 48 --png "$tmp/doom2.png"
+# The geodesic agent's episode from the sparse spawn, drawn as a strip.
+show=$("$rilo" env show --env doom-myway --actions multi --episode-png "$tmp/episode.png")
+grep -q "geodesic agent (multi actions): goal after" <<<"$show" && [ -s "$tmp/episode.png" ] && ok ||
+  bad "env show --episode-png: $show"
+expect_fail "left" env show --env doom-myway --actions left
 expect_fail "far" env show --env doom-myway --spawn far
 expect_fail "--width" env show --env doom-myway --width 4
 expect_fail "doom-myway" demos --env doom-myway --out "$tmp/x.tfrecord"  # not yet

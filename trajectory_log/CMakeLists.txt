@@ -1,7 +1,7 @@
 # rilo_trajectory_log: LogRecord files (headers + trajectories) over the record framing, and
 # the rotating logs the roles record their streams to.
 rilo_library(rilo_trajectory_log
-  SRCS trajectory_log.cc rotating_log.cc
+  SRCS trajectory_log.cc rotating_log.cc state_record.cc
   DEPS rilo_common rilo_env rilo_proto)
 
 rilo_test(trajectory_log_test

@@ -12,7 +12,7 @@ endforeach()
 configure_file(${RILO_DOOM_DATA}/level_data.cc.in ${CMAKE_CURRENT_BINARY_DIR}/level_data.cc @ONLY)
 
 rilo_library(rilo_doom_env
-  SRCS distance_field.cc doom_config.cc doom_observation.cc doom_world.cc level.cc picture.cc player.cc renderer.cc
+  SRCS distance_field.cc doom_config.cc doom_observation.cc doom_world.cc geodesic_agent.cc level.cc picture.cc player.cc renderer.cc
        ${CMAKE_CURRENT_BINARY_DIR}/level_data.cc
   DEPS rilo_env rilo_common Eigen3::Eigen)
 

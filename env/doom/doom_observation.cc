@@ -40,7 +40,7 @@ DoomObservationCodec::DoomObservationCodec(const DoomConfig& config)
       frames_(frame_bytes_ * static_cast<size_t>(config.frame_stack)),
       slot_state_(static_cast<size_t>(config.frame_stack), -1) {}
 
-int DoomObservationCodec::Begin(const StateRecord& states) {
+int DoomObservationCodec::Check(const StateRecord& states) const {
   if (!states.positions.empty() || !states.layout_cells.empty()) {
     throw InputError("a doom-myway trajectory carries a grid layout or cells");
   }
@@ -60,9 +60,14 @@ int DoomObservationCodec::Begin(const StateRecord& states) {
                        ") is not a place the player fits");
     }
   }
+  return static_cast<int>(states.poses.size() / 3);
+}
+
+int DoomObservationCodec::Begin(const StateRecord& states) {
+  const int count = Check(states);
   poses_ = states.poses;
   std::fill(slot_state_.begin(), slot_state_.end(), -1);
-  return static_cast<int>(poses_.size() / 3);
+  return count;
 }
 
 const uint8_t* DoomObservationCodec::FrameOf(int s) {

@@ -32,6 +32,7 @@ class DoomObservationCodec final : public ObservationCodec {
 
   // Throws InputError for no poses, a count that is not a multiple of 3, a value that is not
   // finite, a position where the player does not fit, or grid fields.
+  int Check(const StateRecord& states) const override;
   int Begin(const StateRecord& states) override;
   // Frames of states s - frame_stack + 1 ... s, oldest first; before state 0, state 0's.
   void Write(int s, float* map, float* features) override;

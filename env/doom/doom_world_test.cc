@@ -10,6 +10,7 @@
 
 #include "common/error.h"
 #include "common/rng.h"
+#include "env/doom/geodesic_agent.h"
 
 namespace rilo::env::doom {
 namespace {
@@ -90,49 +91,40 @@ TEST(DoomWorldTest, TimesOutAt2100Tics) {
   EXPECT_EQ(seven.tics(), 100);
 }
 
-// Turns toward the direction in which the distance field falls fastest, and walks when
-// facing it: a planner-driven agent.
-int PlannedAction(const DoomWorld& world) {
-  const DistanceField& field = world.distances();
-  const Eigen::Vector2d p = world.player().position;
-  double best = field.At(p);
-  double heading = world.player().angle;
-  for (int a = 0; a < 360; a += 5) {
-    const double radians = a * std::numbers::pi / 180.0;
-    const double d = field.At(p + 24.0 * Eigen::Vector2d(std::cos(radians), std::sin(radians)));
-    if (d < best) {
-      best = d;
-      heading = a;
-    }
-  }
-  const double error = std::remainder(heading - world.player().angle, 360.0);
-  if (std::abs(error) <= 10.0) return 1;  // single: forward
-  return error > 0 ? 2 : 3;               // turn left / right
-}
-
 // The facts: about 253 tics (63 agent steps) along the shortest path from the sparse spawn,
-// which faces east, the path's first heading.
-TEST(DoomWorldTest, APlannerDrivenAgentReachesTheVestFromTheSparseSpawn) {
-  DoomWorld world(DoomConfig{}, 5);
-  world.Reset();
-  StepResult r;
-  double walked = 0.0;
-  while (!r.done()) {
-    const Eigen::Vector2d before = world.player().position;
-    r = world.Step(PlannedAction(world));
-    walked += (world.player().position - before).norm();
+// which faces east, the path's first heading. The geodesic agent turns on the spot at each
+// corner with `single`, so it is slower than the facts' estimate, and walks a little further
+// than the shortest path (1283 to the vest's centre, 36 less to the pickup box). With `multi`
+// it turns while walking; with `right` every left turn is a right turn of 270 to 360 degrees.
+TEST(DoomWorldTest, TheGeodesicAgentReachesTheVestInEveryActionSpace) {
+  struct Expected {
+    ActionSpace actions;
+    int max_tics;
+  };
+  for (const Expected& e :
+       {Expected{ActionSpace::kSingle, 253 * 3 / 2}, Expected{ActionSpace::kMulti, 253 * 3 / 2},
+        Expected{ActionSpace::kRight, 253 * 4}}) {
+    DoomConfig config;
+    config.actions = e.actions;
+    DoomWorld world(config, 5);
+    world.Reset();
+    StepResult r;
+    double walked = 0.0;
+    while (!r.done()) {
+      const Eigen::Vector2d before = world.player().position;
+      r = world.Step(GeodesicAction(world));
+      walked += (world.player().position - before).norm();
+    }
+    const std::string space(ActionSpaceName(e.actions));
+    EXPECT_EQ(r.outcome, Outcome::kGoal) << space;
+    EXPECT_EQ(r.reward, 1.0f) << space;
+    RecordProperty(space + "_tics", world.tics());
+    RecordProperty(space + "_walked", static_cast<int>(walked));
+    EXPECT_GE(world.tics(), 253 * 9 / 10) << space;
+    EXPECT_LE(world.tics(), e.max_tics) << space;
+    EXPECT_GE(walked, 1283 - 36 - 30) << space;
+    EXPECT_LE(walked, 1283 * 1.15) << space;
   }
-  EXPECT_EQ(r.outcome, Outcome::kGoal);
-  EXPECT_EQ(r.reward, 1.0f);
-  RecordProperty("tics", world.tics());
-  RecordProperty("walked", static_cast<int>(walked));
-  // It turns on the spot at each corner, so it is slower than the facts' estimate, and
-  // walks a little further than the shortest path (1283 to the vest's centre, 36 less to
-  // the pickup box).
-  EXPECT_GE(world.tics(), 253);
-  EXPECT_LE(world.tics(), 253 * 1.5);
-  EXPECT_GE(walked, 1283 - 36 - 30);
-  EXPECT_LE(walked, 1283 * 1.1);
 }
 
 TEST(DoomWorldTest, DenseShapingSumsToTheDistanceWalked) {

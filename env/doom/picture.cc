@@ -5,6 +5,8 @@
 #include <numbers>
 #include <vector>
 
+#include "common/check.h"
+
 namespace rilo::env::doom {
 namespace {
 
@@ -141,6 +143,38 @@ RgbImage DrawView(const Level& level, const Pose& pose, Renderer& renderer, int 
     }
   }
   DrawTopDownAt(level, pose, renderer, scale, image, frame_width + kMargin * 2);
+  return image;
+}
+
+RgbImage DrawEpisode(const Level& level, std::span<const Pose> poses, Renderer& renderer, int every,
+                     int per_row) {
+  RILO_CHECK(!poses.empty() && every > 0 && per_row > 0);
+  std::vector<size_t> shown;
+  for (size_t s = 0; s < poses.size(); s += static_cast<size_t>(every)) shown.push_back(s);
+  if (shown.back() != poses.size() - 1) shown.push_back(poses.size() - 1);
+  const double scale = 1.0 / 3;
+  const int cell_width = renderer.width() + kMargin;
+  const int cell_height = renderer.height() + kMargin;
+  const int rows = static_cast<int>((shown.size() + static_cast<size_t>(per_row) - 1) /
+                                    static_cast<size_t>(per_row));
+  const int map_height = MapHeight(level, scale);
+  RgbImage image(std::max(MapWidth(level, scale), kMargin + per_row * cell_width),
+                 map_height + rows * cell_height + kMargin);
+  DrawTopDownAt(level, poses.back(), renderer, scale, image, 0);
+  Canvas canvas(level, scale, image, 0);
+  for (size_t s = 1; s < poses.size(); ++s)
+    canvas.Line(poses[s - 1].position, poses[s].position, kPlayer, 2);
+  std::vector<uint8_t> frame(static_cast<size_t>(renderer.width()) * renderer.height() * 3);
+  for (size_t i = 0; i < shown.size(); ++i) {
+    renderer.Render(poses[shown[i]], frame.data());
+    const int x0 = kMargin + static_cast<int>(i % static_cast<size_t>(per_row)) * cell_width;
+    const int y0 = map_height + static_cast<int>(i / static_cast<size_t>(per_row)) * cell_height;
+    for (int y = 0; y < renderer.height(); ++y) {
+      std::copy_n(&frame[static_cast<size_t>(y) * renderer.width() * 3],
+                  static_cast<size_t>(renderer.width()) * 3,
+                  &image.pixels[(static_cast<size_t>(y0 + y) * image.width + x0) * 3]);
+    }
+  }
   return image;
 }
 

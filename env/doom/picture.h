@@ -6,6 +6,8 @@
 #ifndef RILO_ENV_DOOM_PICTURE_H_
 #define RILO_ENV_DOOM_PICTURE_H_
 
+#include <span>
+
 #include "common/png.h"
 #include "env/doom/level.h"
 #include "env/doom/renderer.h"
@@ -19,6 +21,11 @@ RgbImage DrawTopDown(const Level& level, const Pose& pose, Renderer& renderer,
 
 // The frame of `renderer` at `pose`, each pixel `zoom` x `zoom`, beside the top-down map.
 RgbImage DrawView(const Level& level, const Pose& pose, Renderer& renderer, int zoom = 2);
+
+// An episode for people to watch: the top-down map with the path walked (red) above the
+// frames of every `every`-th state and the last, in rows of `per_row`, left to right.
+RgbImage DrawEpisode(const Level& level, std::span<const Pose> poses, Renderer& renderer,
+                     int every = 8, int per_row = 6);
 
 }  // namespace rilo::env::doom
 
