@@ -9,7 +9,6 @@
 #include "common/error.h"
 #include "common/shard_pool.h"
 #include "discriminator_service/discriminator_network.h"
-#include "env/grid_map.h"
 #include "env/grid_observation_codec.h"
 #include "model/fused_adam.h"
 #include "model/replicas.h"
@@ -126,8 +125,7 @@ torch::Tensor Concatenated(const std::vector<ShardPart>& parts, torch::Tensor Sh
 
 struct Discriminator::Impl {
   Impl(const env::GridConfig& grid, const DiscriminatorConfig& config)
-      : env(grid),
-        codec(std::make_unique<env::GridObservationCodec>(grid)),
+      : codec(std::make_unique<env::GridObservationCodec>(grid)),
         spec(codec->spec()),
         net(NetworkConfigOf(spec, config)),
         optimizer(net->parameters(), torch::optim::AdamOptions(config.learning_rate)),
@@ -172,7 +170,6 @@ struct Discriminator::Impl {
     return d.PairLogits(d.Embed(maps, features), batch.first(), batch.second());
   }
 
-  env::GridConfig env;
   std::unique_ptr<env::ObservationCodec> codec;  // D never sees tau
   env::ObservationSpec spec;
   DiscriminatorNetwork net;

@@ -9,7 +9,6 @@
 #include "common/check.h"
 #include "common/error.h"
 #include "common/shard_pool.h"
-#include "env/grid_map.h"
 #include "env/grid_observation_codec.h"
 #include "learner/a2c_loss.h"
 #include "learner/returns.h"
