@@ -78,7 +78,7 @@ void Renderer::Fill(uint8_t* rgb) const {
     const uint8_t* __restrict background = &background_[static_cast<size_t>(row) * bytes];
     uint8_t* __restrict out = rgb + static_cast<size_t>(row) * bytes;
     for (size_t j = 0; j < bytes; ++j) {
-      const uint8_t wall = (top[j] <= r) & (r < bottom[j]) ? 0xff : 0;
+      const uint8_t wall = ((top[j] <= r) & (r < bottom[j])) ? 0xff : 0;
       out[j] = static_cast<uint8_t>((colour[j] & wall) | (background[j] & ~wall));
     }
   }
