@@ -10,6 +10,12 @@ GridObservationCodec::GridObservationCodec(const GridConfig& config)
     : ObservationCodec(GridObservationSpec(config)), encoder_(config), size_(config.size) {}
 
 int GridObservationCodec::Check(const StateRecord& states) const {
+  CheckAllButCells(states);
+  DecodeCells(states.layout_width, states.layout_height, states.layout_cells);  // throws
+  return static_cast<int>(states.positions.size());
+}
+
+void GridObservationCodec::CheckAllButCells(const StateRecord& states) const {
   if (states.layout_width != size_ || states.layout_height != size_) {
     throw InputError("trajectory layout " + std::to_string(states.layout_width) + "x" +
                      std::to_string(states.layout_height) + " does not fit the grid's " +
@@ -17,7 +23,6 @@ int GridObservationCodec::Check(const StateRecord& states) const {
   }
   if (!states.poses.empty()) throw InputError("a grid trajectory carries doom-myway poses");
   if (states.positions.empty()) throw InputError("a grid trajectory without states");
-  DecodeCells(states.layout_width, states.layout_height, states.layout_cells);  // throws
   const int cells = size_ * size_;
   for (size_t i = 0; i < states.positions.size(); ++i) {
     const int32_t cell = states.positions[i];
@@ -26,15 +31,15 @@ int GridObservationCodec::Check(const StateRecord& states) const {
                        std::to_string(cell) + ", outside the grid");
     }
   }
-  return static_cast<int>(states.positions.size());
 }
 
 int GridObservationCodec::Begin(const StateRecord& states) {
-  const int count = Check(states);
+  // The cells are decoded once, by the map that SetMap needs anyway (it throws as Check does).
+  CheckAllButCells(states);
   encoder_.SetMap(DecodeCells(states.layout_width, states.layout_height, states.layout_cells));
   width_ = states.layout_width;
   positions_ = states.positions;
-  return count;
+  return static_cast<int>(positions_.size());
 }
 
 void GridObservationCodec::Write(int s, float* map, float* features) {

@@ -27,6 +27,9 @@ class GridObservationCodec final : public ObservationCodec {
   void Write(int s, float* map, float* features) override;
 
  private:
+  // Check's tests but the decoding of the layout's cells.
+  void CheckAllButCells(const StateRecord& states) const;
+
   GridObservationEncoder encoder_;
   int size_;
   int width_ = 0;

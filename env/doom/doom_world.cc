@@ -1,5 +1,6 @@
 #include "env/doom/doom_world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -83,10 +84,13 @@ void DoomWorld::StartAt(const Pose& pose) {
   player_.position = pose.position;
   player_.angle = pose.angle;
   tics_ = 0;
-  // Every slot holds the first frame, so the first observation is a still picture.
-  for (int k = 0; k < config_.frame_stack; ++k) {
-    newest_ = k;
-    PushFrame();
+  // Every slot holds the first frame, so the first observation is a still picture: drawn
+  // once into the newest slot, copied to the others.
+  newest_ = config_.frame_stack - 1;
+  PushFrame();
+  const uint8_t* first = &frames_[static_cast<size_t>(newest_) * frame_bytes_];
+  for (int k = 0; k < newest_; ++k) {
+    std::copy_n(first, frame_bytes_, &frames_[static_cast<size_t>(k) * frame_bytes_]);
   }
 }
 
