@@ -7,9 +7,11 @@
 
 #include "common/check.h"
 #include "common/error.h"
+#include "env/grid_world.h"
 #include "env/observation_codec.h"
 #include "model/policy_network.h"
 #include "model/weights.h"
+#include "trajectory_log/state_record.h"
 #include "trajectory_log/trajectory_log.h"
 
 namespace rilo::actor {
@@ -26,16 +28,22 @@ void ValidateActorConfig(const ActorConfig& c) {
   if (c.maps && c.maps->empty()) {
     throw InputError("actor config: an empty list of maps; accepted: at least one, or none");
   }
+  if (c.maps && !env::GridOf(c.env)) {
+    throw InputError("actor config: a list of maps for " + env::EnvName(c.env) +
+                     "; accepted: maps for grid-f and grid-p only");
+  }
 }
 
-model::PolicyNetworkConfig NetworkConfigFor(const env::GridConfig& env,
+model::PolicyNetworkConfig NetworkConfigFor(const env::EnvConfig& env,
                                             model::PolicyNetworkConfig sizes) {
-  const env::GridConfig valid = env::ValidateGridConfig(env);
-  const env::ObservationSpec spec = env::GridObservationSpec(valid);
+  const env::EnvConfig valid = env::ValidateEnvConfig(env);
+  const env::ObservationSpec spec = env::ObservationSpecOf(valid);
   sizes.height = spec.height;
   sizes.width = spec.width;
-  sizes.num_features = env::PolicyFeatures(spec);  // (x, y) and the tau bit
-  sizes.num_actions = env::NumActions(valid.moves);
+  sizes.in_channels = spec.channels;
+  sizes.num_features = env::PolicyFeatures(spec);  // the env's (grids: x, y) and the tau bit
+  sizes.num_actions = env::NumActionsOf(valid);
+  sizes.encoder = env::DoomOf(valid) ? model::Encoder::kPixels : model::Encoder::kResidual;
   return sizes;
 }
 
@@ -43,7 +51,7 @@ struct Actor::Impl {
   explicit Impl(const model::PolicyNetworkConfig& c) : net(c) {}
   model::PolicyNetwork net;
   model::RecurrentState state;
-  torch::Tensor maps;      // [N, H, W]
+  torch::Tensor maps;      // model::MapShape(network, N)
   torch::Tensor features;  // [N, F]
 };
 
@@ -51,21 +59,22 @@ Actor::Actor(const ActorConfig& config, const model::PolicyNetworkConfig& networ
     : config_(config),
       rng_(DeriveSeed(config.seed, 1000 + static_cast<uint64_t>(config.actor_id))) {
   ValidateActorConfig(config_);
-  config_.env = env::ValidateGridConfig(config_.env);
+  config_.env = env::ValidateEnvConfig(config_.env);
   impl_ = std::make_unique<Impl>(network);
   impl_->net->eval();
-  const env::ObservationSpec spec = env::GridObservationSpec(config_.env);
+  const env::ObservationSpec spec = env::ObservationSpecOf(config_.env);
   RILO_CHECK_EQ(network.num_features, env::PolicyFeatures(spec));
-  RILO_CHECK_EQ(network.num_actions, env::NumActions(config_.env.moves));
+  RILO_CHECK_EQ(network.num_actions, env::NumActionsOf(config_.env));
   const int n = config_.num_envs;
-  impl_->maps = torch::zeros({n, spec.height, spec.width});
+  impl_->maps = torch::zeros(model::MapShape(network, n));
+  RILO_CHECK_EQ(static_cast<size_t>(impl_->maps[0].numel()), spec.map_floats());
   impl_->features = torch::zeros({n, network.num_features});
   impl_->state = impl_->net->InitialState(n);
   std::random_device device;
   incarnation_ = (static_cast<uint64_t>(device()) << 32) ^ device() ^ rng_.Next();
   running_.resize(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
-    envs_.push_back(std::make_unique<env::GridWorld>(
+    envs_.push_back(env::MakeEnvironment(
         config_.env,
         DeriveSeed(config_.seed, static_cast<uint64_t>(config_.actor_id) * 65536 + i)));
     StartEpisode(i);
@@ -94,15 +103,16 @@ void Actor::DrawTau(int i) {
 }
 
 void Actor::StartEpisode(int i) {
-  env::GridWorld& world = *envs_[i];
-  if (config_.maps) {
-    world.ResetTo((*config_.maps)[episodes_started_ % config_.maps->size()]);
+  env::Environment& world = *envs_[i];
+  if (config_.maps) {  // grids only (ValidateActorConfig)
+    static_cast<env::GridWorld&>(world).ResetTo(
+        (*config_.maps)[episodes_started_ % config_.maps->size()]);
   } else {
     world.Reset();
   }
   ++episodes_started_;
   TrajectoryMessage& m = running_[i];
-  trajlog::BeginGridTrajectory(world.map(), m.mutable_trajectory());
+  trajlog::RecordEpisodeStart(world, m.mutable_trajectory());
   m.clear_behaviour_log_probs();
   DrawTau(i);
   m.mutable_trajectory()->set_policy_version(version_);
@@ -152,13 +162,13 @@ void Actor::Step(std::vector<TrajectoryMessage>* finished) {
         }
       }
     }
-    env::GridWorld& world = *envs_[i];
+    env::Environment& world = *envs_[i];
     const env::StepResult r = world.Step(action);
     ++env_steps_;
     Trajectory* t = running_[i].mutable_trajectory();
     t->add_actions(action);
     t->add_rewards(r.reward);
-    t->add_positions(world.agent());
+    trajlog::RecordCurrentState(world, t);
     running_[i].add_behaviour_log_probs(
         static_cast<float>(std::log((1.0 - eps) * pi[action] + eps / k)));
     if (r.done()) {

@@ -12,14 +12,16 @@
 #include <vector>
 
 #include "common/rng.h"
-#include "env/grid_world.h"
+#include "env/environment.h"
+#include "env/grid_map.h"
+#include "env/registry/env_config.h"
 #include "model/network_config.h"
 #include "rilo/messages.pb.h"
 
 namespace rilo::actor {
 
 struct ActorConfig {
-  env::GridConfig env;
+  env::EnvConfig env;
   int num_envs = 64;
   // Chance of a uniformly random action instead of a sample from the policy (paper: 0.05).
   double epsilon = 0.05;
@@ -33,15 +35,17 @@ struct ActorConfig {
   uint64_t seed = 1;
   // When set, episodes are played on these maps (agent at map.start) instead of drawn ones:
   // the k-th episode the actor starts plays maps[k % size], so each is played before any is
-  // played again. For evaluating two policies on the same maps.
+  // played again. For evaluating two policies on the same maps. Grids only.
   std::shared_ptr<const std::vector<env::GridMap>> maps;
 };
 
 // Throws InputError naming the field.
 void ValidateActorConfig(const ActorConfig& config);
 
-// The network config an actor's observations call for (sizes, actions, features x, y, tau).
-model::PolicyNetworkConfig NetworkConfigFor(const env::GridConfig& env,
+// The network config an actor's observations call for: `sizes` with the observation's shape
+// and planes, the features (the environment's and tau), the actions, and the encoder the
+// environment's observations take (pixels for doom-myway).
+model::PolicyNetworkConfig NetworkConfigFor(const env::EnvConfig& env,
                                             model::PolicyNetworkConfig sizes);
 
 class Actor {
@@ -78,7 +82,7 @@ class Actor {
 
   ActorConfig config_;
   std::unique_ptr<Impl> impl_;
-  std::vector<std::unique_ptr<env::GridWorld>> envs_;
+  std::vector<std::unique_ptr<env::Environment>> envs_;
   std::vector<TrajectoryMessage> running_;
   Rng rng_;
   uint64_t incarnation_;

@@ -33,7 +33,7 @@ EvaluatedEpisode Episode(const Trajectory& t, env::GridMap map) {
 
 }  // namespace
 
-EvaluationResult Evaluate(const env::GridConfig& env_config,
+EvaluationResult Evaluate(const env::EnvConfig& env_config,
                           const model::PolicyNetworkConfig& network, const PolicyUpdate& weights,
                           const EvaluationConfig& config,
                           const std::function<void(uint64_t)>& progress,
@@ -51,8 +51,8 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
     by_map.resize(config.maps->size());
   }
   ActorConfig actor_config;
-  actor_config.env = env_config;
-  actor_config.env.reward = env::RewardKind::kSparse;
+  actor_config.env = env::WithReward(env_config, env::RewardKind::kSparse);
+  const env::GridConfig* grid = env::GridOf(env_config);
   actor_config.num_envs = static_cast<int>(
       std::min<uint64_t>(static_cast<uint64_t>(config.num_envs), std::max<uint64_t>(wanted, 1)));
   actor_config.maps = config.maps;
@@ -63,9 +63,15 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
   Actor actor(actor_config, network);
   actor.ApplyUpdate(weights);  // a fresh actor takes any version, 0 included
 
-  const env::MoveStyle moves = env_config.moves;
+  if (config.expert_moves && !grid) {
+    throw InputError(
+        "evaluation: the share of moves outside an expert's move style is for "
+        "grids; " +
+        env::EnvName(env_config) + " has action spaces");
+  }
   EvaluationResult result;
   uint64_t success_steps = 0;
+  uint64_t all_steps = 0;
   uint64_t optimal_steps = 0;
   std::vector<TrajectoryMessage> finished;
   env::DistanceField distances;
@@ -77,7 +83,9 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
       const Trajectory& t = m.trajectory();
       const auto n = static_cast<uint64_t>(t.actions_size());
       const bool success = t.outcome() == OUTCOME_GOAL;
-      if (config.maps) {
+      if (!grid) {
+        if (episodes != nullptr) episodes->push_back(Episode(t, env::GridMap()));
+      } else if (config.maps) {
         const auto it = pending.find(
             MapKey(t.layout().width(), t.layout().height(), t.layout().cells(), t.positions(0)));
         if (it == pending.end() || it->second.empty()) continue;  // a replay
@@ -91,19 +99,23 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
         episodes->push_back(Episode(t, std::move(map)));
       }
       ++result.episodes;
+      all_steps += n;
       if (config.expert_moves) {
         for (int a : t.actions()) {
-          result.moves_outside_expert += !env::HasMove(*config.expert_moves, env::Moves(moves)[a]);
+          result.moves_outside_expert +=
+              !env::HasMove(*config.expert_moves, env::Moves(grid->moves)[a]);
         }
         result.moves += n;
       }
       if (success) {
         ++result.successes;
         success_steps += n;
-        const env::GridMap map =
-            env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
-        env::ComputeDistances(map, env::MoveRulesOf(env_config), &distances);
-        optimal_steps += distances.At(t.positions(0));
+        if (grid) {
+          const env::GridMap map =
+              env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
+          env::ComputeDistances(map, env::MoveRulesOf(*grid), &distances);
+          optimal_steps += distances.At(t.positions(0));
+        }
       } else if (t.outcome() == OUTCOME_TRAP) {
         ++result.traps;
       } else {
@@ -113,12 +125,17 @@ EvaluationResult Evaluate(const env::GridConfig& env_config,
     finished.clear();
     if (progress) progress(result.episodes);
   }
+  if (result.episodes > 0) {
+    result.mean_steps = static_cast<double>(all_steps) / static_cast<double>(result.episodes);
+  }
   if (result.successes > 0) {
     result.mean_steps_on_success =
         static_cast<double>(success_steps) / static_cast<double>(result.successes);
-    result.mean_optimal_steps =
-        static_cast<double>(optimal_steps) / static_cast<double>(result.successes);
-    result.steps_to_optimum = result.mean_steps_on_success / result.mean_optimal_steps;
+    if (grid) {
+      result.mean_optimal_steps =
+          static_cast<double>(optimal_steps) / static_cast<double>(result.successes);
+      result.steps_to_optimum = result.mean_steps_on_success / result.mean_optimal_steps;
+    }
   }
   if (config.maps && episodes != nullptr) {
     episodes->insert(episodes->end(), std::make_move_iterator(by_map.begin()),

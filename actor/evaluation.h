@@ -15,6 +15,7 @@
 #include "env/grid_config.h"
 #include "env/grid_map.h"
 #include "env/move_style.h"
+#include "env/registry/env_config.h"
 #include "model/network_config.h"
 #include "rilo/messages.pb.h"
 
@@ -51,6 +52,9 @@ struct EvaluationResult {
   uint64_t traps = 0;
   uint64_t timeouts = 0;
   double mean_steps_on_success = 0;
+  // Over every episode, a failure counting the actions it took (a timeout: the limit): the
+  // paper's "steps to the vest" on ViZDoom.
+  double mean_steps = 0;
   double mean_optimal_steps = 0;  // the planner's, on the successful episodes' maps
   double steps_to_optimum = 0;    // ratio of the two
   uint64_t moves = 0;
@@ -68,7 +72,7 @@ struct EvaluationResult {
 // step. `episodes` (may be null) gets every counted episode: in the order of `config.maps`
 // where given, else in the order they finished. Throws InputError when the weights do not fit
 // the network or a map does not fit the env.
-EvaluationResult Evaluate(const env::GridConfig& env, const model::PolicyNetworkConfig& network,
+EvaluationResult Evaluate(const env::EnvConfig& env, const model::PolicyNetworkConfig& network,
                           const PolicyUpdate& weights, const EvaluationConfig& config,
                           const std::function<void(uint64_t)>& progress = {},
                           std::vector<EvaluatedEpisode>* episodes = nullptr);

@@ -1,7 +1,7 @@
 # rilo_bench: Google Benchmark binary; items_per_second counts steps, maps or records;
 # BM_EndToEnd and BM_EndToEndImitation report the embedded pipelines against the tight loops,
 # BM_Discriminator the discriminator role against the learner it feeds, as counters.
-add_executable(rilo_bench cpu_bench.cc discriminator_bench.cc doom_bench.cc env_bench.cc log_bench.cc messaging_bench.cc
+add_executable(rilo_bench cpu_bench.cc discriminator_bench.cc doom_bench.cc doom_learning_bench.cc env_bench.cc log_bench.cc messaging_bench.cc
                model_bench.cc pipeline_bench.cc
                harness.cc)
 target_include_directories(rilo_bench PRIVATE ${PROJECT_SOURCE_DIR})

@@ -7,14 +7,22 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
+#include "common/allocator.h"
 #include "model/compute_threads.h"
 #include "model/fused_adam.h"
 #include "tests/testing/temp_path.h"
 
 namespace rilo::bench {
 namespace {
+
+// The malloc settings the rilo binary starts with (common/allocator.h), so that benchmarks
+// time what rilo runs; set before main, while no thread exists. RILO_BENCH_DEFAULT_MALLOC=1
+// leaves glibc's defaults, for the comparison.
+const bool kMallocKept =
+    std::getenv("RILO_BENCH_DEFAULT_MALLOC") == nullptr && KeepFreedMemoryForReuse();
 
 // Random maps in the paper's cell codes (the network makes its input planes from them).
 torch::Tensor Maps(const model::PolicyNetworkConfig& config, int64_t n) {

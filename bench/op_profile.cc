@@ -2,7 +2,8 @@
 // op (forward, backward and Adam, one intra-op thread, as the learner runs it). Self time is an
 // op's time less the ops it called, so the rows add up to the step.
 //
-//   rilo_op_profile [--states N] [--channels C] [--hidden H] [--precision fp32|bf16] [--steps K]
+//   rilo_op_profile [--env grid-f|doom-myway] [--states N] [--channels C] [--hidden H]
+//                   [--precision fp32|bf16] [--steps K]
 #include <torch/csrc/autograd/profiler_legacy.h>
 #include <torch/torch.h>
 
@@ -25,19 +26,21 @@ namespace {
 namespace profiler = torch::autograd::profiler;
 
 struct Options {
+  std::string env = "grid-f";
   int64_t states = 640;
-  int channels = 16;
+  int channels = 0;  // 0: the env's default (16 grid-f, 32 doom-myway)
   int hidden = 256;
   std::string precision = "fp32";
   int steps = 10;
 };
 
 constexpr const char* kUsage =
-    "usage: rilo_op_profile [--states N] [--channels C] [--hidden H] [--precision fp32|bf16]\n"
-    "                       [--steps K]\n"
-    "Times K training steps (default 10, after 2 warm-up steps), profiles K more of the grid-f "
-    "policy network\n"
-    "on N random states (default 640) and prints each op's self time per step.\n";
+    "usage: rilo_op_profile [--env grid-f|doom-myway] [--states N] [--channels C] [--hidden H]\n"
+    "                       [--precision fp32|bf16] [--steps K]\n"
+    "Times K training steps (default 10, after 2 warm-up steps), profiles K more of the policy\n"
+    "network of --env (grid-f's, or doom-myway's pixel encoder and LSTM with its defaults;\n"
+    "--channels and --hidden then as given) on N random states (default 640) and prints each\n"
+    "op's self time per step.\n";
 
 bool ParsePositive(std::string_view text, int64_t max, int64_t* out) {
   int64_t v = 0;
@@ -62,7 +65,10 @@ int Parse(int argc, char** argv, Options* options) {
     const std::string_view value = argv[++i];
     int64_t n = 0;
     bool ok = true;
-    if (flag == "--states") {
+    if (flag == "--env") {
+      options->env = std::string(value);
+      ok = value == "grid-f" || value == "doom-myway";
+    } else if (flag == "--states") {
       ok = ParsePositive(value, 1 << 16, &options->states);
     } else if (flag == "--channels") {
       ok = ParsePositive(value, 256, &n);
@@ -81,10 +87,11 @@ int Parse(int argc, char** argv, Options* options) {
       return 2;
     }
     if (!ok) {
-      std::fprintf(stderr,
-                   "rilo_op_profile: bad value '%s' for %s (states 1-65536, channels 1-256, "
-                   "hidden 1-4096, steps 1-10000, precision fp32 or bf16)\n",
-                   argv[i], argv[i - 1]);
+      std::fprintf(
+          stderr,
+          "rilo_op_profile: bad value '%s' for %s (states 1-65536, channels 1-256, "
+          "hidden 1-4096, steps 1-10000, precision fp32 or bf16, env grid-f or doom-myway)\n",
+          argv[i], argv[i - 1]);
       return 2;
     }
   }
@@ -129,8 +136,9 @@ int main(int argc, char** argv) {
   if (const int status = Parse(argc, argv, &options); status != 0) return status < 0 ? 0 : status;
   rilo::model::UseOneComputeThread();
   rilo::TrainConfig train = rilo::runner::DefaultTrainConfig();
-  train.set_env("grid-f");
-  train.set_channels(options.channels);
+  const bool doom = options.env == "doom-myway";
+  if (doom) rilo::runner::SetDoomDefaults(&train);
+  if (options.channels > 0) train.set_channels(options.channels);
   train.set_hidden(options.hidden);
   train.set_precision(options.precision);
   if (options.precision == "bf16" && !rilo::model::CpuHasBf16Compute()) {
@@ -141,11 +149,14 @@ int main(int argc, char** argv) {
   rilo::model::PolicyNetwork net(config);
   rilo::model::FusedAdam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
   const torch::Tensor maps =
-      torch::randint(-1, 4, {options.states, config.height, config.width}).to(torch::kFloat32);
+      doom ? torch::rand(rilo::model::MapShape(config, options.states))
+           : torch::randint(-1, 4, {options.states, config.height, config.width})
+                 .to(torch::kFloat32);
   const torch::Tensor features = torch::rand({options.states, config.num_features});
   auto step = [&] {
-    rilo::model::RecurrentState none;
-    const rilo::model::PolicyOutput out = net->Step(maps, features, &none);
+    // One LSTM step from a zero state for doom-myway: the encoder's share of an unroll.
+    rilo::model::RecurrentState state = net->InitialState(options.states);
+    const rilo::model::PolicyOutput out = net->Step(maps, features, &state);
     const torch::Tensor loss = out.logits.logsumexp(-1).mean() + out.values.pow(2).mean();
     adam.zero_grad();
     loss.backward();
@@ -174,7 +185,7 @@ int main(int argc, char** argv) {
   double total_us = 0;
   for (const auto& [name, t] : rows) total_us += t.self_us;
   std::printf("%lld states, %d channels, hidden %d, %s: %.1f ms per step, %.1f ms profiled\n",
-              static_cast<long long>(options.states), options.channels, options.hidden,
+              static_cast<long long>(options.states), train.channels(), options.hidden,
               options.precision.c_str(), plain_ms, wall_ms);
   std::printf("%-44s %8s %10s %7s\n", "op", "calls", "self ms", "share");
   double shown = 0;

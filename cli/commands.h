@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "env/doom/doom_config.h"
 #include "env/grid_config.h"
 #include "rilo/train_config.pb.h"
 
@@ -48,6 +49,25 @@ void AddGridFlags(CLI::App* command, GridFlags* flags,
                   const std::vector<std::string>& other_envs = {});
 // The environment the flags name (not yet validated).
 env::GridConfig GridConfigOf(const GridFlags& flags);
+
+inline constexpr const char* kDoomEnv = "doom-myway";
+
+// doom-myway's --spawn and --actions, for commands that take --env doom-myway.
+struct DoomFlags {
+  std::string spawn = "sparse";
+  std::string actions = "single";
+  std::vector<CLI::Option*> options;
+  bool given() const {
+    for (const CLI::Option* o : options) {
+      if (o->count() > 0) return true;
+    }
+    return false;
+  }
+};
+void AddDoomFlags(CLI::App* command, DoomFlags* flags);
+// Throws InputError when grid flags were given for doom-myway or doom flags for a grid.
+void RequireFlagsOfOneEnv(const GridFlags& grid, const DoomFlags& doom);
+env::doom::DoomConfig DoomConfigOf(const DoomFlags& flags);
 
 }  // namespace rilo::cli
 

@@ -199,20 +199,33 @@ TrainConfig LoadConfig(const ConfigFlags& flags, const std::string& resume) {
       config.set_recipe(flags.recipe);
     }
   } else {
-    config = runner::DefaultTrainConfig();
     std::string recipe = flags.recipe;
     if (recipe.empty() && !flags.config_file.empty()) {
       TrainConfig file;
       runner::MergeTrainConfigFile(flags.config_file, &file);
       recipe = file.recipe();
     }
-    if (!recipe.empty()) runner::ApplyRecipe(recipe, &config);
-    if (!flags.config_file.empty()) {
-      runner::MergeTrainConfigFile(flags.config_file, &config);
-      config.set_recipe(std::string(runner::ParseRecipe(recipe)));  // the file may name another
+    // The defaults, the recipe, the file, the flags, in that order over each other.
+    auto layered = [&](TrainConfig defaults) {
+      if (!recipe.empty()) runner::ApplyRecipe(recipe, &defaults);
+      if (!flags.config_file.empty()) {
+        runner::MergeTrainConfigFile(flags.config_file, &defaults);
+        defaults.set_recipe(std::string(runner::ParseRecipe(recipe)));  // the file may name another
+      }
+      for (const auto& apply : flags.overrides) apply(&defaults);
+      return defaults;
+    };
+    // The defaults are the environment's: the layers over the grids' say which it is.
+    config = layered(runner::DefaultTrainConfig());
+    if (config.env() == "doom-myway") {
+      TrainConfig doom = runner::DefaultTrainConfig();
+      runner::SetDoomDefaults(&doom);
+      config = layered(doom);
     }
   }
-  for (const auto& apply : flags.overrides) apply(&config);
+  if (!resume.empty()) {
+    for (const auto& apply : flags.overrides) apply(&config);
+  }
   if (flags.no_env_reward) config.set_env_reward_weight(0.0);
   // What the run is may not change on resume; said before any other check of the values, so
   // that the message names the change rather than a consequence of it.

@@ -22,7 +22,8 @@ extern "C" void OnDemosSignal(int) { g_stop.store(true); }
 
 struct DemosFlags {
   GridFlags grid;
-  std::string expert = "planner";
+  DoomFlags doom;
+  std::string expert = "auto";
   uint64_t episodes = 10000;
   uint64_t seed = 1;
   std::string out;
@@ -31,22 +32,41 @@ struct DemosFlags {
 };
 
 void RunDemos(const DemosFlags& flags) {
-  const bool planner = flags.expert == "planner";
-  if (!planner && !std::filesystem::exists(flags.expert)) {
-    throw InputError("--expert " + flags.expert +
-                     ": accepted: planner, or a trained run folder / policy.pb");
+  const bool doom = flags.grid.env == kDoomEnv;
+  // auto: the scripted expert of the environment.
+  const std::string expert =
+      flags.expert == "auto" ? (doom ? "geodesic" : "planner") : flags.expert;
+  const bool planner = expert == "planner";
+  const bool geodesic = expert == "geodesic";
+  const bool scripted = planner || geodesic;
+  if (!scripted && !std::filesystem::exists(expert)) {
+    throw InputError("--expert " + expert +
+                     ": accepted: planner (grids), geodesic (doom-myway), or a trained run "
+                     "folder / policy.pb");
   }
-  if (!planner && flags.grid.given()) {
-    throw InputError("--env, --moves, --size, --start-cells and --wall-rule come from the policy " +
-                     flags.expert + "; drop them");
+  if (!scripted && (flags.grid.given() || flags.doom.given())) {
+    throw InputError(
+        "--env, --moves, --size, --start-cells, --wall-rule, --spawn and --actions "
+        "come from the policy " +
+        expert + "; drop them");
   }
+  if (scripted && geodesic != doom) {
+    throw InputError("--expert " + expert + " plays " + (planner ? "grids" : kDoomEnv) +
+                     "; accepted for " + flags.grid.env + ": " + (doom ? "geodesic" : "planner") +
+                     ", or a trained run folder / policy.pb");
+  }
+  RequireFlagsOfOneEnv(flags.grid, flags.doom);
   expert::DemoRecording recording;
-  recording.env = GridConfigOf(flags.grid);
+  if (doom) {
+    recording.env = DoomConfigOf(flags.doom);
+  } else {
+    recording.env = GridConfigOf(flags.grid);
+  }
   recording.episodes = flags.episodes;
   recording.seed = flags.seed;
   recording.out = flags.out;
   recording.overwrite = flags.force;
-  recording.producer = "rilo demos --expert " + flags.expert;
+  recording.producer = "rilo demos --expert " + expert;
 
   RemoveOnFailure cleanup(flags.out);
   recording.stop = &g_stop;
@@ -58,16 +78,17 @@ void RunDemos(const DemosFlags& flags) {
   const auto report = [&](uint64_t done) {
     if (progress) progress->Update(done);
   };
-  const expert::DemoSummary summary =
-      planner ? expert::RecordPlannerDemos(recording, report)
-              : expert::RecordPolicyDemos(flags.expert, recording, report);
+  const expert::DemoSummary summary = planner ? expert::RecordPlannerDemos(recording, report)
+                                      : geodesic
+                                          ? expert::RecordGeodesicDemos(recording, report)
+                                          : expert::RecordPolicyDemos(expert, recording, report);
   if (progress) progress->Finish(summary.stats.trajectories);
   cleanup.Keep();
 
   const trajlog::LogStats& s = summary.stats;
   std::printf("wrote %s: %llu %s %s demos by the %s expert, %llu bytes\n", flags.out.c_str(),
               static_cast<unsigned long long>(s.trajectories), summary.env.c_str(),
-              summary.moves.c_str(), planner ? "planner" : flags.expert.c_str(),
+              summary.moves.c_str(), expert.c_str(),
               static_cast<unsigned long long>(summary.bytes));
   std::printf(
       "success rate %.4f (goal %llu, trap %llu, timeout %llu), mean actions %.2f, "
@@ -91,9 +112,12 @@ void RunDemos(const DemosFlags& flags) {
 void AddDemosCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("demos", "record expert demonstrations (states only)");
   auto flags = std::make_shared<DemosFlags>();
-  AddGridFlags(cmd, &flags->grid);
+  AddGridFlags(cmd, &flags->grid, {kDoomEnv});
+  AddDoomFlags(cmd, &flags->doom);
   cmd->add_option("--expert", flags->expert,
-                  "the expert: planner (optimal shortest paths), or a trained run folder")
+                  "the expert: planner (grids: optimal shortest paths), geodesic (doom-myway: "
+                  "down the distance field to the vest), a trained run folder or policy.pb, or "
+                  "auto (the env's scripted one)")
       ->capture_default_str();
   cmd->add_option("--episodes", flags->episodes, "episodes to record")
       ->check(UnsignedIn(1, 100000000))

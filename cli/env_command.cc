@@ -19,28 +19,23 @@
 namespace rilo::cli {
 namespace {
 
-constexpr const char* kDoomEnv = "doom-myway";
-
 struct EnvShowFlags {
   GridFlags grid;
   uint64_t seed = 1;
   std::string png;
-  std::string spawn = "sparse";  // doom-myway
-  std::string actions = "single";
+  DoomFlags doom;
   std::string episode_png;
   int width = 160;  // doom-myway: the picture's frame
   int height = 120;
 };
 
 void RunDoomShow(const EnvShowFlags& flags) {
-  env::doom::DoomConfig config;
-  config.spawn = env::doom::ParseSpawnRule(flags.spawn);
-  config.actions = env::doom::ParseActionSpace(flags.actions);
+  const env::doom::DoomConfig config = DoomConfigOf(flags.doom);
   env::doom::DoomWorld world(config, flags.seed);
   world.Reset();
   const env::doom::Level& level = world.level();
   const env::doom::Pose pose = world.pose();
-  std::printf("%s, %s spawn, seed %llu\n", kDoomEnv, flags.spawn.c_str(),
+  std::printf("%s, %s spawn, seed %llu\n", kDoomEnv, flags.doom.spawn.c_str(),
               static_cast<unsigned long long>(flags.seed));
   std::printf(
       "player at (%.1f, %.1f) facing %.1f deg, sector %d; vest at (%.0f, %.0f); geodesic distance "
@@ -67,8 +62,8 @@ void RunDoomShow(const EnvShowFlags& flags) {
       poses.push_back(world.pose());
     }
     std::printf("geodesic agent (%s actions): %s after %d actions (%d tics), %.0f units walked\n",
-                flags.actions.c_str(), env::OutcomeName(r.outcome), world.steps(), world.tics(),
-                walked);
+                flags.doom.actions.c_str(), env::OutcomeName(r.outcome), world.steps(),
+                world.tics(), walked);
     env::doom::Renderer renderer(level, flags.width, flags.height);
     const RgbImage image = env::doom::DrawEpisode(level, poses, renderer);
     WriteStringToFile(flags.episode_png, EncodePng(image));
@@ -78,6 +73,7 @@ void RunDoomShow(const EnvShowFlags& flags) {
 }
 
 void RunEnvShow(const EnvShowFlags& flags) {
+  RequireFlagsOfOneEnv(flags.grid, flags.doom);
   if (flags.grid.env == kDoomEnv) {
     RunDoomShow(flags);
     return;
@@ -123,13 +119,7 @@ void AddEnvCommand(CLI::App& app) {
       ->check(UnsignedIn(0, UINT64_MAX))
       ->capture_default_str();
   show->add_option("--png", flags->png, "also write the map as a PNG picture to this file");
-  show->add_option("--spawn", flags->spawn, "doom-myway: where the player starts")
-      ->check(CLI::IsMember(env::doom::SpawnRuleNames()))
-      ->capture_default_str();
-  show->add_option("--actions", flags->actions,
-                   "doom-myway: the action space (single, multi, right)")
-      ->check(CLI::IsMember(env::doom::ActionSpaceNames()))
-      ->capture_default_str();
+  AddDoomFlags(show, &flags->doom);
   show->add_option("--episode-png", flags->episode_png,
                    "doom-myway: also write the geodesic agent's episode from the spawn (path and "
                    "frames) as a PNG");

@@ -49,6 +49,18 @@ bool TauOf(const EvalFlags& f) {
 void RunEval(const EvalFlags& f) {
   model::UseOneComputeThread();
   const model::LoadedPolicy policy = model::ReadSnapshot(f.policy);
+  const env::GridConfig* grid = env::GridOf(policy.env);
+  if (!grid) {
+    for (const auto& [flag, set] : {std::pair{"--expert-moves", !f.expert_moves.empty()},
+                                    std::pair{"--against", !f.against.empty()},
+                                    std::pair{"--paths-out", !f.paths_out.empty()},
+                                    std::pair{"--maps-from", !f.maps_from.empty()}}) {
+      if (set) {
+        throw InputError(std::string(flag) + " is for grid policies; " + f.policy + " plays " +
+                         env::EnvDescription(policy.env));
+      }
+    }
+  }
   actor::EvaluationConfig config;
   config.episodes = f.episodes;
   config.seed = f.seed;
@@ -66,13 +78,11 @@ void RunEval(const EvalFlags& f) {
   std::optional<model::LoadedPolicy> other;
   if (!f.against.empty()) {
     other = model::ReadSnapshot(f.against);
-    if (other->env.kind != policy.env.kind || other->env.size != policy.env.size) {
-      throw InputError("--against " + f.against + " plays " +
-                       std::string(env::GridKindName(other->env.kind)) + " " +
-                       std::to_string(other->env.size) + "x" + std::to_string(other->env.size) +
+    const env::GridConfig* theirs = env::GridOf(other->env);
+    if (!theirs || theirs->kind != grid->kind || theirs->size != grid->size) {
+      throw InputError("--against " + f.against + " plays " + env::EnvDescription(other->env) +
                        "; accepted: a policy of this one's map, " +
-                       std::string(env::GridKindName(policy.env.kind)) + " " +
-                       std::to_string(policy.env.size) + "x" + std::to_string(policy.env.size));
+                       env::EnvDescription(policy.env));
     }
   }
   std::unique_ptr<ProgressReporter> progress;
@@ -86,10 +96,9 @@ void RunEval(const EvalFlags& f) {
       },
       other || !f.paths_out.empty() ? &episodes : nullptr);
   if (progress) progress->Finish(r.episodes);
-  std::printf("policy %s: %s, %s moves, %dx%d, version %lld, %llu env steps learned\n",
-              f.policy.c_str(), std::string(env::GridKindName(policy.env.kind)).c_str(),
-              std::string(env::MoveStyleName(policy.env.moves)).c_str(), policy.env.size,
-              policy.env.size, static_cast<long long>(policy.weights.version()),
+  std::printf("policy %s: %s, version %lld, %llu env steps learned\n", f.policy.c_str(),
+              env::EnvDescription(policy.env).c_str(),
+              static_cast<long long>(policy.weights.version()),
               static_cast<unsigned long long>(policy.env_steps));
   std::printf("episodes %llu (%s, epsilon %.3f, tau %d, seed %llu)\n",
               static_cast<unsigned long long>(r.episodes), f.greedy ? "greedy" : "sampled",
@@ -98,9 +107,17 @@ void RunEval(const EvalFlags& f) {
               static_cast<unsigned long long>(r.successes),
               static_cast<unsigned long long>(r.traps),
               static_cast<unsigned long long>(r.timeouts));
-  if (r.successes > 0) {
+  if (r.successes > 0 && grid) {
     std::printf("mean steps on success %.3f, planner optimum %.3f on the same maps, ratio %.3f\n",
                 r.mean_steps_on_success, r.mean_optimal_steps, r.steps_to_optimum);
+  } else if (r.successes > 0) {
+    std::printf("mean steps on success %.3f\n", r.mean_steps_on_success);
+  }
+  if (!grid) {
+    std::printf(
+        "mean steps over all episodes %.3f (a timeout counted with its steps, as the "
+        "paper counts)\n",
+        r.mean_steps);
   }
   if (config.expert_moves) {
     std::printf("moves outside the %s set: %.4f (%llu of %llu)\n", f.expert_moves.c_str(),
@@ -122,7 +139,7 @@ void RunEval(const EvalFlags& f) {
     std::printf(
         "against %s (%s moves, greedy) on the same %llu maps: both solved %llu, only this "
         "policy %llu, only %s %llu\n",
-        f.against.c_str(), std::string(env::MoveStyleName(other->env.moves)).c_str(),
+        f.against.c_str(), env::MovesName(other->env).c_str(),
         static_cast<unsigned long long>(c.maps), static_cast<unsigned long long>(c.both_solved),
         static_cast<unsigned long long>(c.only_a), f.against.c_str(),
         static_cast<unsigned long long>(c.only_b));

@@ -1,5 +1,6 @@
 #include "cli/commands.h"
 #include "cli/number_flags.h"
+#include "common/error.h"
 #include "env/grid_config.h"
 #include "env/move_style.h"
 
@@ -41,6 +42,43 @@ env::GridConfig GridConfigOf(const GridFlags& flags) {
   config.size = flags.size;
   config.start_cells = env::ParseStartCells(flags.start_cells);
   config.wall_rule = env::ParseWallRule(flags.wall_rule);
+  return config;
+}
+
+void AddDoomFlags(CLI::App* command, DoomFlags* flags) {
+  flags->options.push_back(
+      command->add_option("--spawn", flags->spawn, "doom-myway: where the player starts")
+          ->check(CLI::IsMember(env::doom::SpawnRuleNames()))
+          ->capture_default_str());
+  flags->options.push_back(command
+                               ->add_option("--actions", flags->actions,
+                                            "doom-myway: the action space (single, multi, right)")
+                               ->check(CLI::IsMember(env::doom::ActionSpaceNames()))
+                               ->capture_default_str());
+}
+
+void RequireFlagsOfOneEnv(const GridFlags& grid, const DoomFlags& doom) {
+  const bool is_doom = grid.env == kDoomEnv;
+  std::string wrong;
+  // grid.options[0] is --env itself.
+  for (size_t i = is_doom ? 1 : 0; i < (is_doom ? grid.options.size() : 0); ++i) {
+    if (grid.options[i]->count() > 0)
+      wrong += (wrong.empty() ? "" : ", ") + grid.options[i]->get_name();
+  }
+  for (const CLI::Option* o : is_doom ? std::vector<CLI::Option*>{} : doom.options) {
+    if (o->count() > 0) wrong += (wrong.empty() ? "" : ", ") + o->get_name();
+  }
+  if (!wrong.empty()) {
+    throw InputError(wrong + (is_doom ? " set grid settings; doom-myway takes --spawn and --actions"
+                                      : " set doom-myway settings; " + grid.env +
+                                            " takes --moves, --size, --start-cells, --wall-rule"));
+  }
+}
+
+env::doom::DoomConfig DoomConfigOf(const DoomFlags& flags) {
+  env::doom::DoomConfig config;
+  config.spawn = env::doom::ParseSpawnRule(flags.spawn);
+  config.actions = env::doom::ParseActionSpace(flags.actions);
   return config;
 }
 

@@ -62,11 +62,18 @@ void RunStat(const LogFlags& flags) {
   const LogHeader& h = reader.header();
   std::printf("file:        %s\n", flags.file.c_str());
   std::printf("schema:      %d\n", static_cast<int>(h.schema_version()));
+  const bool grid = h.env() != "doom-myway";
   std::string settings;
   if (!h.start_cells().empty()) settings += ", " + h.start_cells() + " start cells";
   if (!h.wall_rule().empty()) settings += ", wall rule " + h.wall_rule();
-  std::printf("env:         %s, %dx%d, %d actions allowed%s\n", h.env().c_str(), h.grid_size(),
-              h.grid_size(), h.max_actions(), settings.c_str());
+  if (grid) {
+    std::printf("env:         %s, %dx%d, %d actions allowed%s\n", h.env().c_str(), h.grid_size(),
+                h.grid_size(), h.max_actions(), settings.c_str());
+  } else {
+    std::printf("env:         %s, %s spawn, %d actions allowed (%d tics, %d per action)\n",
+                h.env().c_str(), h.doom().spawn().c_str(), h.max_actions(), h.doom().timeout_tics(),
+                h.doom().action_repeat());
+  }
   std::printf("move style:  %s\n", h.move_style().c_str());
   std::printf("producer:    %s (seed %llu)\n", h.producer().c_str(),
               static_cast<unsigned long long>(h.seed()));
@@ -76,9 +83,11 @@ void RunStat(const LogFlags& flags) {
   // Under the rules the log's maps were drawn by: a log without a wall rule is from before
   // the setting, when only the landing counted.
   env::GridConfig rules_of_log;
-  rules_of_log.kind = env::ParseGridKind(h.env());
-  rules_of_log.moves = env::ParseMoveStyle(h.move_style());
-  rules_of_log.wall_rule = env::ParseStoredWallRule(h.wall_rule());
+  if (grid) {
+    rules_of_log.kind = env::ParseGridKind(h.env());
+    rules_of_log.moves = env::ParseMoveStyle(h.move_style());
+    rules_of_log.wall_rule = env::ParseStoredWallRule(h.wall_rule());
+  }
   const env::MoveRules rules = env::MoveRulesOf(rules_of_log);
   trajlog::LogStats stats;
   uint64_t optimal_on_success = 0;
@@ -94,7 +103,7 @@ void RunStat(const LogFlags& flags) {
   while (reader.Next(&t)) {
     if (progress) progress->Update(reader.record_offset());
     stats.Add(t);
-    if (t.outcome() == OUTCOME_GOAL) {
+    if (grid && t.outcome() == OUTCOME_GOAL) {
       env::GridMap map =
           env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
       env::ComputeDistances(map, rules, &distances);
@@ -119,7 +128,7 @@ void RunStat(const LogFlags& flags) {
   std::printf("success:     %.4f\n", stats.success_rate());
   std::printf("mean length: %.2f actions (%.2f on success)\n", stats.mean_actions(),
               stats.mean_success_actions());
-  if (stats.goals > 0) {
+  if (grid && stats.goals > 0) {
     const double optimal =
         static_cast<double>(optimal_on_success) / static_cast<double>(stats.goals);
     std::printf("optimum:     %.2f actions on the same maps (planner, %s); ratio %.3f\n", optimal,

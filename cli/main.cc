@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "common/allocator.h"
 #include "common/error.h"
 #include "common/logging.h"
 
@@ -30,6 +31,7 @@ int Report(const char* what) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  rilo::KeepFreedMemoryForReuse();  // before any thread: common/allocator.h
   CLI::App app{
       "rilo: reinforced imitation learning from state-only observations across action "
       "spaces",

@@ -9,7 +9,6 @@
 #include "common/error.h"
 #include "common/shard_pool.h"
 #include "discriminator_service/discriminator_network.h"
-#include "env/grid_observation_codec.h"
 #include "model/fused_adam.h"
 #include "model/replicas.h"
 #include "model/weights.h"
@@ -28,6 +27,8 @@ DiscriminatorNetworkConfig NetworkConfigOf(const env::ObservationSpec& spec,
   c.encoder.conv_layers = config.conv_layers;
   c.encoder.channels = config.channels;
   c.encoder.norm_groups = config.norm_groups;
+  c.encoder.encoder = config.encoder;
+  c.encoder.in_channels = spec.channels;
   c.encoder.precision = config.precision;
   c.hidden = config.hidden;
   return c;
@@ -40,21 +41,24 @@ void CheckStates(const Trajectory& t, const env::ObservationCodec& codec) {
 
 }  // namespace
 
-std::vector<Trajectory> LoadExpertDemos(const std::string& path, const env::GridConfig& env) {
+std::vector<Trajectory> LoadExpertDemos(const std::string& path, const env::EnvConfig& env) {
   trajlog::TrajectoryLogReader reader = trajlog::TrajectoryLogReader::OpenFile(path);
   const LogHeader& header = reader.header();
-  const std::string want(env::GridKindName(env.kind));
-  if (header.env() != want || header.grid_size() != env.size) {
-    throw DataError("demo log " + path + " holds " + header.env() + " " +
-                    std::to_string(header.grid_size()) + "x" + std::to_string(header.grid_size()) +
-                    " episodes; this run is " + want + " " + std::to_string(env.size) + "x" +
-                    std::to_string(env.size) + " (record demos for it with `rilo demos --env " +
-                    want + " --size " + std::to_string(env.size) + "`)");
+  const std::string want = env::EnvName(env);
+  const env::GridConfig* grid = env::GridOf(env);
+  if (header.env() != want || (grid && header.grid_size() != grid->size)) {
+    auto side = [](int n) { return " " + std::to_string(n) + "x" + std::to_string(n); };
+    const bool log_is_grid = header.env() != "doom-myway";
+    throw DataError("demo log " + path + " holds " + header.env() +
+                    (log_is_grid ? side(header.grid_size()) : "") + " episodes; this run is " +
+                    want + (grid ? side(grid->size) : "") +
+                    " (record demos for it with `rilo demos --env " + want +
+                    (grid ? " --size " + std::to_string(grid->size) : "") + "`)");
   }
   std::vector<Trajectory> demos;
   Trajectory t;
   while (reader.Next(&t)) {
-    if (t.positions_size() >= 2) demos.push_back(t);
+    if (trajlog::StateCount(t) >= 2) demos.push_back(t);
   }
   if (demos.empty()) {
     throw DataError("demo log " + path + " holds no trajectory with at least one action");
@@ -74,7 +78,7 @@ class PairBatch {
       second_.push_back(rows_ + p.second);
     }
     trajectories_.push_back(t);
-    rows_ += t->positions_size();
+    rows_ += trajlog::StateCount(*t);
   }
   bool empty() const { return trajectories_.empty(); }
   int64_t num_pairs() const { return static_cast<int64_t>(first_.size()); }
@@ -105,7 +109,7 @@ struct ShardPart {
 // runs at the end where there are fewer trajectories than shards).
 std::vector<int64_t> ShardBounds(const std::vector<const Trajectory*>& trajectories, int shards) {
   std::vector<int64_t> lengths;
-  for (const Trajectory* t : trajectories) lengths.push_back(t->positions_size());
+  for (const Trajectory* t : trajectories) lengths.push_back(trajlog::StateCount(*t));
   std::vector<int64_t> bounds =
       lengths.empty() ? std::vector<int64_t>{0} : ShardColumns(lengths, shards);
   bounds.resize(static_cast<size_t>(shards) + 1, bounds.back());
@@ -124,15 +128,16 @@ torch::Tensor Concatenated(const std::vector<ShardPart>& parts, torch::Tensor Sh
 }  // namespace
 
 struct Discriminator::Impl {
-  Impl(const env::GridConfig& grid, const DiscriminatorConfig& config)
-      : codec(std::make_unique<env::GridObservationCodec>(grid)),
+  Impl(const env::EnvConfig& env, const DiscriminatorConfig& config)
+      : codec(env::MakeObservationCodec(env::ValidateEnvConfig(env))),
+        encoder(config.encoder),
         spec(codec->spec()),
         net(NetworkConfigOf(spec, config)),
         optimizer(net->parameters(), torch::optim::AdamOptions(config.learning_rate)),
         pool(config.compute_threads, "rilo-disc") {
     for (int s = 1; s < config.compute_threads; ++s) {
       replicas.emplace_back(NetworkConfigOf(spec, config));
-      shard_codecs.push_back(std::make_unique<env::GridObservationCodec>(grid));
+      shard_codecs.push_back(env::MakeObservationCodec(env::ValidateEnvConfig(env)));
     }
   }
 
@@ -160,17 +165,21 @@ struct Discriminator::Impl {
   torch::Tensor Logits(DiscriminatorNetworkImpl& d, const PairBatch& batch,
                        env::ObservationCodec& observations) {
     const int64_t n = batch.rows();
-    torch::Tensor maps = torch::zeros({n, spec.height, spec.width});
+    torch::Tensor maps =
+        encoder == model::Encoder::kPixels
+            ? torch::zeros({n, int64_t{spec.channels}, int64_t{spec.height}, int64_t{spec.width}})
+            : torch::zeros({n, int64_t{spec.height}, int64_t{spec.width}});
     torch::Tensor features = torch::zeros({n, spec.num_features});
     int64_t at = 0;
     for (const Trajectory* t : batch.trajectories()) {
       Write(*t, at, maps.data_ptr<float>(), features.data_ptr<float>(), observations);
-      at += t->positions_size();
+      at += trajlog::StateCount(*t);
     }
     return d.PairLogits(d.Embed(maps, features), batch.first(), batch.second());
   }
 
   std::unique_ptr<env::ObservationCodec> codec;  // D never sees tau
+  model::Encoder encoder;
   env::ObservationSpec spec;
   DiscriminatorNetwork net;
   model::FusedAdam optimizer;
@@ -179,7 +188,7 @@ struct Discriminator::Impl {
   ShardPool pool;
 };
 
-Discriminator::Discriminator(const env::GridConfig& env, const DiscriminatorConfig& config,
+Discriminator::Discriminator(const env::EnvConfig& env, const DiscriminatorConfig& config,
                              std::vector<Trajectory> expert_demos)
     : config_(config), demos_(std::move(expert_demos)), rng_(DeriveSeed(config.seed, 0)) {
   ValidateDiscriminatorConfig(config_);
@@ -189,14 +198,14 @@ Discriminator::Discriminator(const env::GridConfig& env, const DiscriminatorConf
   for (const Trajectory& t : demos_) CheckStates(t, *impl_->codec);
 }
 
-Discriminator::Discriminator(const env::GridConfig& env, const DiscriminatorConfig& config,
+Discriminator::Discriminator(const env::EnvConfig& env, const DiscriminatorConfig& config,
                              ScoringOnly)
     : config_(config), rng_(DeriveSeed(config.seed, 0)) {
   ValidateDiscriminatorConfig(config_);
   impl_ = std::make_unique<Impl>(env, config_);
 }
 
-std::unique_ptr<Discriminator> Discriminator::ForScoring(const env::GridConfig& env,
+std::unique_ptr<Discriminator> Discriminator::ForScoring(const env::EnvConfig& env,
                                                          const DiscriminatorConfig& config) {
   return std::unique_ptr<Discriminator>(new Discriminator(env, config, ScoringOnly{}));
 }
@@ -269,10 +278,12 @@ ScoreMetrics Discriminator::Update(std::vector<TrajectoryMessage>* batch, bool s
   }
   std::vector<TrajectoryPairs> learner_pairs, expert_pairs;
   for (const Trajectory* t : learner) {
-    learner_pairs.push_back(BuildPairs(config_.method, t->positions_size(), config_.pairs, rng_));
+    learner_pairs.push_back(
+        BuildPairs(config_.method, trajlog::StateCount(*t), config_.pairs, rng_));
   }
   for (const Trajectory* t : experts) {
-    expert_pairs.push_back(BuildPairs(config_.method, t->positions_size(), config_.pairs, rng_));
+    expert_pairs.push_back(
+        BuildPairs(config_.method, trajlog::StateCount(*t), config_.pairs, rng_));
   }
 
   // D's logits before its update (Algorithm 1), in shards of about equal state counts. The
@@ -408,7 +419,7 @@ std::vector<double> Discriminator::PairProbabilities(const Trajectory& trajector
   torch::NoGradGuard no_grad;
   impl_->net->eval();
   const TrajectoryPairs pairs =
-      BuildPairs(config_.method, trajectory.positions_size(), config_.pairs, rng);
+      BuildPairs(config_.method, trajlog::StateCount(trajectory), config_.pairs, rng);
   PairBatch one;
   one.Add(&trajectory, pairs);
   const torch::Tensor p = torch::sigmoid(impl_->Logits(*impl_->net, one, *impl_->codec))

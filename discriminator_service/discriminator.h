@@ -18,7 +18,7 @@
 #include "common/rng.h"
 #include "discriminator_service/discriminator_config.h"
 #include "discriminator_service/imitation_reward.h"
-#include "env/grid_config.h"
+#include "env/registry/env_config.h"
 #include "model/state_encoder.h"
 #include "rilo/messages.pb.h"
 #include "rilo/trajectory.pb.h"
@@ -40,11 +40,11 @@ struct ScoreMetrics {
 
 // Loads the demos of a trajectory log for `env`: refuses a log of another environment or map
 // size (InputError naming both). Returns at least one trajectory with at least one action.
-std::vector<Trajectory> LoadExpertDemos(const std::string& path, const env::GridConfig& env);
+std::vector<Trajectory> LoadExpertDemos(const std::string& path, const env::EnvConfig& env);
 
 class Discriminator {
  public:
-  Discriminator(const env::GridConfig& env, const DiscriminatorConfig& config,
+  Discriminator(const env::EnvConfig& env, const DiscriminatorConfig& config,
                 std::vector<Trajectory> expert_demos);
   ~Discriminator();
   Discriminator(const Discriminator&) = delete;
@@ -65,7 +65,7 @@ class Discriminator {
   ScoreMetrics Train(std::vector<TrajectoryMessage>* batch);
 
   // A discriminator without demos that can only Score, with weights from ApplyUpdate.
-  static std::unique_ptr<Discriminator> ForScoring(const env::GridConfig& env,
+  static std::unique_ptr<Discriminator> ForScoring(const env::EnvConfig& env,
                                                    const DiscriminatorConfig& config);
   // D's weights, versioned by its update count; ApplyUpdate takes them (and the version) and
   // throws InputError, changing nothing, for weights of another shape, NaN, or a negative
@@ -87,7 +87,7 @@ class Discriminator {
 
  private:
   struct ScoringOnly {};
-  Discriminator(const env::GridConfig& env, const DiscriminatorConfig& config, ScoringOnly);
+  Discriminator(const env::EnvConfig& env, const DiscriminatorConfig& config, ScoringOnly);
   ScoreMetrics Update(std::vector<TrajectoryMessage>* batch, bool score, bool train);
 
   struct Impl;

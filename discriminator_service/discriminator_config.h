@@ -22,6 +22,7 @@ struct DiscriminatorConfig {
   // at 16 it was the slowest role (BM_Discriminator ratio 0.25-0.39); at 8 it runs 1.5-2.0x
   // faster and a knight ATD-SE learner reached about the same success (48.5% vs 55.9%, 9x9,
   // 300k env steps, one seed each).
+  model::Encoder encoder = model::Encoder::kResidual;
   int conv_layers = 5;
   int channels = 8;
   int norm_groups = 4;

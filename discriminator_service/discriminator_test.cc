@@ -9,10 +9,11 @@
 #include <memory>
 
 #include "common/error.h"
-#include "env/grid_world.h"
+#include "env/registry/env_config.h"
 #include "expert/demo_recorder.h"
 #include "model/compute_threads.h"
 #include "tests/testing/temp_path.h"
+#include "trajectory_log/state_record.h"
 
 namespace rilo::discriminator {
 namespace {
@@ -51,23 +52,23 @@ std::vector<Trajectory> PlannerDemos(const env::GridConfig& env, int episodes,
   return demos;
 }
 
-// Episodes of a uniformly random policy, as learner messages.
-std::vector<TrajectoryMessage> RandomEpisodes(const env::GridConfig& env, int episodes, bool tau,
+// Episodes of a uniformly random policy, as learner messages, in any environment.
+std::vector<TrajectoryMessage> RandomEpisodes(const env::EnvConfig& env, int episodes, bool tau,
                                               uint64_t seed) {
-  env::GridWorld world(env, seed);
+  const std::unique_ptr<env::Environment> world = env::MakeEnvironment(env, seed);
   Rng rng(seed);
   std::vector<TrajectoryMessage> out;
   for (int e = 0; e < episodes; ++e) {
-    world.Reset();
+    world->Reset();
     TrajectoryMessage m;
     Trajectory* t = m.mutable_trajectory();
-    trajlog::BeginGridTrajectory(world.map(), t);
+    trajlog::RecordEpisodeStart(*world, t);
     t->set_tau(tau);
     env::StepResult r;
     do {
-      const int action = static_cast<int>(rng.Uniform(static_cast<uint32_t>(world.num_actions())));
-      r = world.Step(action);
-      t->add_positions(world.agent());
+      const int action = static_cast<int>(rng.Uniform(static_cast<uint32_t>(world->num_actions())));
+      r = world->Step(action);
+      trajlog::RecordCurrentState(*world, t);
       t->add_actions(action);
       t->add_rewards(r.reward);
     } while (!r.done());
@@ -464,6 +465,103 @@ TEST(DiscriminatorTest, RefusesDemosOfAnotherEnvironment) {
     EXPECT_NE(what.find("this run is grid-f"), std::string::npos) << what;
   }
   std::filesystem::remove(recording.out);
+}
+
+// doom-myway: small frames, short episodes from the dense spawns.
+env::doom::DoomConfig SmallDoom() {
+  env::doom::DoomConfig d;
+  d.spawn = env::doom::SpawnRule::kDense;
+  d.frame_width = 16;
+  d.frame_height = 12;
+  d.timeout_tics = 200;  // 50 actions
+  return d;
+}
+
+// The paper's ViZDoom D on frames drawn again from poses: every method scores every action,
+// and D learns to tell the geodesic expert's frames from a random walk's.
+class DiscriminatorDoomTest : public ::testing::TestWithParam<ImitationMethod> {};
+
+TEST_P(DiscriminatorDoomTest, ScoresEveryActionAndSeparatesTheExpertFromARandomWalk) {
+  torch::manual_seed(0);
+  model::UseOneComputeThread();
+  const env::doom::DoomConfig doom = SmallDoom();
+  expert::DemoRecording recording;
+  recording.env = doom;
+  recording.episodes = 20;
+  recording.seed = 5;
+  recording.out = testing::TempPath("doom-demos.tfrecord");
+  recording.overwrite = true;
+  expert::RecordGeodesicDemos(recording);
+  const std::vector<Trajectory> demos = LoadExpertDemos(recording.out, doom);
+  std::filesystem::remove(recording.out);
+  ASSERT_EQ(demos.size(), 20u);
+  DiscriminatorConfig config = SmallConfig(GetParam());
+  config.encoder = model::Encoder::kPixels;
+  config.conv_layers = 2;
+  config.hidden = 16;
+  config.pairs.atd_pairs_per_step = 4;
+  config.normalization = Normalization::kDynamic;
+  Discriminator d(doom, config, demos);
+  const int updates = 300;
+  for (int update = 0; update < updates; ++update) {
+    std::vector<TrajectoryMessage> batch =
+        RandomEpisodes(doom, 4, true, 100 + static_cast<uint64_t>(update));
+    const ScoreMetrics m = d.ScoreAndTrain(&batch);
+    EXPECT_EQ(m.scored, 4);
+    for (const TrajectoryMessage& t : batch) {
+      ASSERT_EQ(t.trajectory().imitation_rewards_size(), t.trajectory().actions_size());
+      for (float r : t.trajectory().imitation_rewards()) ASSERT_TRUE(std::isfinite(r));
+    }
+  }
+  // Held-out episodes: D's mean probability on the expert's pairs against a random walk's.
+  Rng rng(9);
+  double expert = 0, random = 0;
+  int64_t expert_n = 0, random_n = 0;
+  for (size_t i = 0; i < 10; ++i) {
+    for (double p : d.PairProbabilities(demos[i], rng)) {
+      expert += p;
+      ++expert_n;
+    }
+  }
+  for (const TrajectoryMessage& m : RandomEpisodes(doom, 10, true, 999)) {
+    for (double p : d.PairProbabilities(m.trajectory(), rng)) {
+      random += p;
+      ++random_n;
+    }
+  }
+  // An untrained D gives both about 0.5. Over D's seeds 1 to 4 and both methods the gap was
+  // 0.13 to 0.35 (0.32 and 0.30 at seed 1, this test's); a step's own accuracies swing too
+  // much on 4 episodes a step to assert on.
+  EXPECT_GT(expert / static_cast<double>(expert_n) - random / static_cast<double>(random_n), 0.1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, DiscriminatorDoomTest,
+                         ::testing::Values(ImitationMethod::kCsd, ImitationMethod::kAtd),
+                         [](const ::testing::TestParamInfo<ImitationMethod>& method) {
+                           return std::string(ImitationMethodName(method.param));
+                         });
+
+TEST(DiscriminatorDoomDemosTest, RefusesGridDemosAndGridTrajectories) {
+  const env::GridConfig grid = SmallGridF();
+  const std::vector<Trajectory> grid_demos = PlannerDemos(grid, 3, "grid-for-doom.tfrecord");
+  expert::DemoRecording recording;
+  recording.env = grid;
+  recording.episodes = 3;
+  recording.out = testing::TempPath("grid-demos-for-doom.tfrecord");
+  recording.overwrite = true;
+  expert::RecordPlannerDemos(recording);
+  try {
+    LoadExpertDemos(recording.out, SmallDoom());
+    FAIL() << "grid-f demos accepted for a doom-myway run";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("holds grid-f 7x7"), std::string::npos) << what;
+    EXPECT_NE(what.find("this run is doom-myway"), std::string::npos) << what;
+  }
+  std::filesystem::remove(recording.out);
+  DiscriminatorConfig config = SmallConfig(ImitationMethod::kCsd);
+  config.encoder = model::Encoder::kPixels;
+  EXPECT_THROW(Discriminator(SmallDoom(), config, grid_demos), InputError);
 }
 
 TEST(DiscriminatorTest, RejectsATrajectoryOffTheMap) {

@@ -16,3 +16,4 @@ rilo_test(env_test
 set_source_files_properties(planner.cc PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 
 add_subdirectory(doom)  # the doom-myway environment
+add_subdirectory(registry)  # every environment behind one config type

@@ -51,6 +51,19 @@ struct ObservationSpec {
   size_t map_floats() const { return static_cast<size_t>(channels) * height * width; }
 };
 
+// Receives what a trajectory log keeps of an episode's states (StateRecord in
+// env/observation_codec.h): each environment calls the members for its own fields only.
+class StateRecorder {
+ public:
+  virtual ~StateRecorder() = default;
+  // Grids: the map at reset, one byte per cell (GridLayout's encoding).
+  virtual void Layout(int width, int height, std::string_view cells) = 0;
+  // Grids: the agent's cell (row * width + col).
+  virtual void Position(int32_t cell) = 0;
+  // doom-myway: the player's pose as a log keeps it (floats; angle in degrees).
+  virtual void Pose(float x, float y, float angle_degrees) = 0;
+};
+
 class Environment {
  public:
   virtual ~Environment() = default;
@@ -72,6 +85,12 @@ class Environment {
   // Writes the current observation: spec.map_floats() floats to `map`, spec.num_features
   // floats to `features`.
   virtual void WriteObservation(float* map, float* features) const = 0;
+
+  // What a trajectory log keeps: RecordEpisode the episode's static part (call it after a
+  // reset), RecordState the current state (after the reset and after each step). The
+  // environment's codec rebuilds from these exactly the observations WriteObservation wrote.
+  virtual void RecordEpisode(StateRecorder& out) const = 0;
+  virtual void RecordState(StateRecorder& out) const = 0;
 
   int steps() const { return steps_; }
   bool done() const { return done_; }

@@ -87,4 +87,13 @@ void GridWorld::WriteObservation(float* map, float* features) const {
   encoder_.Write(agent_row_, agent_col_, map, features);
 }
 
+void GridWorld::RecordEpisode(StateRecorder& out) const {
+  out.Layout(map_.width, map_.height, EncodeCells(map_));
+}
+
+void GridWorld::RecordState(StateRecorder& out) const {
+  RILO_CHECK_GE(agent_, 0) << "RecordState before Reset";
+  out.Position(agent_);
+}
+
 }  // namespace rilo::env

@@ -29,6 +29,8 @@ class GridWorld final : public Environment {
   void ResetTo(const GridMap& map);
 
   void WriteObservation(float* map, float* features) const override;
+  void RecordEpisode(StateRecorder& out) const override;  // the layout (map at reset)
+  void RecordState(StateRecorder& out) const override;    // the agent's cell
 
   const GridConfig& config() const { return config_; }
   const GridMap& map() const { return map_; }

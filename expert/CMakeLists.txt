@@ -1,7 +1,7 @@
 # rilo_expert: experts that produce state-only demonstrations.
 rilo_library(rilo_expert
   SRCS demo_recorder.cc
-  DEPS rilo_env rilo_trajectory_log)
+  DEPS rilo_env rilo_doom_env rilo_trajectory_log)
 
 # Demos from trained policies need LibTorch (through the actor), so they are a target of
 # their own: the fuzz build (clang) has no LibTorch.

@@ -1,6 +1,8 @@
 // Records expert demonstrations as trajectory logs of states only: the input of imitation.
-// The expert here is the shortest-path planner (optimal, ties broken at random); trained
-// policies join it when the learner lands. Thread safety: one call per thread.
+// The scripted experts here: for grids the shortest-path planner (optimal, ties broken at
+// random), for doom-myway the geodesic agent (env/doom/geodesic_agent.h: it turns toward and
+// walks down the distance field to the vest). Trained policies are in policy_demos.h.
+// Thread safety: one call per thread.
 #ifndef RILO_EXPERT_DEMO_RECORDER_H_
 #define RILO_EXPERT_DEMO_RECORDER_H_
 
@@ -9,13 +11,13 @@
 #include <functional>
 #include <string>
 
-#include "env/grid_config.h"
+#include "env/registry/env_config.h"
 #include "trajectory_log/trajectory_log.h"
 
 namespace rilo::expert {
 
 struct DemoRecording {
-  env::GridConfig env;
+  env::EnvConfig env;
   uint64_t episodes = 10000;
   uint64_t seed = 1;
   std::string out;         // the log file to create
@@ -35,10 +37,13 @@ struct DemoSummary {
   bool interrupted = false;   // `stop` ended it before `episodes` were written
 };
 
-// Plays `episodes` planner episodes and writes them to `out`. `progress` (may be empty) is
-// called after every episode with the count done. Throws InputError / IoError.
+// Plays `episodes` planner episodes (a grid's) and writes them to `out`. `progress` (may be
+// empty) is called after every episode with the count done. Throws InputError / IoError.
 DemoSummary RecordPlannerDemos(const DemoRecording& recording,
                                const std::function<void(uint64_t)>& progress = {});
+// The same with the geodesic agent in doom-myway (its env reward: sparse).
+DemoSummary RecordGeodesicDemos(const DemoRecording& recording,
+                                const std::function<void(uint64_t)>& progress = {});
 
 }  // namespace rilo::expert
 

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <filesystem>
 
+#include "common/error.h"
 #include "env/planner.h"
 #include "tests/testing/temp_path.h"
 
@@ -28,8 +29,10 @@ std::vector<Trajectory> ReadAll(const std::string& path, LogHeader* header) {
 TEST(DemoRecorderTest, PlannerDemosAreOptimalStateOnlyAndReproducible) {
   for (env::MoveStyle style : {env::MoveStyle::kFourWay, env::MoveStyle::kKnight}) {
     DemoRecording recording;
-    recording.env.kind = env::GridKind::kFull;
-    recording.env.moves = style;
+    env::GridConfig grid;
+    grid.kind = env::GridKind::kFull;
+    grid.moves = style;
+    recording.env = grid;
     recording.episodes = 300;
     recording.seed = 12;
     recording.out = TempPath("a");
@@ -49,7 +52,7 @@ TEST(DemoRecorderTest, PlannerDemosAreOptimalStateOnlyAndReproducible) {
       EXPECT_EQ(t.rewards_size(), 0);
       const env::GridMap map =
           env::DecodeCells(t.layout().width(), t.layout().height(), t.layout().cells());
-      env::ComputeDistances(map, env::MoveRulesOf(recording.env), &d);
+      env::ComputeDistances(map, env::MoveRulesOf(grid), &d);
       const int optimum = d.At(t.positions(0));
       if (optimum <= 25) {
         EXPECT_EQ(t.outcome(), OUTCOME_GOAL);
@@ -70,6 +73,49 @@ TEST(DemoRecorderTest, PlannerDemosAreOptimalStateOnlyAndReproducible) {
     std::filesystem::remove(TempPath("a"));
     std::filesystem::remove(TempPath("b"));
   }
+}
+
+// The geodesic agent's demos: poses only, every one reaching the vest from the sparse spawn
+// within the timeout, and the same log for the same seed.
+TEST(DemoRecorderTest, GeodesicDemosReachTheVestWithPosesOnly) {
+  DemoRecording recording;
+  recording.env = env::doom::DoomConfig{};  // sparse spawn, single actions
+  recording.episodes = 3;
+  recording.seed = 5;
+  recording.out = TempPath("geodesic");
+  recording.overwrite = true;
+  const DemoSummary summary = RecordGeodesicDemos(recording);
+  EXPECT_EQ(summary.env, "doom-myway");
+  EXPECT_EQ(summary.moves, "single");
+  LogHeader header;
+  const std::vector<Trajectory> demos = ReadAll(recording.out, &header);
+  ASSERT_EQ(demos.size(), 3u);
+  EXPECT_EQ(header.doom().spawn(), "sparse");
+  EXPECT_EQ(header.max_actions(), 525);
+  for (const Trajectory& t : demos) {
+    EXPECT_EQ(t.outcome(), OUTCOME_GOAL);
+    EXPECT_EQ(t.positions_size(), 0);
+    EXPECT_EQ(t.actions_size(), 0);
+    EXPECT_EQ(t.poses_size() % 3, 0);
+    EXPECT_GT(t.poses_size() / 3, 50);  // about 76 actions (304 tics) from the sparse spawn
+  }
+  const std::string again = TempPath("geodesic-again");
+  DemoRecording second = recording;
+  second.out = again;
+  RecordGeodesicDemos(second);
+  LogHeader other;
+  const std::vector<Trajectory> repeated = ReadAll(again, &other);
+  ASSERT_EQ(repeated.size(), demos.size());
+  for (size_t i = 0; i < demos.size(); ++i) {
+    EXPECT_EQ(repeated[i].SerializeAsString(), demos[i].SerializeAsString());
+  }
+  // Each scripted expert plays its own kind of environment.
+  DemoRecording grid = recording;
+  grid.env = env::GridConfig{};
+  EXPECT_THROW(RecordGeodesicDemos(grid), InputError);
+  EXPECT_THROW(RecordPlannerDemos(recording), InputError);
+  std::filesystem::remove(recording.out);
+  std::filesystem::remove(again);
 }
 
 TEST(DemoRecorderTest, RefusesToOverwriteAnExistingLog) {

@@ -5,6 +5,7 @@
 #include "actor/actor.h"
 #include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
+#include "trajectory_log/state_record.h"
 
 namespace rilo::expert {
 
@@ -14,8 +15,7 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
   model::UseOneComputeThread();
   const model::LoadedPolicy policy = model::ReadSnapshot(policy_path);
   actor::ActorConfig config;
-  config.env = policy.env;
-  config.env.reward = env::RewardKind::kSparse;
+  config.env = env::WithReward(policy.env, env::RewardKind::kSparse);
   config.num_envs = 64;
   config.epsilon = 0.0;
   config.greedy = true;
@@ -26,20 +26,13 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
 
   RecordWriterOptions options;
   options.overwrite = recording.overwrite;
-  const std::string env_name(env::GridKindName(policy.env.kind));
-  const std::string moves(env::MoveStyleName(policy.env.moves));
-  LogHeader header = trajlog::MakeHeader(env_name, moves, "rilo demos --expert " + policy_path,
-                                         policy.env.size, policy.env.max_actions, recording.seed);
+  LogHeader header =
+      trajlog::HeaderFor(config.env, "rilo demos --expert " + policy_path, recording.seed);
   header.set_requested_trajectories(recording.episodes);
-  if (policy.env.kind == env::GridKind::kFull) {
-    header.set_start_cells(std::string(env::StartCellsName(policy.env.start_cells)));
-  } else {
-    header.set_wall_rule(std::string(env::WallRuleName(policy.env.wall_rule)));
-  }
   trajlog::TrajectoryLogWriter writer(recording.out, header, options);
   DemoSummary summary;
-  summary.env = env_name;
-  summary.moves = moves;
+  summary.env = env::EnvName(policy.env);
+  summary.moves = env::MovesName(policy.env);
   std::vector<TrajectoryMessage> finished;
   Trajectory demo;
   uint64_t written = 0;
@@ -51,10 +44,11 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
     actor.Step(&finished);
     for (TrajectoryMessage& m : finished) {
       if (written == recording.episodes) break;
-      // States only: the layout, the positions and how it ended.
+      // States only: the layout and positions (grids) or poses (doom-myway), how it ended.
       demo.Clear();
       demo.mutable_layout()->Swap(m.mutable_trajectory()->mutable_layout());
       demo.mutable_positions()->Swap(m.mutable_trajectory()->mutable_positions());
+      demo.mutable_poses()->Swap(m.mutable_trajectory()->mutable_poses());
       demo.set_outcome(m.trajectory().outcome());
       writer.Append(demo);
       summary.stats.Add(demo);

@@ -55,7 +55,7 @@ void ReadLog(std::string_view bytes, rilo::ReadMode mode) {
     rilo::trajlog::TrajectoryLogReader reader(rilo::MakeMemorySource(bytes), options);
     rilo::Trajectory t;
     while (reader.Next(&t)) {
-      rilo::trajlog::ValidateGridTrajectory(t, reader.header());  // must not throw now
+      reader.Validate(t);  // must not throw now
     }
   } catch (const rilo::InputError&) {
     // Refusing bad input with a typed error is the expected outcome.

@@ -9,7 +9,6 @@
 #include "common/check.h"
 #include "common/error.h"
 #include "common/shard_pool.h"
-#include "env/grid_observation_codec.h"
 #include "learner/a2c_loss.h"
 #include "learner/returns.h"
 #include "learner/reward_assembly.h"
@@ -94,14 +93,14 @@ model::PolicyOutput ShardForward(model::PolicyNetworkImpl& net, const torch::Ten
 }  // namespace
 
 struct Learner::Impl {
-  Impl(const env::GridConfig& env_config, const model::PolicyNetworkConfig& network, double lr,
+  Impl(const env::EnvConfig& env_config, const model::PolicyNetworkConfig& network, double lr,
        int shards)
-      : env(env::ValidateGridConfig(env_config)),
-        observations(env),
+      : env(env::ValidateEnvConfig(env_config)),
+        observations(env::MakeObservationCodec(env)),
         net(network),
         optimizer(net->parameters(), torch::optim::AdamOptions(lr)),
         pool(shards, "rilo-learner") {
-    RILO_CHECK_EQ(network.num_features, observations.num_features());
+    RILO_CHECK_EQ(network.num_features, observations->num_features());
     for (int s = 1; s < shards; ++s) replicas.emplace_back(network);
   }
 
@@ -119,16 +118,16 @@ struct Learner::Impl {
     for (int r = 0; r < count; ++r) model::AddGradients(*replicas[static_cast<size_t>(r)], *net);
   }
 
-  env::GridConfig env;
+  env::EnvConfig env;
   // The environment's codec: observations of logged states, the tau bit in its slot.
-  env::GridObservationCodec observations;
+  std::unique_ptr<env::ObservationCodec> observations;
   model::PolicyNetwork net;                    // the master: Adam steps it; shard 0 computes on it
   std::vector<model::PolicyNetwork> replicas;  // shards 1 ...: copies taken at each update
   model::FusedAdam optimizer;
   ShardPool pool;
 };
 
-Learner::Learner(const env::GridConfig& env, const model::PolicyNetworkConfig& network,
+Learner::Learner(const env::EnvConfig& env, const model::PolicyNetworkConfig& network,
                  const LearnerConfig& config, uint64_t seed)
     : config_(config) {
   ValidateLearnerConfig(config_);
@@ -147,14 +146,13 @@ void Learner::MakePolicyUpdate(PolicyUpdate* update) const {
 void Learner::CheckTrajectory(const TrajectoryMessage& m) const {
   const Trajectory& t = m.trajectory();
   const int n = t.actions_size();
-  if (n < 1 || t.positions_size() != n + 1 || t.rewards_size() != n ||
-      m.behaviour_log_probs_size() != n) {
-    throw InputError("trajectory with " + std::to_string(t.positions_size()) + " states, " +
-                     std::to_string(n) + " actions, " + std::to_string(t.rewards_size()) +
-                     " rewards, " + std::to_string(m.behaviour_log_probs_size()) +
+  const int states = impl_->observations->Check(trajlog::StateRecordOf(t));  // the env's: throws
+  if (n < 1 || states != n + 1 || t.rewards_size() != n || m.behaviour_log_probs_size() != n) {
+    throw InputError("trajectory with " + std::to_string(states) + " states, " + std::to_string(n) +
+                     " actions, " + std::to_string(t.rewards_size()) + " rewards, " +
+                     std::to_string(m.behaviour_log_probs_size()) +
                      " behaviour log-probs; expected n + 1, n, n, n with n >= 1");
   }
-  impl_->observations.Check(trajlog::StateRecordOf(t));  // the env's states: throws
   const int num_actions = impl_->net->config().num_actions;
   for (int s = 0; s < n; ++s) {
     if (t.actions(s) < 0 || t.actions(s) >= num_actions) {
@@ -237,7 +235,7 @@ std::map<std::string, int64_t> Learner::LoadCheckpoint(const std::string& bytes)
 
 UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   if (batch.empty()) throw InputError("learner update needs at least one trajectory");
-  env::ObservationCodec& observations = impl_->observations;
+  env::ObservationCodec& observations = *impl_->observations;
   const env::ObservationSpec spec = observations.spec();
   const int64_t b_size = static_cast<int64_t>(batch.size());
   int64_t t_len = 0;
@@ -246,7 +244,9 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
     t_len = std::max<int64_t>(t_len, m.trajectory().actions_size());
   }
   const int64_t f = impl_->net->config().num_features;
-  torch::Tensor maps = torch::zeros({t_len, b_size, spec.height, spec.width});
+  std::vector<int64_t> map_shape = model::MapShape(impl_->net->config(), b_size);
+  map_shape.insert(map_shape.begin(), t_len);
+  torch::Tensor maps = torch::zeros(map_shape);
   torch::Tensor features = torch::zeros({t_len, b_size, f});
   torch::Tensor actions = torch::zeros({t_len, b_size}, torch::kInt64);
   torch::Tensor rewards = torch::zeros({t_len, b_size});

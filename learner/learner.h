@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "common/shard_pool.h"
-#include "env/grid_config.h"
+#include "env/registry/env_config.h"
 #include "model/network_config.h"
 #include "rilo/messages.pb.h"
 
@@ -90,7 +90,7 @@ struct UpdateMetrics {
 
 class Learner {
  public:
-  Learner(const env::GridConfig& env, const model::PolicyNetworkConfig& network,
+  Learner(const env::EnvConfig& env, const model::PolicyNetworkConfig& network,
           const LearnerConfig& config, uint64_t seed);
   ~Learner();
   Learner(const Learner&) = delete;

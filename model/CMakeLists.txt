@@ -3,7 +3,7 @@
 rilo_library(rilo_model
   SRCS compute_threads.cc conv3x3.cc fused_adam.cc network_config.cc policy_network.cc policy_snapshot.cc
        replicas.cc residual_norm_relu.cc state_encoder.cc weights.cc
-  DEPS rilo_common rilo_env rilo_proto ${TORCH_LIBRARIES})
+  DEPS rilo_common rilo_env rilo_env_settings rilo_proto ${TORCH_LIBRARIES})
 
 rilo_test(model_test
   SRCS compute_threads_test.cc conv3x3_test.cc fused_adam_test.cc policy_network_test.cc policy_snapshot_test.cc

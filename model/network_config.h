@@ -3,7 +3,9 @@
 #ifndef RILO_MODEL_NETWORK_CONFIG_H_
 #define RILO_MODEL_NETWORK_CONFIG_H_
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace rilo::model {
 
@@ -22,6 +24,17 @@ enum class Precision {
   kBFloat16,
 };
 
+// The state encoder's design.
+enum class Encoder {
+  // Grids (the paper's appendix B): conv_layers 3x3 convolutions at stride 1, every layer
+  // after the first residual with GroupNorm, on one map plane in `input`'s encoding.
+  kResidual,
+  // doom-myway (Pathak et al. 2017's A3C encoder): conv_layers 3x3 convolutions at stride 2,
+  // padding 1, each followed by ELU, on in_channels planes of pixels in [0, 1]; no
+  // normalization (norm_groups is ignored).
+  kPixels,
+};
+
 enum class HeadKind {
   kFeedForward,  // FC + ReLU (the paper's grid-f head)
   kLstm,         // LSTM cell (the paper's grid-p head: the view needs memory)
@@ -34,6 +47,9 @@ struct PolicyNetworkConfig {
   int width = 13;
   int num_features = 3;
   int num_actions = 4;
+  Encoder encoder = Encoder::kResidual;
+  // kPixels: the map's planes (3 per RGB frame times the frame stack); kResidual reads one.
+  int in_channels = 1;
   InputEncoding input = InputEncoding::kPlanes;
   // The encoder: conv_layers 3x3 convolutions of `channels` channels; every layer after the
   // first is residual, x = relu(x + norm(conv(x))), with GroupNorm of norm_groups groups
@@ -45,6 +61,10 @@ struct PolicyNetworkConfig {
   HeadKind head = HeadKind::kFeedForward;
   int hidden = 256;
 };
+
+// The shape of a batch of maps the network reads: [batch, H, W] for kResidual (one plane of
+// cell codes), [batch, in_channels, H, W] for kPixels.
+std::vector<int64_t> MapShape(const PolicyNetworkConfig& config, int64_t batch);
 
 // Throws InputError naming the field.
 void ValidatePolicyNetworkConfig(const PolicyNetworkConfig& config);

@@ -54,7 +54,7 @@ PolicyOutput PolicyNetworkImpl::Step(const torch::Tensor& maps, const torch::Ten
 }
 
 PolicyOutput PolicyNetworkImpl::Sequence(const torch::Tensor& maps, const torch::Tensor& features) {
-  RILO_CHECK_EQ(maps.dim(), 4);
+  RILO_CHECK_EQ(maps.dim(), config_.encoder == Encoder::kPixels ? 5 : 4);
   const int64_t t_len = maps.size(0);
   const int64_t batch = maps.size(1);
   const torch::Tensor e =
@@ -66,8 +66,13 @@ PolicyOutput PolicyNetworkImpl::Sequence(const torch::Tensor& maps, const torch:
     RecurrentState state = InitialState(batch);
     std::vector<torch::Tensor> outputs;
     outputs.reserve(static_cast<size_t>(t_len));
+    // unbind, not e[t]: the backward of each e[t] is a zero tensor the size of all of e with
+    // one step filled, so T steps cost O(T^2) (at doom-myway's 525 steps, most of an update);
+    // unbind's backward stacks the T gradients once.
+    const std::vector<torch::Tensor> steps = e.unbind(0);
     for (int64_t t = 0; t < t_len; ++t) {
-      auto [next_h, next_c] = lstm_->forward(e[t], std::make_tuple(state.h, state.c));
+      auto [next_h, next_c] =
+          lstm_->forward(steps[static_cast<size_t>(t)], std::make_tuple(state.h, state.c));
       state = {next_h, next_c};
       outputs.push_back(next_h);
     }

@@ -1,6 +1,8 @@
 // The policy network of the paper (appendix B): a convolutional state encoder with residual
 // connections, flattened and joined with the extra features, then a feed-forward (grid-f) or
-// LSTM (grid-p) head giving k action logits and one value. Used by actors for batched
+// LSTM (grid-p) head giving k action logits and one value. For doom-myway the encoder is
+// Pathak et al.'s (Encoder::kPixels; with conv_layers 4, channels 32 and an LSTM of 256, their
+// A3C network, the tau bit joined to the encoding). Used by actors for batched
 // inference and by the learner for training; both build it from the same config.
 // Thread safety: a module is used by one thread at a time (actors keep their own copy).
 #ifndef RILO_MODEL_POLICY_NETWORK_H_
@@ -31,13 +33,15 @@ class PolicyNetworkImpl : public torch::nn::Module {
  public:
   explicit PolicyNetworkImpl(const PolicyNetworkConfig& config);
 
-  // One step for a batch. maps: [B, H, W] in the paper's encoding; features: [B, F].
+  // One step for a batch. maps: MapShape(config, B) (grids [B, H, W] in the paper's
+  // encoding); features: [B, F].
   // `state` (LSTM head only) is read and replaced by the next state; pass a zero state
   // (InitialState) at episode starts.
   PolicyOutput Step(const torch::Tensor& maps, const torch::Tensor& features,
                     RecurrentState* state);
 
-  // A batch of sequences: maps [T, B, H, W], features [T, B, F]; outputs [T, B, ...]. The
+  // A batch of sequences: maps [T, MapShape(config, B)...], features [T, B, F]; outputs
+  // [T, B, ...]. The
   // LSTM starts from zeros for every sequence (a sequence is one episode).
   PolicyOutput Sequence(const torch::Tensor& maps, const torch::Tensor& features);
 

@@ -4,19 +4,26 @@
 
 #include "common/checked_file.h"
 #include "common/error.h"
+#include "env/registry/env_settings.h"
 
 namespace rilo::model {
 
-PolicySnapshot MakeSnapshot(const env::GridConfig& env, const PolicyNetworkConfig& network,
+PolicySnapshot MakeSnapshot(const env::EnvConfig& env, const PolicyNetworkConfig& network,
                             const PolicyUpdate& weights, uint64_t env_steps) {
   PolicySnapshot s;
-  s.set_env(std::string(env::GridKindName(env.kind)));
-  s.set_move_style(std::string(env::MoveStyleName(env.moves)));
-  s.set_grid_size(env.size);
-  s.set_max_actions(env.max_actions);
-  s.set_trap_probability(env.trap_probability);
-  s.set_start_cells(std::string(env::StartCellsName(env.start_cells)));
-  s.set_wall_rule(std::string(env::WallRuleName(env.wall_rule)));
+  s.set_env(env::EnvName(env));
+  s.set_move_style(env::MovesName(env));
+  if (const env::GridConfig* grid = env::GridOf(env)) {
+    s.set_grid_size(grid->size);
+    s.set_max_actions(grid->max_actions);
+    s.set_trap_probability(grid->trap_probability);
+    s.set_start_cells(std::string(env::StartCellsName(grid->start_cells)));
+    s.set_wall_rule(std::string(env::WallRuleName(grid->wall_rule)));
+  } else {
+    *s.mutable_doom() = env::DoomSettingsOf(*env::DoomOf(env));
+    s.set_max_actions(env::MaxActionsOf(env));
+  }
+  s.set_encoder(network.encoder == Encoder::kPixels ? "pixels" : "residual");
   s.set_input_encoding(network.input == InputEncoding::kPlanes ? "planes" : "paper");
   s.set_conv_layers(network.conv_layers);
   s.set_channels(network.channels);
@@ -51,14 +58,22 @@ LoadedPolicy ReadSnapshot(const std::string& path) {
   }
   LoadedPolicy p;
   try {
-    p.env.kind = env::ParseGridKind(s.env());
-    p.env.moves = env::ParseMoveStyle(s.move_style());
-    p.env.size = s.grid_size();
-    p.env.max_actions = s.max_actions();
-    p.env.trap_probability = s.trap_probability();
-    p.env.start_cells = env::ParseStoredStartCells(s.start_cells());
-    p.env.wall_rule = env::ParseStoredWallRule(s.wall_rule());
-    p.env = env::ValidateGridConfig(p.env);
+    if (s.env() == "doom-myway") {
+      p.env = env::DoomConfigOf(s.doom(), s.move_style());
+    } else {
+      env::GridConfig grid;
+      grid.kind = env::ParseGridKind(s.env());
+      grid.moves = env::ParseMoveStyle(s.move_style());
+      grid.size = s.grid_size();
+      grid.max_actions = s.max_actions();
+      grid.trap_probability = s.trap_probability();
+      grid.start_cells = env::ParseStoredStartCells(s.start_cells());
+      grid.wall_rule = env::ParseStoredWallRule(s.wall_rule());
+      p.env = env::ValidateGridConfig(grid);
+    }
+    if (!s.encoder().empty() && s.encoder() != "residual" && s.encoder() != "pixels") {
+      throw DataError("encoder '" + s.encoder() + "'; accepted: residual, pixels");
+    }
     if (s.input_encoding() != "planes" && s.input_encoding() != "paper") {
       throw DataError("input_encoding '" + s.input_encoding() + "'; accepted: planes, paper");
     }
@@ -72,6 +87,7 @@ LoadedPolicy ReadSnapshot(const std::string& path) {
     p.network.norm_groups = s.norm_groups();
     p.network.head = s.head() == "lstm" ? HeadKind::kLstm : HeadKind::kFeedForward;
     p.network.hidden = s.hidden();
+    p.network.encoder = s.encoder() == "pixels" ? Encoder::kPixels : Encoder::kResidual;
   } catch (const InputError& e) {
     throw DataError(file + ": " + e.what());
   }

@@ -5,20 +5,20 @@
 
 #include <string>
 
-#include "env/grid_config.h"
+#include "env/registry/env_config.h"
 #include "model/network_config.h"
 #include "rilo/policy.pb.h"
 
 namespace rilo::model {
 
 struct LoadedPolicy {
-  env::GridConfig env;
+  env::EnvConfig env;
   PolicyNetworkConfig network;
   PolicyUpdate weights;
   uint64_t env_steps = 0;
 };
 
-PolicySnapshot MakeSnapshot(const env::GridConfig& env, const PolicyNetworkConfig& network,
+PolicySnapshot MakeSnapshot(const env::EnvConfig& env, const PolicyNetworkConfig& network,
                             const PolicyUpdate& weights, uint64_t env_steps);
 
 // Writes atomically (temp file, fsync, rename, fsync the directory), framed with checksums

@@ -1,5 +1,6 @@
 # rilo_proto: generated C++ for the wire formats. Only protobuf headers leak from here.
 set(RILO_PROTO_FILES ${CMAKE_CURRENT_SOURCE_DIR}/rilo/trajectory.proto
+                     ${CMAKE_CURRENT_SOURCE_DIR}/rilo/doom_settings.proto
                      ${CMAKE_CURRENT_SOURCE_DIR}/rilo/messages.proto
                      ${CMAKE_CURRENT_SOURCE_DIR}/rilo/policy.proto
                      ${CMAKE_CURRENT_SOURCE_DIR}/rilo/status.proto

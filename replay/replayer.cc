@@ -24,6 +24,10 @@ RecordReaderOptions Tolerant() {
 }
 
 std::string Kind(const LogHeader& h) {
+  if (h.env() == "doom-myway") {
+    return h.env() + " " + h.doom().spawn() + " spawn " + h.move_style() + " " +
+           std::to_string(h.doom().action_repeat()) + " tics per action";
+  }
   return h.env() + " " + std::to_string(h.grid_size()) + "x" + std::to_string(h.grid_size()) + " " +
          h.move_style();
 }

@@ -9,7 +9,7 @@ rilo_library(rilo_runner
        training_run.cc
   DEPS rilo_actor rilo_discriminator rilo_learner rilo_model rilo_proto rilo_trajectory_log)
 
-rilo_test(recipe_test SRCS recipe_test.cc DEPS rilo_runner)
+rilo_test(train_config_test SRCS recipe_test.cc train_config_test.cc DEPS rilo_runner)
 
 rilo_test(heartbeat_test
   SRCS heartbeat_test.cc

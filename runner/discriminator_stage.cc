@@ -42,7 +42,7 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
       checkpoint_dir_(out / "checkpoints"),
       config_(config),
       out_(out) {
-  const env::GridConfig grid = GridConfigOf(config);
+  const env::EnvConfig grid = EnvConfigOf(config);
   std::vector<Trajectory> demos = discriminator::LoadExpertDemos(config.demos(), grid);
   demos_ = demos.size();
   discriminator_ = std::make_unique<discriminator::Discriminator>(

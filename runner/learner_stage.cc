@@ -49,7 +49,7 @@ LearnerStage::LearnerStage(const TrainConfig& config, fs::path out, bool resume,
       checkpoint_dir_(out_ / "checkpoints"),
       resume_(resume) {
   model::UseOneComputeThread();
-  const env::GridConfig grid = GridConfigOf(config_);
+  const env::EnvConfig grid = EnvConfigOf(config_);
   const model::PolicyNetworkConfig network = NetworkConfigOf(config_);
   learner_ =
       std::make_unique<learner::Learner>(grid, network, LearnerConfigOf(config_), config_.seed());
@@ -96,9 +96,9 @@ void LearnerStage::Checkpoint() {
   PruneCheckpointFiles(checkpoint_dir_, kLearnerCheckpoint, config_.keep_checkpoints());
   PolicyUpdate weights;
   learner_->MakePolicyUpdate(&weights);
-  model::WriteSnapshot((out_ / "policy.pb").string(),
-                       model::MakeSnapshot(GridConfigOf(config_), NetworkConfigOf(config_), weights,
-                                           learned_steps_));
+  model::WriteSnapshot(
+      (out_ / "policy.pb").string(),
+      model::MakeSnapshot(EnvConfigOf(config_), NetworkConfigOf(config_), weights, learned_steps_));
   metrics_->Flush();
 }
 

@@ -9,7 +9,7 @@ namespace rilo::runner {
 
 ScorerPool::ScorerPool(const TrainConfig& config, int first_id, int count)
     : first_id_(first_id), score_batch_(config.discriminator_batch()) {
-  const env::GridConfig grid = GridConfigOf(config);
+  const env::EnvConfig grid = EnvConfigOf(config);
   for (int i = first_id; i < first_id + count; ++i) {
     discriminator::DiscriminatorConfig d = DiscriminatorConfigOf(config);
     d.seed = DeriveSeed(d.seed, 1000 + static_cast<uint64_t>(i));

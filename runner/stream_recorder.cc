@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "common/logging.h"
 #include "runner/train_config.h"
+#include "trajectory_log/state_record.h"
 
 namespace rilo::runner {
 
@@ -22,10 +23,8 @@ std::unique_ptr<StreamRecorder> StreamRecorder::For(const TrainConfig& config,
 StreamRecorder::StreamRecorder(const TrainConfig& config, const std::filesystem::path& out,
                                std::string stream, const std::string& role)
     : stream_(std::move(stream)), role_(role) {
-  const env::GridConfig grid = GridConfigOf(config);
   const LogHeader header =
-      trajlog::MakeHeader(config.env(), config.moves(), "rilo " + role + ": " + stream_, grid.size,
-                          grid.max_actions, config.seed());
+      trajlog::HeaderFor(EnvConfigOf(config), "rilo " + role + ": " + stream_, config.seed());
   log_ = std::make_unique<trajlog::RotatingTrajectoryLog>(
       out / "records", stream_, header, static_cast<uint64_t>(config.record_file_mib()) << 20);
   RoleLogger(role)->info("recording {} to {}", stream_, log_->current_file().string());

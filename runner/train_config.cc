@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "common/file_util.h"
 #include "common/rng.h"
+#include "env/doom/renderer.h"
 #include "model/compute_threads.h"
 #include "runner/recipe.h"
 
@@ -156,14 +157,97 @@ std::string FormatTrainConfig(const TrainConfig& config) {
   return out;
 }
 
-env::GridConfig GridConfigOf(const TrainConfig& c) {
+namespace {
+
+// The fields of the other kind of environment must be unset: a value there would be ignored.
+void RequireUnset(bool unset, const TrainConfig& c, const std::string& field,
+                  const std::string& value) {
+  Require(unset, field, value, "unset for " + c.env() + " (its settings are another env's)");
+}
+
+env::doom::DoomConfig DoomConfigOf(const TrainConfig& c, env::RewardKind reward) {
+  RequireUnset(c.size() == 0, c, "size", std::to_string(c.size()));
+  RequireUnset(c.trap_probability() == 0, c, "trap_probability",
+               std::to_string(c.trap_probability()));
+  RequireUnset(c.max_actions() == 0, c, "max_actions", std::to_string(c.max_actions()));
+  RequireUnset(c.start_cells().empty(), c, "start_cells", c.start_cells());
+  RequireUnset(c.wall_rule().empty(), c, "wall_rule", c.wall_rule());
+  env::doom::DoomConfig d;
+  try {
+    d.actions = env::doom::ParseActionSpace(c.moves());
+    d.spawn = env::doom::ParseSpawnRule(c.spawn());
+  } catch (const InputError& e) {
+    throw InputError(std::string("train config: ") + e.what());
+  }
+  // The policy's pixel encoder takes frames up to 256 a side (model/network_config.h).
+  Require(c.frame_size() >= env::doom::kMinFrameSide && c.frame_size() <= 256, "frame_size",
+          std::to_string(c.frame_size()), std::to_string(env::doom::kMinFrameSide) + " to 256");
+  d.reward = reward;
+  d.dense_scale = c.dense_scale();
+  d.action_repeat = c.action_repeat();
+  d.timeout_tics = c.timeout_tics();
+  d.frame_width = c.frame_size();
+  d.frame_height = c.frame_size();
+  d.grey = c.grey();
+  d.frame_stack = c.frame_stack();
+  env::doom::ValidateDoomConfig(d);
+  return d;
+}
+
+}  // namespace
+
+void SetDoomDefaults(TrainConfig* c) {
+  const env::doom::DoomConfig doom;
+  c->set_env("doom-myway");
+  c->set_moves(std::string(env::doom::ActionSpaceName(doom.actions)));
+  c->clear_size();
+  c->clear_trap_probability();
+  c->clear_max_actions();
+  c->clear_start_cells();
+  c->clear_wall_rule();
+  c->set_spawn(std::string(env::doom::SpawnRuleName(doom.spawn)));
+  c->set_action_repeat(doom.action_repeat);
+  c->set_timeout_tics(doom.timeout_tics);
+  c->set_frame_size(doom.frame_width);
+  c->set_grey(doom.grey);
+  c->set_frame_stack(doom.frame_stack);
+  c->set_dense_scale(doom.dense_scale);
+  // Pathak et al.'s A3C network: 4 convolutions of 32 at stride 2 with ELU, an LSTM of 256.
+  c->set_conv_layers(4);
+  c->set_channels(32);
+  c->set_norm_groups(0);
+  c->set_hidden(256);
+  // The paper's ViZDoom D (appendix B): 3 convolutions, an MLP of 64, dynamic normalization.
+  c->set_discriminator_conv_layers(3);
+  c->set_discriminator_channels(32);
+  c->set_discriminator_hidden(64);
+  c->set_normalize("dynamic");
+  // Episodes are up to 525 actions (grids': 25 to 50), so fewer of them make a batch: 16 of
+  // 42x42 RGB frames are up to 8400 states (180 MB of observations), and ATD pairs each state
+  // with 8 random others instead of all (up to 275k pairs an episode). Starting points, not
+  // yet tuned by measurement.
+  c->set_batch_episodes(16);
+  c->set_envs_per_actor(16);
+  c->set_atd_pairs_per_step(8);
+}
+
+env::EnvConfig EnvConfigOf(const TrainConfig& c) {
+  // "auto": dense shaping for an expert of its own, the paper's sparse reward when imitating.
+  const env::RewardKind reward = env::ParseRewardKind(
+      c.reward() == "auto" ? (c.demos().empty() ? "dense" : "sparse") : c.reward());
+  if (c.env() == "doom-myway") return DoomConfigOf(c, reward);
+  RequireUnset(c.spawn().empty(), c, "spawn", c.spawn());
+  RequireUnset(c.action_repeat() == 0, c, "action_repeat", std::to_string(c.action_repeat()));
+  RequireUnset(c.timeout_tics() == 0, c, "timeout_tics", std::to_string(c.timeout_tics()));
+  RequireUnset(c.frame_size() == 0, c, "frame_size", std::to_string(c.frame_size()));
+  RequireUnset(!c.grey(), c, "grey", "true");
+  RequireUnset(c.frame_stack() == 0, c, "frame_stack", std::to_string(c.frame_stack()));
+  RequireUnset(c.dense_scale() == 0, c, "dense_scale", std::to_string(c.dense_scale()));
   env::GridConfig g;
   g.kind = env::ParseGridKind(c.env());
   g.moves = env::ParseMoveStyle(c.moves());
   g.size = c.size();
-  // "auto": dense shaping for an expert of its own, the paper's sparse reward when imitating.
-  g.reward = env::ParseRewardKind(c.reward() == "auto" ? (c.demos().empty() ? "dense" : "sparse")
-                                                       : c.reward());
+  g.reward = reward;
   g.trap_probability = c.trap_probability();
   g.max_actions = c.max_actions();
   g.start_cells = env::ParseStoredStartCells(c.start_cells());
@@ -187,7 +271,8 @@ model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& c) {
           c.input_encoding(), "planes, paper");
   Require(c.head() == "auto" || c.head() == "ff" || c.head() == "lstm", "head", c.head(),
           "auto, ff, lstm");
-  const env::GridConfig grid = GridConfigOf(c);
+  const env::EnvConfig env = EnvConfigOf(c);
+  const env::GridConfig* grid = env::GridOf(env);
   model::PolicyNetworkConfig n;
   n.input =
       c.input_encoding() == "planes" ? model::InputEncoding::kPlanes : model::InputEncoding::kPaper;
@@ -195,11 +280,13 @@ model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& c) {
   n.channels = c.channels();
   n.norm_groups = c.norm_groups();
   n.precision = PrecisionOf(c);
+  // "auto": an LSTM where the observation does not show the whole state (grid-p's view,
+  // doom-myway's first-person frames).
   const bool lstm =
-      c.head() == "lstm" || (c.head() == "auto" && grid.kind == env::GridKind::kPartial);
+      c.head() == "lstm" || (c.head() == "auto" && !(grid && grid->kind == env::GridKind::kFull));
   n.head = lstm ? model::HeadKind::kLstm : model::HeadKind::kFeedForward;
   n.hidden = c.hidden();
-  n = actor::NetworkConfigFor(grid, n);
+  n = actor::NetworkConfigFor(env, n);
   model::ValidatePolicyNetworkConfig(n);
   return n;
 }
@@ -250,7 +337,7 @@ learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
 
 actor::ActorConfig ActorConfigOf(const TrainConfig& c, int actor_id) {
   actor::ActorConfig a;
-  a.env = GridConfigOf(c);
+  a.env = EnvConfigOf(c);
   a.num_envs = c.envs_per_actor();
   a.epsilon = c.epsilon();
   a.actor_id = actor_id;
@@ -272,7 +359,9 @@ discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
   d.pairs.atd_pairs_per_step = c.atd_pairs_per_step();
   d.learning_rate = c.discriminator_learning_rate();
   d.hidden = c.discriminator_hidden();
-  d.conv_layers = c.conv_layers();
+  d.conv_layers =
+      c.discriminator_conv_layers() == 0 ? c.conv_layers() : c.discriminator_conv_layers();
+  d.encoder = c.env() == "doom-myway" ? model::Encoder::kPixels : model::Encoder::kResidual;
   d.precision = PrecisionOf(c);
   d.channels = c.discriminator_channels() == 0 ? c.channels() : c.discriminator_channels();
   d.train_episodes = c.discriminator_train_episodes();
@@ -285,9 +374,12 @@ discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
 
 void ValidateTrainConfig(const TrainConfig& c) {
   ParseRecipe(c.recipe());
+  Require(c.env() != "doom-myway" || ParseRecipe(c.recipe()) == "rilo", "recipe", c.recipe(),
+          "rilo for doom-myway (\"paper\" is the paper's grid settings; doom-myway's defaults "
+          "are already the paper's ViZDoom D and Pathak et al.'s policy)");
   RequireThreads(c.learner_threads(), "learner_threads");
   RequireThreads(c.discriminator_threads(), "discriminator_threads");
-  GridConfigOf(c);
+  EnvConfigOf(c);
   NetworkConfigOf(c);
   LearnerConfigOf(c);
   ActorConfigOf(c, 0);

@@ -9,6 +9,7 @@
 #include "actor/actor.h"
 #include "discriminator_service/discriminator_config.h"
 #include "env/grid_config.h"
+#include "env/registry/env_config.h"
 #include "learner/learner.h"
 #include "model/network_config.h"
 #include "rilo/train_config.pb.h"
@@ -25,7 +26,11 @@ void MergeTrainConfigFile(const std::string& path, TrainConfig* config);
 // The text form, as --print-config shows it and runs store it (config.pbtxt).
 std::string FormatTrainConfig(const TrainConfig& config);
 
-env::GridConfig GridConfigOf(const TrainConfig& config);  // validated
+// The environment's settings, validated; the other kind's fields must be unset.
+env::EnvConfig EnvConfigOf(const TrainConfig& config);
+// Makes a default config (DefaultTrainConfig) doom-myway's: its env settings, the grids'
+// unset, and its networks (Pathak et al.'s policy, the paper's ViZDoom D).
+void SetDoomDefaults(TrainConfig* config);
 model::PolicyNetworkConfig NetworkConfigOf(const TrainConfig& config);
 learner::LearnerConfig LearnerConfigOf(const TrainConfig& config);
 // precision, with "auto" resolved for this CPU; throws InputError for bf16 on a CPU without it.

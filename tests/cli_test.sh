@@ -134,7 +134,19 @@ grep -q "geodesic agent (multi actions): goal after" <<<"$show" && [ -s "$tmp/ep
 expect_fail "left" env show --env doom-myway --actions left
 expect_fail "far" env show --env doom-myway --spawn far
 expect_fail "--width" env show --env doom-myway --width 4
-expect_fail "doom-myway" demos --env doom-myway --out "$tmp/x.tfrecord"  # not yet
+# doom-myway demos: the geodesic agent from the sparse spawn, read back by log stat and cat.
+show=$("$rilo" demos --env doom-myway --episodes 4 --quiet --out "$tmp/doom.tfrecord")
+grep -q "4 doom-myway single demos by the geodesic expert" <<<"$show" &&
+  grep -q "success rate 1.0000" <<<"$show" && ok || bad "demos --env doom-myway: $show"
+stat=$("$rilo" log stat "$tmp/doom.tfrecord")
+grep -q "env:         doom-myway, sparse spawn, 525 actions allowed" <<<"$stat" &&
+  grep -q "outcomes:    goal 4, trap 0, timeout 0" <<<"$stat" && ok || bad "log stat doom: $stat"
+"$rilo" log cat "$tmp/doom.tfrecord" --limit 1 | grep -q 'poses: ' && ok || bad "log cat doom: no poses"
+expect_fail "--size set grid settings" demos --env doom-myway --size 9 --out "$tmp/x.tfrecord"
+expect_fail "--spawn set doom-myway settings" demos --env grid-f --spawn dense --out "$tmp/x.tfrecord"
+expect_fail "planner plays grids" demos --env doom-myway --expert planner --out "$tmp/x.tfrecord"
+expect_fail "geodesic plays doom-myway" demos --expert geodesic --out "$tmp/x.tfrecord"
+expect_fail "--actions set doom-myway settings" env show --env grid-f --actions multi
 
 # The top level: help, version, the exit codes.
 "$rilo" help | grep -q "train" && ok || bad "rilo help lists no commands"

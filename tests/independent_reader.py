@@ -60,10 +60,10 @@ def records(path):
         pos += 16 + length
 
 
-def compile_proto(proto_dir, name):
+def compile_proto(proto_dir, name, imports=()):
     out_dir = tempfile.mkdtemp()
-    subprocess.run(["protoc", f"--python_out={out_dir}", "-I", proto_dir,
-                    os.path.join(proto_dir, *name.split("/"))], check=True)
+    files = [os.path.join(proto_dir, *f.split("/")) for f in (*imports, name)]
+    subprocess.run(["protoc", f"--python_out={out_dir}", "-I", proto_dir, *files], check=True)
     sys.path.insert(0, out_dir)
     return importlib.import_module(name.replace("/", ".").replace(".proto", "_pb2"))
 
@@ -94,7 +94,7 @@ def main():
         read_events(sys.argv[2], sys.argv[3])
         return
     proto_dir, log_file = sys.argv[1], sys.argv[2]
-    pb = compile_proto(proto_dir, "rilo/trajectory.proto")
+    pb = compile_proto(proto_dir, "rilo/trajectory.proto", ["rilo/doom_settings.proto"])
 
     it = records(log_file)
     first = pb.LogRecord()

@@ -1,5 +1,6 @@
-// The learner rebuilds every state an actor acted in from the logged layout and positions,
-// and runs the policy over each episode from a zero LSTM state. Where both hold the same
+// The learner rebuilds every state an actor acted in from the logged states (grids' layout
+// and positions, doom-myway's poses, drawn again), and runs the policy over each episode from
+// a zero LSTM state. Where both hold the same
 // weights, the learner's probability of each logged action must be the actor's: for every
 // env and move style, through both heads, with episodes restarting in the actor's env slots
 // (the LSTM state of a slot is zeroed at each new episode) and each slot at its own step.
@@ -36,7 +37,7 @@ std::string CaseName(const ::testing::TestParamInfo<RebuildCase>& info) {
 class LearnerRebuildTest : public ::testing::TestWithParam<RebuildCase> {};
 
 // Episodes of a fresh actor holding the learner's current weights.
-std::vector<TrajectoryMessage> Play(const env::GridConfig& grid,
+std::vector<TrajectoryMessage> Play(const env::EnvConfig& grid,
                                     const model::PolicyNetworkConfig& network,
                                     learner::Learner& learner, uint64_t seed) {
   actor::ActorConfig config;
@@ -104,6 +105,49 @@ std::vector<RebuildCase> AllCases() {
     }
   }
   return cases;
+}
+
+// doom-myway's frames through the pixel encoder and its LSTM, for every action space, with
+// a frame stack: small frames and short episodes keep it quick.
+TEST(LearnerRebuildDoomTest, TheLearnersLogProbabilitiesAreTheActors) {
+  model::UseOneComputeThread();
+  for (const env::doom::ActionSpace space :
+       {env::doom::ActionSpace::kSingle, env::doom::ActionSpace::kMulti,
+        env::doom::ActionSpace::kRight}) {
+    env::doom::DoomConfig doom;
+    doom.actions = space;
+    doom.spawn = env::doom::SpawnRule::kDense;
+    doom.reward = env::RewardKind::kDense;
+    doom.timeout_tics = 80;  // 20 actions
+    doom.frame_width = 16;
+    doom.frame_height = 12;
+    doom.frame_stack = 2;
+    model::PolicyNetworkConfig sizes;
+    sizes.conv_layers = 2;
+    sizes.channels = 4;
+    sizes.hidden = 16;
+    sizes.head = model::HeadKind::kLstm;
+    const model::PolicyNetworkConfig network = actor::NetworkConfigFor(doom, sizes);
+    ASSERT_EQ(network.encoder, model::Encoder::kPixels);
+    ASSERT_EQ(network.in_channels, 6);
+    learner::LearnerConfig config;
+    config.learning_rate = 0.05;
+    config.grad_clip = 100.0;
+    learner::Learner learner(doom, network, config, 3);
+    double spread = 0;
+    for (int round = 0; round < 3; ++round) {
+      const std::vector<TrajectoryMessage> batch = Play(doom, network, learner, 20 + round);
+      const double uniform = -std::log(static_cast<double>(network.num_actions));
+      for (const TrajectoryMessage& m : batch) {
+        ASSERT_EQ(m.trajectory().poses_size(), 3 * (m.trajectory().actions_size() + 1));
+        for (const float lp : m.behaviour_log_probs()) spread = std::max(spread, lp - uniform);
+      }
+      const learner::UpdateMetrics metrics = learner.Update(batch);
+      EXPECT_LT(metrics.max_abs_log_ratio, 2e-5)
+          << env::doom::ActionSpaceName(space) << " round " << round;
+    }
+    EXPECT_GT(spread, 0.1) << env::doom::ActionSpaceName(space);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryEnvAndMoveStyle, LearnerRebuildTest, ::testing::ValuesIn(AllCases()),

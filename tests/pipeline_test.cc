@@ -63,7 +63,7 @@ TEST_P(PipelineTest, WeightsReachEveryActorAndTrajectoriesReachTheLearner) {
   const bool tcp = GetParam() == "tcp";
   LoggedSoFar();
   const TrainConfig config = SmallConfig();
-  const env::GridConfig grid = runner::GridConfigOf(config);
+  const env::EnvConfig grid = runner::EnvConfigOf(config);
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
   zmq::context_t context;
@@ -155,7 +155,7 @@ class PacingHarness {
   explicit PacingHarness(int in_flight, const std::string& name)
       : config_(SmallConfig()),
         network_(runner::NetworkConfigOf(config_)),
-        learner_(runner::GridConfigOf(config_), network_, learner::LearnerConfig{}, 1),
+        learner_(runner::EnvConfigOf(config_), network_, learner::LearnerConfig{}, 1),
         trajectories_(transport::MakeSocket(context_, zmq::socket_type::pull)),
         weights_(transport::MakeSocket(context_, zmq::socket_type::pub)),
         actor_(runner::ActorConfigOf(config_, 5), network_) {
@@ -258,7 +258,7 @@ class RunningLearnerService {
  public:
   RunningLearnerService(const std::string& name, learner::LearnerServiceConfig service_config)
       : config_(SmallConfig()),
-        learner_(runner::GridConfigOf(config_), runner::NetworkConfigOf(config_),
+        learner_(runner::EnvConfigOf(config_), runner::NetworkConfigOf(config_),
                  learner::LearnerConfig{}, 1) {
     service_config.trajectory_endpoint = "inproc://" + name + "-traj";
     service_config.weights_endpoint = "inproc://" + name + "-weights";

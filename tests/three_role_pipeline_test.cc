@@ -52,11 +52,11 @@ TEST_P(ThreeRolePipelineTest, ScoredTrajectoriesReachTheLearnerAndVReachesTheAct
   config.set_hidden(16);
   config.set_envs_per_actor(8);
   config.set_self_explore(true);
-  const env::GridConfig grid = runner::GridConfigOf(config);
+  const env::EnvConfig grid = runner::EnvConfigOf(config);
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
 
   expert::DemoRecording recording;
-  recording.env = grid;
+  recording.env = *env::GridOf(grid);
   recording.episodes = 50;
   recording.out = testing::TempPath("three-role-demos.tfrecord");
   recording.overwrite = true;

@@ -6,8 +6,12 @@
 #include <span>
 
 #include "common/check.h"
+#include "env/doom/level.h"
 #include "env/grid_map.h"
 #include "env/move_style.h"
+#include "env/registry/env_config.h"
+#include "env/registry/env_settings.h"
+#include "trajectory_log/state_record.h"
 
 namespace rilo::trajlog {
 
@@ -79,6 +83,20 @@ TrajectoryLogReader::TrajectoryLogReader(std::unique_ptr<ByteSource> source,
                     ": first record is not a rilo LogHeader (not a rilo trajectory log?)");
   }
   header_ = record_.header();
+  if (header_.schema_version() != kSchemaVersion) {
+    throw DataError(reader_.source_name() + ": schema version " +
+                    std::to_string(header_.schema_version()) +
+                    " is not supported; accepted: " + std::to_string(kSchemaVersion));
+  }
+  if (header_.env() == "doom-myway") {
+    try {
+      doom_states_ =
+          env::MakeObservationCodec(env::DoomConfigOf(header_.doom(), header_.move_style()));
+    } catch (const InputError& e) {
+      throw DataError(reader_.source_name() + ": header: doom-myway settings: " + e.what());
+    }
+    return;
+  }
   if (header_.grid_size() < 1 || header_.grid_size() > env::kMaxSide) {
     throw DataError(reader_.source_name() + ": header grid size " +
                     std::to_string(header_.grid_size()) + " is out of range; accepted: 1 to " +
@@ -89,10 +107,13 @@ TrajectoryLogReader::TrajectoryLogReader(std::unique_ptr<ByteSource> source,
   } catch (const InputError& e) {
     throw DataError(reader_.source_name() + ": header: " + e.what());
   }
-  if (header_.schema_version() != kSchemaVersion) {
-    throw DataError(reader_.source_name() + ": schema version " +
-                    std::to_string(header_.schema_version()) +
-                    " is not supported; accepted: " + std::to_string(kSchemaVersion));
+}
+
+void TrajectoryLogReader::Validate(const Trajectory& trajectory) const {
+  if (doom_states_) {
+    ValidateDoomTrajectory(trajectory, header_, *doom_states_);
+  } else {
+    ValidateGridTrajectory(trajectory, header_);
   }
 }
 
@@ -152,7 +173,7 @@ bool TrajectoryLogReader::Next(Trajectory* trajectory) {
       trajectory->Swap(record_.mutable_trajectory());
     }
     try {
-      ValidateGridTrajectory(*trajectory, header_);
+      Validate(*trajectory);
     } catch (const InputError& e) {
       Reject(e.what());
       continue;
@@ -196,7 +217,8 @@ Outcome ToProtoOutcome(env::Outcome outcome) {
 
 void LogStats::Add(const Trajectory& t) {
   ++trajectories;
-  const uint64_t n = t.positions_size() > 0 ? static_cast<uint64_t>(t.positions_size() - 1) : 0;
+  const int states = StateCount(t);
+  const uint64_t n = states > 0 ? static_cast<uint64_t>(states - 1) : 0;
   actions += n;
   switch (t.outcome()) {
     case OUTCOME_GOAL:
@@ -225,6 +247,24 @@ double LogStats::mean_actions() const {
 double LogStats::mean_success_actions() const {
   return goals > 0 ? static_cast<double>(success_actions) / static_cast<double>(goals) : 0.0;
 }
+
+namespace {
+
+// Each per-action field is empty or has one value per action.
+void RequirePerActionFields(const Trajectory& t, int states) {
+  const auto require_per_action = [states](int size, const char* what) {
+    if (size != 0 && size != states - 1) {
+      throw DataError(std::to_string(size) + " " + what + " for " + std::to_string(states) +
+                      " states; expected " + std::to_string(states - 1) + " or none");
+    }
+  };
+  require_per_action(t.actions_size(), "actions");
+  require_per_action(t.rewards_size(), "rewards");
+  require_per_action(t.imitation_rewards_size(), "imitation rewards");
+  require_per_action(t.behaviour_log_probs_size(), "behaviour log-probabilities");
+}
+
+}  // namespace
 
 void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
   const GridLayout& layout = t.layout();
@@ -301,17 +341,29 @@ void ValidateGridTrajectory(const Trajectory& t, const LogHeader& header) {
   if (t.outcome() == OUTCOME_GOAL && cells[t.positions(n - 1)] != kGoal) {
     throw DataError("outcome is goal but the last state is not on the goal");
   }
-  // Each per-action field is empty or has one value per action.
-  const auto require_per_action = [n](int size, const char* what) {
-    if (size != 0 && size != n - 1) {
-      throw DataError(std::to_string(size) + " " + what + " for " + std::to_string(n) +
-                      " states; expected " + std::to_string(n - 1) + " or none");
+  RequirePerActionFields(t, n);
+}
+
+void ValidateDoomTrajectory(const Trajectory& t, const LogHeader& header,
+                            const env::ObservationCodec& states) {
+  int n = 0;
+  try {
+    n = states.Check(StateRecordOf(t));
+  } catch (const InputError& e) {
+    throw DataError(e.what());
+  }
+  if (header.max_actions() > 0 && n > header.max_actions() + 1) {
+    throw DataError("trajectory has " + std::to_string(n) + " states, more than " +
+                    std::to_string(header.max_actions()) + " actions allow");
+  }
+  if (t.outcome() == OUTCOME_TRAP) throw DataError("outcome trap: doom-myway has no traps");
+  if (t.outcome() == OUTCOME_GOAL) {
+    const float* last = t.poses().data() + 3 * (n - 1);
+    if (!env::doom::MyWayHome().TouchesVest(Eigen::Vector2d(last[0], last[1]))) {
+      throw DataError("outcome is goal but the last pose does not touch the vest");
     }
-  };
-  require_per_action(t.actions_size(), "actions");
-  require_per_action(t.rewards_size(), "rewards");
-  require_per_action(t.imitation_rewards_size(), "imitation rewards");
-  require_per_action(t.behaviour_log_probs_size(), "behaviour log-probabilities");
+  }
+  RequirePerActionFields(t, n);
 }
 
 }  // namespace rilo::trajlog

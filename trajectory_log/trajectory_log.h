@@ -13,6 +13,7 @@
 #include "common/record_io.h"
 #include "env/environment.h"
 #include "env/grid_map.h"
+#include "env/observation_codec.h"
 #include "rilo/trajectory.pb.h"
 
 namespace rilo::trajlog {
@@ -53,9 +54,13 @@ class TrajectoryLogReader {
   const LogHeader& header() const { return header_; }
 
   // The next trajectory that passes the framing checks, parses, and is well formed
-  // (ValidateGridTrajectory against the header). Damage throws in strict mode; in tolerant
+  // (Validate). Damage throws in strict mode; in tolerant
   // mode it is skipped and counted (framing_report(), rejected_records()).
   bool Next(Trajectory* trajectory);
+
+  // Checks a trajectory against this log's header: ValidateGridTrajectory for grids, and for
+  // doom-myway ValidateDoomTrajectory with the header's settings. Throws DataError.
+  void Validate(const Trajectory& trajectory) const;
 
   // Byte offset of the record Next() returned last.
   uint64_t record_offset() const { return reader_.record_offset(); }
@@ -74,6 +79,8 @@ class TrajectoryLogReader {
   RecordReader reader_;
   ReadMode mode_;
   LogHeader header_;
+  // doom-myway logs: the environment's codec, whose Check vouches for poses (null for grids).
+  std::shared_ptr<const env::ObservationCodec> doom_states_;
   LogRecord record_;
   uint64_t rejected_ = 0;
   std::string first_rejection_;
@@ -101,6 +108,11 @@ struct LogStats {
 // grid and off traps (the last may be the trap that ended it), the learner fields' lengths.
 // Throws InputError saying what is wrong.
 void ValidateGridTrajectory(const Trajectory& trajectory, const LogHeader& header);
+// The same for doom-myway: poses that `states` (the env's codec) accepts, no grid fields, at
+// most the header's actions, a vest outcome only where the last pose touches the vest, no
+// trap outcome, the learner fields' lengths. Throws DataError.
+void ValidateDoomTrajectory(const Trajectory& trajectory, const LogHeader& header,
+                            const env::ObservationCodec& states);
 
 }  // namespace rilo::trajlog
 

@@ -134,4 +134,12 @@ void DoomWorld::WriteObservation(float* map, float* /*features*/) const {
   }
 }
 
+void DoomWorld::RecordEpisode(StateRecorder& /*out*/) const {}
+
+void DoomWorld::RecordState(StateRecorder& out) const {
+  const Pose p = RecordedPose(pose());
+  out.Pose(static_cast<float>(p.position.x()), static_cast<float>(p.position.y()),
+           static_cast<float>(p.angle));
+}
+
 }  // namespace rilo::env::doom

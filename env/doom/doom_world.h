@@ -30,6 +30,8 @@ class DoomWorld final : public Environment {
   void ResetTo(const Pose& pose);
 
   void WriteObservation(float* map, float* features) const override;
+  void RecordEpisode(StateRecorder& out) const override;  // nothing: the level is fixed
+  void RecordState(StateRecorder& out) const override;    // RecordedPose(pose())
 
   const DoomConfig& config() const { return config_; }
   const PlayerState& player() const { return player_; }

@@ -1,0 +1,96 @@
+#include "runner/train_config.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "common/error.h"
+
+namespace rilo::runner {
+namespace {
+
+TrainConfig DoomDefaults() {
+  TrainConfig c = DefaultTrainConfig();
+  SetDoomDefaults(&c);
+  return c;
+}
+
+// Expects ValidateTrainConfig to refuse `c` with a message naming `field`.
+void ExpectRefused(const TrainConfig& c, const std::string& field) {
+  try {
+    ValidateTrainConfig(c);
+    ADD_FAILURE() << "accepted a config with a bad " << field;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrainConfigTest, DoomDefaultsArePathaksPolicyAndThePapersD) {
+  TrainConfig c = DoomDefaults();
+  c.set_demos("demos.tfrecord");  // imitating: the sparse reward under "auto"
+  ValidateTrainConfig(c);
+  const env::EnvConfig env = EnvConfigOf(c);
+  const env::doom::DoomConfig* doom = env::DoomOf(env);
+  ASSERT_NE(doom, nullptr);
+  EXPECT_EQ(doom->spawn, env::doom::SpawnRule::kSparse);
+  EXPECT_EQ(doom->actions, env::doom::ActionSpace::kSingle);
+  EXPECT_EQ(doom->reward, env::RewardKind::kSparse);
+  const model::PolicyNetworkConfig net = NetworkConfigOf(c);
+  EXPECT_EQ(net.encoder, model::Encoder::kPixels);
+  EXPECT_EQ(net.in_channels, 3);
+  EXPECT_EQ(net.height, 42);
+  EXPECT_EQ(net.conv_layers, 4);
+  EXPECT_EQ(net.channels, 32);
+  EXPECT_EQ(net.head, model::HeadKind::kLstm);
+  EXPECT_EQ(net.hidden, 256);
+  EXPECT_EQ(net.num_features, 1);  // the tau bit alone
+  EXPECT_EQ(net.num_actions, 4);
+  const discriminator::DiscriminatorConfig d = DiscriminatorConfigOf(c);
+  EXPECT_EQ(d.encoder, model::Encoder::kPixels);
+  EXPECT_EQ(d.conv_layers, 3);
+  EXPECT_EQ(d.hidden, 64);
+  EXPECT_EQ(d.normalization, discriminator::Normalization::kDynamic);
+
+  c.set_frame_stack(4);
+  c.set_grey(true);
+  EXPECT_EQ(NetworkConfigOf(c).in_channels, 4);
+}
+
+TEST(TrainConfigTest, GridsKeepTheirNetworks) {
+  const TrainConfig c = DefaultTrainConfig();
+  ValidateTrainConfig(c);
+  ASSERT_NE(env::GridOf(EnvConfigOf(c)), nullptr);
+  EXPECT_EQ(NetworkConfigOf(c).encoder, model::Encoder::kResidual);
+  EXPECT_EQ(DiscriminatorConfigOf(c).encoder, model::Encoder::kResidual);
+  EXPECT_EQ(DiscriminatorConfigOf(c).conv_layers, c.conv_layers());
+}
+
+TEST(TrainConfigTest, SettingsOfTheOtherEnvironmentAreRefusedByName) {
+  TrainConfig doom_with_size = DoomDefaults();
+  doom_with_size.set_size(13);
+  ExpectRefused(doom_with_size, "size");
+  TrainConfig doom_with_rule = DoomDefaults();
+  doom_with_rule.set_wall_rule("paper");
+  ExpectRefused(doom_with_rule, "wall_rule");
+  TrainConfig grid_with_spawn = DefaultTrainConfig();
+  grid_with_spawn.set_spawn("dense");
+  ExpectRefused(grid_with_spawn, "spawn");
+  TrainConfig grid_with_stack = DefaultTrainConfig();
+  grid_with_stack.set_frame_stack(4);
+  ExpectRefused(grid_with_stack, "frame_stack");
+  TrainConfig doom_moves = DoomDefaults();
+  doom_moves.set_moves("4-way");
+  ExpectRefused(doom_moves, "4-way");
+  TrainConfig grid_moves = DefaultTrainConfig();
+  grid_moves.set_moves("single");
+  ExpectRefused(grid_moves, "single");
+  TrainConfig paper = DoomDefaults();
+  paper.set_recipe("paper");
+  ExpectRefused(paper, "recipe");
+  TrainConfig bad_frame = DoomDefaults();
+  bad_frame.set_frame_size(2);
+  ExpectRefused(bad_frame, "frame_size");
+}
+
+}  // namespace
+}  // namespace rilo::runner
