@@ -173,11 +173,21 @@ env::doom::DoomConfig DoomConfigOf(const TrainConfig& c, env::RewardKind reward)
   RequireUnset(c.start_cells().empty(), c, "start_cells", c.start_cells());
   RequireUnset(c.wall_rule().empty(), c, "wall_rule", c.wall_rule());
   env::doom::DoomConfig d;
+  auto names = [](const std::vector<std::string>& list) {
+    std::string out;
+    for (const std::string& n : list) out += (out.empty() ? "" : ", ") + n;
+    return out;
+  };
   try {
     d.actions = env::doom::ParseActionSpace(c.moves());
+  } catch (const InputError&) {
+    Require(false, "moves", c.moves(),
+            names(env::doom::ActionSpaceNames()) + " (doom-myway's action spaces)");
+  }
+  try {
     d.spawn = env::doom::ParseSpawnRule(c.spawn());
-  } catch (const InputError& e) {
-    throw InputError(std::string("train config: ") + e.what());
+  } catch (const InputError&) {
+    Require(false, "spawn", c.spawn(), names(env::doom::SpawnRuleNames()));
   }
   // The policy's pixel encoder takes frames up to 256 a side (model/network_config.h).
   Require(c.frame_size() >= env::doom::kMinFrameSide && c.frame_size() <= 256, "frame_size",

@@ -267,4 +267,22 @@ grep -q '^discriminator_train_episodes: 2$' "$minibatch/config.pbtxt" && ok \
 expect_ok train --resume "$minibatch" --steps 3000 --quiet
 expect_fail "self_explore" train "${small[@]}" --self-explore --out "$tmp/never"
 
+# doom-myway end to end: geodesic demos, an imitating run on small frames (Pathak's policy,
+# the paper's ViZDoom D), its config, a resume, and eval of its policy.
+expect_ok demos --env doom-myway --spawn dense --episodes 6 --out "$tmp/doom-demos.tfrecord" --quiet
+doom=(--env doom-myway --spawn dense --frame-size 16 --envs 4 --batch 4 --disc-batch 4
+  --demos "$tmp/doom-demos.tfrecord" --self-explore --checkpoint-every 1)
+expect_ok train "${doom[@]}" --steps 3000 --out "$tmp/doom" --quiet
+grep -q '^conv_layers: 4$' "$tmp/doom/config.pbtxt" && grep -q '^discriminator_hidden: 64$' "$tmp/doom/config.pbtxt" &&
+  grep -q '^spawn: "dense"$' "$tmp/doom/config.pbtxt" && ok || bad "doom config: $(head -c 600 "$tmp/doom/config.pbtxt")"
+expect_ok train --resume "$tmp/doom" --steps 5000 --quiet
+show=$("$rilo" eval --policy "$tmp/doom" --episodes 4)
+grep -q "doom-myway, single actions, dense spawn" <<<"$show" && grep -q "mean steps over all episodes" <<<"$show" &&
+  ok || bad "eval doom: $show"
+expect_fail "--paths-out is for grid policies" eval --policy "$tmp/doom" --paths-out "$tmp/doom-paths.txt"
+expect_fail "holds doom-myway" train "${small[@]}" --demos "$tmp/doom-demos.tfrecord" --out "$tmp/never"
+expect_fail "size = 9 is invalid; accepted: unset for doom-myway" train --env doom-myway --size 9 --out "$tmp/never"
+expect_fail "moves = 4-way" train --env doom-myway --moves 4-way --out "$tmp/never"
+expect_fail "spawn" train --env grid-f --spawn dense --out "$tmp/never"
+
 finish
