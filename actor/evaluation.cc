@@ -28,6 +28,7 @@ EvaluatedEpisode Episode(const Trajectory& t, env::GridMap map) {
               : t.outcome() == OUTCOME_TRAP ? env::Outcome::kTrap
                                             : env::Outcome::kTimeout;
   e.positions.assign(t.positions().begin(), t.positions().end());
+  e.poses.assign(t.poses().begin(), t.poses().end());
   return e;
 }
 

@@ -37,13 +37,14 @@ struct EvaluationConfig {
 };
 
 // One evaluated episode: its map (start included), how it ended, its actions, and the cells
-// the agent stood on (the start first).
+// the agent stood on (the start first); for doom-myway no map or cells but the poses.
 struct EvaluatedEpisode {
   env::GridMap map;
   bool success = false;
   int steps = 0;
   env::Outcome outcome = env::Outcome::kRunning;
   std::vector<int> positions;
+  std::vector<float> poses;  // doom-myway: (x, y, angle) per state
 };
 
 struct EvaluationResult {

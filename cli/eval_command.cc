@@ -15,7 +15,11 @@
 #include "cli/number_flags.h"
 #include "common/error.h"
 #include "common/file_util.h"
+#include "common/png.h"
 #include "common/progress.h"
+#include "env/doom/level.h"
+#include "env/doom/picture.h"
+#include "env/doom/renderer.h"
 #include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
 #include "runner/training_run.h"
@@ -34,6 +38,7 @@ struct EvalFlags {
   std::string against;
   std::string paths_out;
   std::string maps_from;
+  std::string episode_png;
   bool quiet = false;
 };
 
@@ -50,6 +55,12 @@ void RunEval(const EvalFlags& f) {
   model::UseOneComputeThread();
   const model::LoadedPolicy policy = model::ReadSnapshot(f.policy);
   const env::GridConfig* grid = env::GridOf(policy.env);
+  if (grid && !f.episode_png.empty()) {
+    throw InputError("--episode-png is for doom-myway policies; a grid's paths: --paths-out");
+  }
+  if (!f.episode_png.empty() && std::filesystem::exists(f.episode_png)) {
+    throw InputError("--episode-png " + f.episode_png + " exists; accepted: a new file");
+  }
   if (!grid) {
     for (const auto& [flag, set] : {std::pair{"--expert-moves", !f.expert_moves.empty()},
                                     std::pair{"--against", !f.against.empty()},
@@ -94,7 +105,7 @@ void RunEval(const EvalFlags& f) {
       [&](uint64_t done) {
         if (progress) progress->Update(done);
       },
-      other || !f.paths_out.empty() ? &episodes : nullptr);
+      other || !f.paths_out.empty() || !f.episode_png.empty() ? &episodes : nullptr);
   if (progress) progress->Finish(r.episodes);
   std::printf("policy %s: %s, version %lld, %llu env steps learned\n", f.policy.c_str(),
               env::EnvDescription(policy.env).c_str(),
@@ -148,6 +159,21 @@ void RunEval(const EvalFlags& f) {
                   c.b_mean_steps, c.a_mean_steps / c.b_mean_steps);
     }
   }
+  if (!f.episode_png.empty() && !episodes.empty()) {
+    // The first finished episode: its path on the map, then every 8th frame and the last.
+    const actor::EvaluatedEpisode& e = episodes.front();
+    std::vector<env::doom::Pose> poses;
+    for (size_t i = 0; i + 2 < e.poses.size(); i += 3) {
+      poses.push_back({{e.poses[i], e.poses[i + 1]}, e.poses[i + 2]});
+    }
+    const env::doom::Level& level = env::doom::MyWayHome();
+    env::doom::Renderer renderer(level, 160, 120);
+    const RgbImage image = env::doom::DrawEpisode(level, poses, renderer);
+    WriteFileAtomically(f.episode_png, EncodePng(image));
+    std::printf("episode 1 (%s after %d steps) drawn to %s (%dx%d px)\n",
+                e.success ? "the vest" : "no vest", e.steps, f.episode_png.c_str(), image.width,
+                image.height);
+  }
   if (!f.paths_out.empty()) {
     std::string text =
         "# rilo eval paths: POLICY EPISODE OUTCOME STEPS WIDTH HEIGHT CELLS POSITIONS\n";
@@ -197,6 +223,9 @@ void AddEvalCommand(CLI::App& app) {
                   "play the maps of a --paths-out file (its first policy's), once each, "
                   "instead of --episodes drawn ones")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--episode-png", f->episode_png,
+                  "doom-myway: draw the first finished episode (its path on the map, then every "
+                  "8th frame and the last) to this new PNG file");
   cmd->callback([f] { RunEval(*f); });
 }
 

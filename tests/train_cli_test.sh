@@ -280,6 +280,13 @@ show=$("$rilo" eval --policy "$tmp/doom" --episodes 4)
 grep -q "doom-myway, single actions, dense spawn" <<<"$show" && grep -q "mean steps over all episodes" <<<"$show" &&
   ok || bad "eval doom: $show"
 expect_fail "--paths-out is for grid policies" eval --policy "$tmp/doom" --paths-out "$tmp/doom-paths.txt"
+# A person can watch what the policy does: its first episode as a strip of frames.
+show=$("$rilo" eval --policy "$tmp/doom" --episodes 2 --quiet --episode-png "$tmp/doom-episode.png")
+grep -q "drawn to $tmp/doom-episode.png" <<<"$show" &&
+  [ "$(head -c 8 "$tmp/doom-episode.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] && ok ||
+  bad "eval --episode-png: $show"
+expect_fail "exists" eval --policy "$tmp/doom" --episodes 2 --episode-png "$tmp/doom-episode.png"
+expect_fail "--episode-png is for doom-myway" eval --policy "$run" --episode-png "$tmp/grid.png"
 expect_fail "holds doom-myway" train "${small[@]}" --demos "$tmp/doom-demos.tfrecord" --out "$tmp/never"
 expect_fail "size = 9 is invalid; accepted: unset for doom-myway" train --env doom-myway --size 9 --out "$tmp/never"
 expect_fail "moves = 4-way" train --env doom-myway --moves 4-way --out "$tmp/never"
