@@ -43,7 +43,20 @@ finishes "$pid" 180
 grep -q "discriminator pid" "$tmp/imit.log" && ok || bad "no discriminator started: $(cat "$tmp/imit.log")"
 grep -q "[1-9][0-9]* scored" "$tmp/imit/logs/discriminator.out" && ok \
   || bad "the discriminator scored nothing: $(cat "$tmp/imit/logs/discriminator.out")"
-ls "$tmp/imit/checkpoints" | grep -q "^disc-" && ok || bad "no discriminator checkpoint"
+compgen -G "$tmp/imit/checkpoints/disc-*" >/dev/null && ok || bad "no discriminator checkpoint"
+
+# doom-myway as processes: the roles take its config from the run folder as any other.
+expect_ok demos --env doom-myway --spawn dense --episodes 4 --out "$tmp/doom-demos.tfrecord" --quiet
+printf 'env: "doom-myway"\nspawn: "dense"\nframe_size: 16\nenvs_per_actor: 4\nbatch_episodes: 4\ndiscriminator_batch: 4\n' \
+  >"$tmp/doom.pbtxt"
+"$launch" "$tmp/doom.pbtxt" --out "$tmp/doom" --actors 2 --rilo "$rilo" -- --steps 3000 \
+  --demos "$tmp/doom-demos.tfrecord" >"$tmp/doom.log" 2>&1 &
+pid=$!
+pids+=("$pid")
+finishes "$pid" 180
+[ "$code" -eq 0 ] && ok || bad "a doom-myway launch exited $code: $(cat "$tmp/doom.log")"
+grep -q "[1-9][0-9]* scored" "$tmp/doom/logs/discriminator.out" && ok \
+  || bad "the doom-myway discriminator scored nothing: $(cat "$tmp/doom/logs/discriminator.out")"
 
 # Scorers: the discriminator trains D while two scorer processes score with its weights; one
 # killed with SIGKILL comes back (counted), and the job finishes.
