@@ -20,6 +20,7 @@
 #include "learner/learner.h"
 #include "model/compute_threads.h"
 #include "runner/train_config.h"
+#include "tests/testing/random_episodes.h"
 #include "trajectory_log/state_record.h"
 
 namespace rilo::bench {
@@ -34,28 +35,10 @@ TrainConfig DoomConfig() {
 
 std::vector<TrajectoryMessage> RandomWalks(const env::EnvConfig& config, int episodes, int length,
                                            uint64_t seed) {
-  const std::unique_ptr<env::Environment> world = env::MakeEnvironment(config, seed);
-  Rng rng(seed);
-  const float log_p = -std::log(static_cast<float>(world->num_actions()));
-  std::vector<TrajectoryMessage> out;
-  for (int e = 0; e < episodes; ++e) {
-    world->Reset();
-    TrajectoryMessage m;
-    Trajectory* t = m.mutable_trajectory();
-    trajlog::RecordEpisodeStart(*world, t);
-    t->set_tau(true);
-    for (int s = 0; s < length && !world->done(); ++s) {
-      const int a = static_cast<int>(rng.Uniform(static_cast<uint32_t>(world->num_actions())));
-      const env::StepResult r = world->Step(a);
-      trajlog::RecordCurrentState(*world, t);
-      t->add_actions(a);
-      t->add_rewards(r.reward);
-      m.add_behaviour_log_probs(log_p);
-    }
-    t->set_outcome(world->done() ? OUTCOME_TIMEOUT : OUTCOME_RUNNING);
-    out.push_back(m);
-  }
-  return out;
+  testing::RandomEpisodeOptions options;
+  options.max_length = length;
+  options.behaviour_log_probs = true;
+  return testing::RandomEpisodes(config, episodes, seed, options);
 }
 
 int64_t States(const std::vector<TrajectoryMessage>& batch) {

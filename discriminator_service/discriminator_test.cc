@@ -12,6 +12,7 @@
 #include "env/registry/env_config.h"
 #include "expert/demo_recorder.h"
 #include "model/compute_threads.h"
+#include "tests/testing/random_episodes.h"
 #include "tests/testing/temp_path.h"
 #include "trajectory_log/state_record.h"
 
@@ -55,27 +56,9 @@ std::vector<Trajectory> PlannerDemos(const env::GridConfig& env, int episodes,
 // Episodes of a uniformly random policy, as learner messages, in any environment.
 std::vector<TrajectoryMessage> RandomEpisodes(const env::EnvConfig& env, int episodes, bool tau,
                                               uint64_t seed) {
-  const std::unique_ptr<env::Environment> world = env::MakeEnvironment(env, seed);
-  Rng rng(seed);
-  std::vector<TrajectoryMessage> out;
-  for (int e = 0; e < episodes; ++e) {
-    world->Reset();
-    TrajectoryMessage m;
-    Trajectory* t = m.mutable_trajectory();
-    trajlog::RecordEpisodeStart(*world, t);
-    t->set_tau(tau);
-    env::StepResult r;
-    do {
-      const int action = static_cast<int>(rng.Uniform(static_cast<uint32_t>(world->num_actions())));
-      r = world->Step(action);
-      trajlog::RecordCurrentState(*world, t);
-      t->add_actions(action);
-      t->add_rewards(r.reward);
-    } while (!r.done());
-    t->set_outcome(trajlog::ToProtoOutcome(r.outcome));
-    out.push_back(m);
-  }
-  return out;
+  testing::RandomEpisodeOptions options;
+  options.tau = tau;
+  return testing::RandomEpisodes(env, episodes, seed, options);
 }
 
 TEST(DiscriminatorTest, TauZeroTrajectoriesPassThroughUntouched) {
