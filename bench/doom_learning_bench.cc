@@ -4,7 +4,8 @@
 // goes. items_per_second counts states (one per action). Episodes are random walks from the
 // sparse spawn, arg `length` actions long (525: the 2100-tic timeout).
 //   BM_DoomObservations: the codec drawing every state's frames again (the learner's share).
-//   BM_DoomLearnerUpdate: Learner::Update (observations, the LSTM unroll, backward, Adam).
+//   BM_DoomLearnerUpdate: Learner::Update (observations, the LSTM unroll, backward, Adam);
+//     arg `unroll` its windows (learner/learner.h unroll_length, 0: whole episodes).
 //   BM_DoomDiscriminatorStep: Discriminator::ScoreAndTrain on the same batch (ATD, 8 pairs).
 #include <benchmark/benchmark.h>
 
@@ -72,6 +73,7 @@ void BM_DoomLearnerUpdate(benchmark::State& state) {
   const env::EnvConfig config = runner::EnvConfigOf(c);
   learner::LearnerConfig learner_config = runner::LearnerConfigOf(c);
   learner_config.compute_threads = static_cast<int>(state.range(1));
+  learner_config.unroll_length = static_cast<int>(state.range(2));
   learner::Learner learner(config, runner::NetworkConfigOf(c), learner_config, 1);
   std::vector<TrajectoryMessage> batch =
       RandomWalks(config, c.batch_episodes(), static_cast<int>(state.range(0)), 3);
@@ -84,10 +86,12 @@ void BM_DoomLearnerUpdate(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * States(batch));
 }
 BENCHMARK(BM_DoomLearnerUpdate)
-    ->ArgNames({"length", "threads"})
-    ->Args({100, 1})
-    ->Args({100, 2})
-    ->Args({525, 1})
+    ->ArgNames({"length", "threads", "unroll"})
+    ->Args({100, 1, 0})
+    ->Args({100, 2, 0})
+    ->Args({525, 1, 0})
+    ->Args({525, 1, 20})
+    ->Args({525, 2, 20})
     ->Unit(benchmark::kMillisecond);
 
 void BM_DoomDiscriminatorStep(benchmark::State& state) {
@@ -108,10 +112,12 @@ void BM_DoomDiscriminatorStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * States(batch));
 }
 BENCHMARK(BM_DoomDiscriminatorStep)
-    ->ArgNames({"length", "threads"})
-    ->Args({100, 1})
-    ->Args({100, 2})
-    ->Args({525, 1})
+    ->ArgNames({"length", "threads", "unroll"})
+    ->Args({100, 1, 0})
+    ->Args({100, 2, 0})
+    ->Args({525, 1, 0})
+    ->Args({525, 1, 20})
+    ->Args({525, 2, 20})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

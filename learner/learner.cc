@@ -48,6 +48,8 @@ void ValidateLearnerConfig(const LearnerConfig& c) {
   const std::string thread_range = "1 to " + std::to_string(kMaxComputeThreads);
   require(c.compute_threads >= 1 && c.compute_threads <= kMaxComputeThreads, "compute_threads",
           c.compute_threads, thread_range.c_str());
+  require(c.unroll_length >= 0, "unroll_length", c.unroll_length,
+          ">= 0 (0: whole episodes, n: optimizer steps every n actions)");
   require(c.imitation_weight >= 0 && std::isfinite(c.imitation_weight), "imitation_weight",
           c.imitation_weight, ">= 0 (the paper's lambda, 1)");
 }
@@ -57,9 +59,11 @@ namespace {
 // One shard's part of an update: its episodes' columns of the batch and what the two phases
 // compute from them.
 struct ShardWork {
+  torch::Tensor columns;  // [B_shard]: the shard's episodes, indices into the batch
   torch::Tensor actions;  // [T, B_shard]
   torch::Tensor mask;
   model::PolicyOutput out;
+  model::RecurrentState final_state;  // after the window's last row (unrolled LSTM updates)
   torch::Tensor log_pi;
   double max_abs_log_ratio = 0;
   torch::Tensor advantages;
@@ -67,11 +71,15 @@ struct ShardWork {
   A2CLossTerms loss;
 };
 
-// The network's outputs for padded [T, B] episodes.
+// The network's outputs for padded [T, B] episodes; `state` (LSTM head, optional) is where
+// they start, replaced by the state after the last row.
 model::PolicyOutput ShardForward(model::PolicyNetworkImpl& net, const torch::Tensor& maps,
-                                 const torch::Tensor& features, const torch::Tensor& mask) {
+                                 const torch::Tensor& features, const torch::Tensor& mask,
+                                 model::RecurrentState* state) {
   net.train();
-  if (net.config().head != model::HeadKind::kFeedForward) return net.Sequence(maps, features);
+  if (net.config().head != model::HeadKind::kFeedForward) {
+    return net.Sequence(maps, features, state);
+  }
   // Episodes differ in length (grid-f: 1 to 26 steps, mean about 6 for a young policy), so
   // most of the padded [T, B] batch is padding: run the network on the real steps only and
   // scatter the outputs back.
@@ -89,6 +97,22 @@ model::PolicyOutput ShardForward(model::PolicyNetworkImpl& net, const torch::Ten
       torch::zeros({t_len * b_size}).index_copy(0, real, packed.values).view({t_len, b_size});
   return out;
 }
+
+// A batch as padded [T, B] tensors (maps and features with their trailing dimensions).
+struct PaddedBatch {
+  torch::Tensor maps, features, actions, rewards, behaviour, mask;
+  std::vector<int64_t> lengths;  // actions of each episode
+  // Unrolled LSTM updates: every episode's state at the current window's start.
+  model::RecurrentState carried;
+};
+
+// What one window's optimizer step reports, summed into the update's metrics.
+struct WindowResult {
+  int64_t states = 0;
+  double policy_loss = 0, value_loss = 0, entropy = 0;  // means over the window's states
+  double grad_norm = 0;
+  double max_abs_log_ratio = 0;
+};
 
 }  // namespace
 
@@ -117,6 +141,9 @@ struct Learner::Impl {
   void AddReplicaGradients(int count) {
     for (int r = 0; r < count; ++r) model::AddGradients(*replicas[static_cast<size_t>(r)], *net);
   }
+
+  WindowResult LearnWindow(PaddedBatch& batch, int64_t t0, int64_t t1, const LearnerConfig& config,
+                           const A2CLossOptions& loss_options);
 
   env::EnvConfig env;
   // The environment's codec: observations of logged states, the tau bit in its slot.
@@ -294,87 +321,49 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
     metrics.states += n;
   }
 
-  // The data-parallel update: each shard runs a share of the episodes through its own copy
-  // of the network, forward and backward, and the gradients are summed into the master
-  // network's. Every piece of the loss is per episode (V-trace runs along each episode,
-  // GroupNorm is per state) except the advantage normalization and the loss's mean, which use
-  // the whole batch's statistics, so the summed gradient is the whole batch's up to float
-  // rounding.
-  std::vector<int64_t> lengths(static_cast<size_t>(b_size));
+  // Rows [0, t_len) in windows of unroll_length actions (one window: the whole episodes).
+  PaddedBatch padded{maps, features, actions, rewards, behaviour, mask, {}, {}};
+  padded.lengths.resize(static_cast<size_t>(b_size));
   for (int64_t b = 0; b < b_size; ++b) {
-    lengths[static_cast<size_t>(b)] = batch[static_cast<size_t>(b)].trajectory().actions_size();
+    padded.lengths[static_cast<size_t>(b)] =
+        batch[static_cast<size_t>(b)].trajectory().actions_size();
   }
-  const std::vector<int64_t> bounds = ShardColumns(lengths, impl_->pool.shards());
-  const int used = static_cast<int>(bounds.size()) - 1;
-  std::vector<ShardWork> shards(static_cast<size_t>(used));
-  if (used > 1) impl_->SyncReplicas(used - 1);
-  impl_->pool.Run([&](int s) {
-    if (s >= used) return;
-    ShardWork& w = shards[static_cast<size_t>(s)];
-    int64_t shard_len = 0;
-    for (int64_t b = bounds[static_cast<size_t>(s)]; b < bounds[static_cast<size_t>(s) + 1]; ++b) {
-      shard_len = std::max(shard_len, lengths[static_cast<size_t>(b)]);
+  const int64_t window = config_.unroll_length > 0 ? config_.unroll_length : t_len;
+  if (window < t_len && impl_->net->config().head != model::HeadKind::kFeedForward) {
+    padded.carried = impl_->net->InitialState(b_size);
+  }
+  const double total = std::max(1.0, static_cast<double>(metrics.states));
+  double grad_norms = 0;
+  for (int64_t t0 = 0; t0 < t_len; t0 += window) {
+    const double lr = LinearSchedule(config_.learning_rate, config_.learning_rate_end,
+                                     config_.learning_rate_decay_steps, learned_steps_);
+    const double entropy_coef = LinearSchedule(config_.entropy_coef, config_.entropy_coef_end,
+                                               config_.entropy_decay_steps, learned_steps_);
+    for (auto& group : impl_->optimizer.param_groups()) {
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
     }
-    auto columns = [&](const torch::Tensor& t) {
-      return t.slice(0, 0, shard_len)
-          .slice(1, bounds[static_cast<size_t>(s)], bounds[static_cast<size_t>(s) + 1])
-          .contiguous();
-    };
-    w.actions = columns(actions);
-    w.mask = columns(mask);
-    w.out = ShardForward(impl_->NetOf(s), columns(maps), columns(features), w.mask);
-    w.log_pi = BehaviourLogProbs(w.out.logits, w.actions, config_.epsilon);
-    const torch::Tensor log_ratio = w.log_pi.detach() - columns(behaviour);
-    w.max_abs_log_ratio = (log_ratio.abs() * w.mask).max().item<double>();
-    const VTraceTargets targets =
-        VTrace(log_ratio, columns(rewards), w.out.values.detach(), w.mask, config_.gamma,
-               config_.rho_bar, config_.c_bar, config_.trace_lambda);
-    w.advantages = targets.pg_advantages;
-    w.value_targets = targets.vs.clamp(-config_.value_clip, config_.value_clip);
-  });
-  const double count = std::max(1.0, static_cast<double>(metrics.states));
-  if (config_.normalize_advantages) {
-    double sum = 0;
-    for (const ShardWork& w : shards) sum += (w.advantages * w.mask).sum().item<double>();
-    const double mean = sum / count;
-    double squares = 0;
-    for (const ShardWork& w : shards) {
-      squares += ((w.advantages - mean).pow(2) * w.mask).sum().item<double>();
+    if (t0 == 0) {  // the schedules where the update began
+      metrics.learning_rate = lr;
+      metrics.entropy_coef = entropy_coef;
     }
-    const double scale = 1.0 / (std::sqrt(squares / count) + 1e-6);
-    for (ShardWork& w : shards) w.advantages = (w.advantages - mean) * scale * w.mask;
+    A2CLossOptions loss_options;
+    loss_options.value_coef = config_.value_coef;
+    loss_options.entropy_coef = entropy_coef;
+    loss_options.huber_delta = config_.huber_delta;
+    loss_options.behaviour_epsilon = config_.epsilon;
+    const WindowResult w =
+        impl_->LearnWindow(padded, t0, std::min(t0 + window, t_len), config_, loss_options);
+    learned_steps_ += static_cast<uint64_t>(w.states);
+    const double share = static_cast<double>(w.states) / total;
+    metrics.policy_loss += w.policy_loss * share;
+    metrics.value_loss += w.value_loss * share;
+    metrics.entropy += w.entropy * share;
+    metrics.max_abs_log_ratio = std::max(metrics.max_abs_log_ratio, w.max_abs_log_ratio);
+    grad_norms += w.grad_norm;
+    ++metrics.optimizer_steps;
   }
-  const double lr = LinearSchedule(config_.learning_rate, config_.learning_rate_end,
-                                   config_.learning_rate_decay_steps, learned_steps_);
-  const double entropy_coef = LinearSchedule(config_.entropy_coef, config_.entropy_coef_end,
-                                             config_.entropy_decay_steps, learned_steps_);
-  for (auto& group : impl_->optimizer.param_groups()) {
-    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-  }
-  A2CLossOptions loss_options;
-  loss_options.value_coef = config_.value_coef;
-  loss_options.entropy_coef = entropy_coef;
-  loss_options.huber_delta = config_.huber_delta;
-  loss_options.behaviour_epsilon = config_.epsilon;
-  loss_options.state_count = count;
-  impl_->optimizer.zero_grad();
-  impl_->pool.Run([&](int s) {
-    if (s >= used) return;
-    ShardWork& w = shards[static_cast<size_t>(s)];
-    if (s > 0) impl_->NetOf(s).zero_grad();
-    w.loss = A2CLoss(w.out.logits, w.out.values, w.actions, w.advantages, w.value_targets, w.mask,
-                     loss_options);
-    w.loss.total.backward();
-    w.out = {};  // the graph's tensors go with the shard's thread
-  });
-  if (used > 1) impl_->AddReplicaGradients(used - 1);
-  metrics.grad_norm =
-      torch::nn::utils::clip_grad_norm_(impl_->net->parameters(), config_.grad_clip);
-  impl_->optimizer.step();
   ++version_;
-  learned_steps_ += static_cast<uint64_t>(metrics.states);
-  metrics.learning_rate = lr;
-  metrics.entropy_coef = entropy_coef;
+  metrics.grad_norm = grad_norms / static_cast<double>(metrics.optimizer_steps);
 
   metrics.version = version_;
   metrics.episodes = b_size;
@@ -385,16 +374,117 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
   metrics.tau_rate = static_cast<double>(taus) / static_cast<double>(b_size);
   metrics.mean_imitation_return =
       imitated > 0 ? total_imitation / static_cast<double>(imitated) : 0.0;
-  for (const ShardWork& w : shards) {
-    metrics.policy_loss += w.loss.policy.item<double>();
-    metrics.value_loss += w.loss.value.item<double>();
-    metrics.entropy += w.loss.entropy.item<double>();
-  }
   metrics.policy_lag = total_lag / static_cast<double>(b_size);
-  for (const ShardWork& w : shards) {
-    metrics.max_abs_log_ratio = std::max(metrics.max_abs_log_ratio, w.max_abs_log_ratio);
-  }
   return metrics;
+}
+
+// One optimizer step on rows [t0, t1) of the episodes still running at t0. The data-parallel
+// update: each shard runs a share of those episodes through its own copy of the network,
+// forward and backward, and the gradients are summed into the master network's. Every piece
+// of the loss is per episode (V-trace runs along each episode, GroupNorm is per state) except
+// the advantage normalization and the loss's mean, which use the whole window's statistics,
+// so the summed gradient is the whole window's up to float rounding.
+WindowResult Learner::Impl::LearnWindow(PaddedBatch& batch, int64_t t0, int64_t t1,
+                                        const LearnerConfig& config,
+                                        const A2CLossOptions& window_loss) {
+  const int64_t t_len = batch.maps.size(0);
+  std::vector<int64_t> running, window_lengths;
+  WindowResult result;
+  for (size_t b = 0; b < batch.lengths.size(); ++b) {
+    if (batch.lengths[b] <= t0) continue;
+    running.push_back(static_cast<int64_t>(b));
+    window_lengths.push_back(std::min(batch.lengths[b], t1) - t0);
+    result.states += window_lengths.back();
+  }
+  const std::vector<int64_t> bounds = ShardColumns(window_lengths, pool.shards());
+  const int used = static_cast<int>(bounds.size()) - 1;
+  std::vector<ShardWork> shards(static_cast<size_t>(used));
+  if (used > 1) SyncReplicas(used - 1);
+  pool.Run([&](int s) {
+    if (s >= used) return;
+    ShardWork& w = shards[static_cast<size_t>(s)];
+    model::PolicyNetworkImpl& shard_net = NetOf(s);
+    const auto first = static_cast<size_t>(bounds[static_cast<size_t>(s)]);
+    const auto last = static_cast<size_t>(bounds[static_cast<size_t>(s) + 1]);
+    const std::vector<int64_t> mine(running.begin() + static_cast<std::ptrdiff_t>(first),
+                                    running.begin() + static_cast<std::ptrdiff_t>(last));
+    w.columns = torch::tensor(mine, torch::kInt64);
+    int64_t rows = 0;
+    for (size_t i = first; i < last; ++i) rows = std::max(rows, window_lengths[i]);
+    auto window = [&](const torch::Tensor& t) {
+      return t.slice(0, t0, t0 + rows).index_select(1, w.columns);
+    };
+    w.actions = window(batch.actions);
+    w.mask = window(batch.mask);
+    model::RecurrentState state;
+    if (batch.carried.h.defined()) {
+      state = {batch.carried.h.index_select(0, w.columns),
+               batch.carried.c.index_select(0, w.columns)};
+    }
+    w.out = ShardForward(shard_net, window(batch.maps), window(batch.features), w.mask,
+                         state.h.defined() ? &state : nullptr);
+    // V of the state after the window for the episodes that go on past it (rows == t1 - t0
+    // then): the bootstrap of V-trace, and the LSTM state the next window starts from.
+    torch::Tensor bootstrap;
+    if (t1 < t_len && t0 + rows == t1) {
+      std::vector<float> goes_on;
+      for (int64_t b : mine) goes_on.push_back(batch.lengths[static_cast<size_t>(b)] > t1);
+      torch::NoGradGuard no_grad;
+      model::RecurrentState next = state;
+      const model::PolicyOutput after =
+          shard_net.Step(batch.maps[t1].index_select(0, w.columns),
+                         batch.features[t1].index_select(0, w.columns), &next);
+      bootstrap = after.values * torch::tensor(goes_on);
+      if (state.h.defined()) w.final_state = {state.h.detach(), state.c.detach()};
+    }
+    w.log_pi = BehaviourLogProbs(w.out.logits, w.actions, config.epsilon);
+    const torch::Tensor log_ratio = w.log_pi.detach() - window(batch.behaviour);
+    w.max_abs_log_ratio = (log_ratio.abs() * w.mask).max().item<double>();
+    const VTraceTargets targets =
+        VTrace(log_ratio, window(batch.rewards), w.out.values.detach(), w.mask, config.gamma,
+               config.rho_bar, config.c_bar, config.trace_lambda, bootstrap);
+    w.advantages = targets.pg_advantages;
+    w.value_targets = targets.vs.clamp(-config.value_clip, config.value_clip);
+  });
+  for (const ShardWork& w : shards) {
+    if (!w.final_state.h.defined()) continue;
+    batch.carried.h.index_copy_(0, w.columns, w.final_state.h);
+    batch.carried.c.index_copy_(0, w.columns, w.final_state.c);
+  }
+  const double count = std::max(1.0, static_cast<double>(result.states));
+  if (config.normalize_advantages) {
+    double sum = 0;
+    for (const ShardWork& w : shards) sum += (w.advantages * w.mask).sum().item<double>();
+    const double mean = sum / count;
+    double squares = 0;
+    for (const ShardWork& w : shards) {
+      squares += ((w.advantages - mean).pow(2) * w.mask).sum().item<double>();
+    }
+    const double scale = 1.0 / (std::sqrt(squares / count) + 1e-6);
+    for (ShardWork& w : shards) w.advantages = (w.advantages - mean) * scale * w.mask;
+  }
+  A2CLossOptions loss_options = window_loss;
+  loss_options.state_count = count;
+  optimizer.zero_grad();
+  pool.Run([&](int s) {
+    if (s >= used) return;
+    ShardWork& w = shards[static_cast<size_t>(s)];
+    if (s > 0) NetOf(s).zero_grad();
+    w.loss = A2CLoss(w.out.logits, w.out.values, w.actions, w.advantages, w.value_targets, w.mask,
+                     loss_options);
+    w.loss.total.backward();
+    w.out = {};  // the graph's tensors go with the shard's thread
+  });
+  if (used > 1) AddReplicaGradients(used - 1);
+  result.grad_norm = torch::nn::utils::clip_grad_norm_(net->parameters(), config.grad_clip);
+  optimizer.step();
+  for (const ShardWork& w : shards) {
+    result.policy_loss += w.loss.policy.item<double>();
+    result.value_loss += w.loss.value.item<double>();
+    result.entropy += w.loss.entropy.item<double>();
+    result.max_abs_log_ratio = std::max(result.max_abs_log_ratio, w.max_abs_log_ratio);
+  }
+  return result;
 }
 
 }  // namespace rilo::learner

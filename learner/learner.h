@@ -55,6 +55,12 @@ struct LearnerConfig {
   // and the gradients summed (the whole batch's gradient up to float rounding). 1: the update
   // runs on the calling thread alone.
   int compute_threads = 1;
+  // Actions per optimizer step along each episode (0: the whole episode, one step per batch).
+  // With n > 0 an update walks the batch's episodes n actions at a time, as A3C's rollouts
+  // do (Pathak et al.: 20): each window is one Adam step, V-trace bootstrapped from V of the
+  // state after it where the episode goes on, the LSTM state carried from the window before
+  // (truncated backpropagation through time). An update still advances version by one.
+  int unroll_length = 0;
 };
 
 inline constexpr int kMaxComputeThreads = kMaxShards;
@@ -74,9 +80,10 @@ struct UpdateMetrics {
   double mean_imitation_return = 0;
   double policy_loss = 0;
   double value_loss = 0;
-  double entropy = 0;
-  double grad_norm = 0;
-  double learning_rate = 0;  // as scheduled for this update
+  double entropy = 0;           // the three: means over the batch's states
+  double grad_norm = 0;         // before clipping; the mean over the update's optimizer steps
+  int64_t optimizer_steps = 0;  // 1, or the windows of an unrolled update
+  double learning_rate = 0;     // as scheduled for this update
   double entropy_coef = 0;
   double policy_lag = 0;  // mean (current version - acting version) over episodes
   int64_t max_policy_lag = 0;
@@ -101,7 +108,7 @@ class Learner {
   void CheckTrajectory(const TrajectoryMessage& message) const;
 
   // One update from a batch of finished episodes, each passing CheckTrajectory (else
-  // InputError and no update).
+  // InputError and no update): one optimizer step, or one per unroll_length window.
   UpdateMetrics Update(const std::vector<TrajectoryMessage>& batch);
 
   // The current weights, version and v.

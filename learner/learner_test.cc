@@ -249,6 +249,93 @@ TEST(LearnerTest, ShardedUpdatesMatchTheOneThreadUpdate) {
   }
 }
 
+double MaxDifference(const std::vector<float>& a, const std::vector<float>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double most = 0;
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    most = std::max(most, static_cast<double>(std::abs(a[i] - b[i])));
+  }
+  return most;
+}
+
+// A window at least as long as every episode is the whole-episode update, step for step.
+TEST(LearnerTest, AnUnrollWindowCoveringTheEpisodesIsTheWholeEpisodeUpdate) {
+  for (const model::HeadKind head : {model::HeadKind::kFeedForward, model::HeadKind::kLstm}) {
+    const model::PolicyNetworkConfig network = model::testing::TinyNetwork(7, 4, 4, head);
+    LearnerConfig config;
+    config.learning_rate = 1e-3;
+    std::vector<std::vector<float>> weights;
+    for (const int unroll : {0, 1000}) {
+      config.unroll_length = unroll;
+      Learner learner(Grid(), network, config, 7);
+      for (int i = 0; i < 3; ++i) EXPECT_EQ(learner.Update(Episodes(9, 30 + i)).optimizer_steps, 1);
+      weights.push_back(WeightsOf(learner));
+    }
+    EXPECT_EQ(MaxDifference(weights[0], weights[1]), 0.0);
+  }
+}
+
+// Windows of 2 actions: one optimizer step per window of the longest episode, the version
+// still one per update, every state learned once; sharded across threads as the whole
+// update is (the shards change from window to window as episodes end), and a different
+// update from the whole-episode one.
+TEST(LearnerTest, UnrolledUpdatesStepOncePerWindow) {
+  for (const model::HeadKind head : {model::HeadKind::kFeedForward, model::HeadKind::kLstm}) {
+    const model::PolicyNetworkConfig network = model::testing::TinyNetwork(7, 4, 4, head);
+    LearnerConfig config;
+    config.learning_rate = 1e-3;
+    const std::vector<TrajectoryMessage> batch = Episodes(9, 40);
+    int64_t longest = 0, states = 0;
+    for (const TrajectoryMessage& m : batch) {
+      longest = std::max<int64_t>(longest, m.trajectory().actions_size());
+      states += m.trajectory().actions_size();
+    }
+    ASSERT_GE(longest, 4);
+    std::vector<std::vector<float>> weights;
+    for (const int threads : {1, 2}) {
+      config.unroll_length = 2;
+      config.compute_threads = threads;
+      Learner learner(Grid(), network, config, 7);
+      const UpdateMetrics m = learner.Update(batch);
+      EXPECT_EQ(m.optimizer_steps, (longest + 1) / 2);
+      EXPECT_EQ(m.states, states);
+      EXPECT_EQ(learner.version(), 1);
+      EXPECT_EQ(learner.learned_steps(), static_cast<uint64_t>(states));
+      EXPECT_TRUE(std::isfinite(m.policy_loss) && std::isfinite(m.value_loss) && m.entropy > 0);
+      weights.push_back(WeightsOf(learner));
+    }
+    EXPECT_LT(MaxDifference(weights[0], weights[1]), 2e-5);
+    config.unroll_length = 0;
+    config.compute_threads = 1;
+    Learner whole(Grid(), network, config, 7);
+    whole.Update(batch);
+    EXPECT_GT(MaxDifference(weights[0], WeightsOf(whole)), 1e-4);
+  }
+  LearnerConfig bad;
+  bad.unroll_length = -1;
+  try {
+    Learner learner(Grid(), Network(), bad, 7);
+    ADD_FAILURE() << "unroll_length -1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unroll_length"), std::string::npos) << e.what();
+  }
+}
+
+// normalize_advantages false (rilo train's raw_advantages, Pathak's A3C) reaches the policy
+// gradient: the same batch moves the weights elsewhere than the normalized update does.
+TEST(LearnerTest, RawAdvantagesChangeTheUpdate) {
+  std::vector<std::vector<float>> weights;
+  for (const bool normalize : {true, false}) {
+    LearnerConfig config;
+    config.learning_rate = 1e-3;
+    config.normalize_advantages = normalize;
+    Learner learner(Grid(), Network(), config, 7);
+    for (int i = 0; i < 2; ++i) learner.Update(Episodes(9, 50 + i));
+    weights.push_back(WeightsOf(learner));
+  }
+  EXPECT_GT(MaxDifference(weights[0], weights[1]), 1e-4);
+}
+
 TEST(LearnerTest, ComputeThreadsOutsideTheirRangeAreRefused) {
   for (const int threads : {0, kMaxComputeThreads + 1}) {
     LearnerConfig config;

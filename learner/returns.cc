@@ -47,8 +47,9 @@ torch::Tensor GeneralizedAdvantages(const torch::Tensor& rewards, const torch::T
 
 VTraceTargets VTrace(const torch::Tensor& log_rhos, const torch::Tensor& rewards,
                      const torch::Tensor& values, const torch::Tensor& mask, double gamma,
-                     double rho_bar, double c_bar, double lambda) {
+                     double rho_bar, double c_bar, double lambda, const torch::Tensor& bootstrap) {
   CheckShapes(log_rhos, mask);
+  RILO_CHECK(!bootstrap.defined() || bootstrap.sizes() == mask[0].sizes());
   CheckShapes(rewards, mask);
   CheckShapes(values, mask);
   torch::NoGradGuard no_grad;
@@ -61,6 +62,7 @@ VTraceTargets VTrace(const torch::Tensor& log_rhos, const torch::Tensor& rewards
   // V_{t+1} and, after the loop, vs_{t+1}: zero past the end of each episode.
   torch::Tensor next_values = torch::zeros_like(v);
   if (t_len > 1) next_values.slice(0, 0, t_len - 1).copy_(v.slice(0, 1));
+  if (bootstrap.defined()) next_values[t_len - 1].copy_(bootstrap.detach());
   torch::Tensor vs = torch::zeros_like(v);
   torch::Tensor next_vs_minus_v = torch::zeros({r.size(1)}, r.options());
   for (int64_t t = t_len - 1; t >= 0; --t) {
@@ -70,6 +72,7 @@ VTraceTargets VTrace(const torch::Tensor& log_rhos, const torch::Tensor& rewards
   }
   torch::Tensor next_vs = torch::zeros_like(vs);
   if (t_len > 1) next_vs.slice(0, 0, t_len - 1).copy_(vs.slice(0, 1));
+  if (bootstrap.defined()) next_vs[t_len - 1].copy_(bootstrap.detach());
   next_vs = next_vs * mask;  // padding beyond an episode holds vs = 0 already
   const torch::Tensor pg = rho * (r + gamma * next_vs - v) * mask;
   return {vs * mask, pg};

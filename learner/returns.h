@@ -1,6 +1,7 @@
-// Value targets and advantages for batches of complete episodes, as [T, B] tensors padded
-// past each episode's end (mask 1 on real steps, 0 on padding). Every episode ends in a
-// terminal state (goal, trap or timeout), so nothing is bootstrapped past its last step.
+// Value targets and advantages for batches of episodes, as [T, B] tensors padded past each
+// episode's end (mask 1 on real steps, 0 on padding). Every episode ends in a terminal state
+// (goal, trap or timeout), so nothing is bootstrapped past its last step; V-trace also takes
+// windows of longer episodes (the learner's unroll), bootstrapped where an episode goes on.
 // Pure functions without gradients; tested against hand-computed cases.
 // Thread safety: pure.
 #ifndef RILO_LEARNER_RETURNS_H_
@@ -30,10 +31,13 @@ struct VTraceTargets {
 //   vs_t = V_t + rho_t (r_t + gamma V_{t+1} - V_t) + gamma c_t (vs_{t+1} - V_{t+1}),
 //   pg_advantage_t = rho_t (r_t + gamma vs_{t+1} - V_t),
 // with V and vs = 0 past the end. On-policy (log_rhos = 0, bars >= 1, lambda = 1) vs is the
-// discounted return.
+// discounted return. `bootstrap` ([B], optional) is V of the state after the window's last
+// row for episodes that go on past the window (IMPALA's truncated unroll: V and vs there are
+// the bootstrap value), 0 for those that end within it.
 VTraceTargets VTrace(const torch::Tensor& log_rhos, const torch::Tensor& rewards,
                      const torch::Tensor& values, const torch::Tensor& mask, double gamma,
-                     double rho_bar = 1.0, double c_bar = 1.0, double lambda = 1.0);
+                     double rho_bar = 1.0, double c_bar = 1.0, double lambda = 1.0,
+                     const torch::Tensor& bootstrap = {});
 
 }  // namespace rilo::learner
 

@@ -85,6 +85,24 @@ TEST(VTraceTest, OffPolicyHandComputed) {
   ExpectNear(vt.pg_advantages, {0.31f, 0.1f});
 }
 
+TEST(VTraceTest, AWindowIsBootstrappedWhereTheEpisodeGoesOn) {
+  // Column 0 goes on past the window: rewards [0, 0.5], values [0.5, 0.8], bootstrap 1,
+  // on-policy, gamma 0.9:
+  // t = 1: vs_1 = 0.5 + 0.9 * 1 = 1.4 (pg 0.6); t = 0: vs_0 = 0.9 * 1.4 = 1.26 (pg 0.76).
+  // Column 1 ends inside it (reward 1 after one step, bootstrap 0): vs_0 = 1, pg 0.7.
+  const torch::Tensor rewards = T2({0, 1, 0.5f, 0}, 2, 2);
+  const torch::Tensor values = T2({0.5f, 0.3f, 0.8f, 9.0f}, 2, 2);
+  const torch::Tensor mask = T2({1, 1, 1, 0}, 2, 2);
+  const torch::Tensor bootstrap = torch::tensor({1.0f, 0.0f});
+  const VTraceTargets vt =
+      VTrace(torch::zeros({2, 2}), rewards, values, mask, 0.9, 1.0, 1.0, 1.0, bootstrap);
+  ExpectNear(vt.vs, {1.26f, 1.0f, 1.4f, 0.0f});
+  ExpectNear(vt.pg_advantages, {0.76f, 0.7f, 0.6f, 0.0f});
+  // Without the bootstrap the window's end is terminal.
+  const VTraceTargets cut = VTrace(torch::zeros({2, 2}), rewards, values, mask, 0.9);
+  ExpectNear(cut.vs, {0.45f, 1.0f, 0.5f, 0.0f});
+}
+
 TEST(VTraceTest, TruncationBarsLimitTheCorrection) {
   // With rho_bar = c_bar = 0 the targets collapse to the values themselves.
   const torch::Tensor values = T2({0.5f, 0.8f}, 2, 1);

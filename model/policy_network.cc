@@ -53,7 +53,8 @@ PolicyOutput PolicyNetworkImpl::Step(const torch::Tensor& maps, const torch::Ten
   return {policy_->forward(h), value_->forward(h).squeeze(-1)};
 }
 
-PolicyOutput PolicyNetworkImpl::Sequence(const torch::Tensor& maps, const torch::Tensor& features) {
+PolicyOutput PolicyNetworkImpl::Sequence(const torch::Tensor& maps, const torch::Tensor& features,
+                                         RecurrentState* start) {
   RILO_CHECK_EQ(maps.dim(), config_.encoder == Encoder::kPixels ? 5 : 4);
   const int64_t t_len = maps.size(0);
   const int64_t batch = maps.size(1);
@@ -63,7 +64,8 @@ PolicyOutput PolicyNetworkImpl::Sequence(const torch::Tensor& maps, const torch:
   if (config_.head == HeadKind::kFeedForward) {
     h = torch::relu(hidden_->forward(e));
   } else {
-    RecurrentState state = InitialState(batch);
+    RecurrentState state = start != nullptr ? *start : InitialState(batch);
+    RILO_CHECK(state.h.defined() && state.h.size(0) == batch);
     std::vector<torch::Tensor> outputs;
     outputs.reserve(static_cast<size_t>(t_len));
     // unbind, not e[t]: the backward of each e[t] is a zero tensor the size of all of e with
@@ -77,6 +79,7 @@ PolicyOutput PolicyNetworkImpl::Sequence(const torch::Tensor& maps, const torch:
       outputs.push_back(next_h);
     }
     h = torch::stack(outputs, 0);
+    if (start != nullptr) *start = state;
   }
   return {policy_->forward(h), value_->forward(h).squeeze(-1)};
 }

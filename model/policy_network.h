@@ -41,9 +41,11 @@ class PolicyNetworkImpl : public torch::nn::Module {
                     RecurrentState* state);
 
   // A batch of sequences: maps [T, MapShape(config, B)...], features [T, B, F]; outputs
-  // [T, B, ...]. The
-  // LSTM starts from zeros for every sequence (a sequence is one episode).
-  PolicyOutput Sequence(const torch::Tensor& maps, const torch::Tensor& features);
+  // [T, B, ...]. Without `state` the LSTM starts from zeros for every sequence (a sequence is
+  // one episode); with it (LSTM head) it starts from *state and leaves there the state after
+  // the last step, so that a long episode can be run in pieces.
+  PolicyOutput Sequence(const torch::Tensor& maps, const torch::Tensor& features,
+                        RecurrentState* state = nullptr);
 
   RecurrentState InitialState(int64_t batch) const;
   const PolicyNetworkConfig& config() const { return config_; }

@@ -65,6 +65,16 @@ TEST(PolicyNetworkTest, LstmCarriesStateAcrossStepsAndSequencesStartFromZero) {
   const torch::Tensor pair_features = torch::cat({features, torch::rand({4, 1, 3})}, 1);
   const PolicyOutput pair = net->Sequence(pair_maps, pair_features);
   EXPECT_TRUE(torch::allclose(pair.logits.select(1, 0), seq.logits.select(1, 0), 1e-5, 1e-6));
+  // Run in two pieces with the state carried, the sequence gives the whole pass's outputs;
+  // the second piece from a zero state does not.
+  RecurrentState carried = net->InitialState(1);
+  const PolicyOutput first = net->Sequence(maps.slice(0, 0, 3), features.slice(0, 0, 3), &carried);
+  const PolicyOutput second = net->Sequence(maps.slice(0, 3), features.slice(0, 3), &carried);
+  EXPECT_TRUE(torch::allclose(first.logits, seq.logits.slice(0, 0, 3), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(second.logits, seq.logits.slice(0, 3), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(second.values, seq.values.slice(0, 3), 1e-5, 1e-6));
+  const PolicyOutput cold = net->Sequence(maps.slice(0, 3), features.slice(0, 3));
+  EXPECT_FALSE(torch::allclose(cold.logits, seq.logits.slice(0, 3), 1e-4, 1e-5));
 }
 
 TEST(PolicyNetworkTest, EveryFeatureReachesTheOutputIncludingTheTauBit) {

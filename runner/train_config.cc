@@ -76,6 +76,7 @@ TrainConfig DefaultTrainConfig() {
   c.set_c_bar(learner.c_bar);
   c.set_value_clip(learner.value_clip);
   c.set_grad_clip(learner.grad_clip);
+  c.set_unroll_length(learner.unroll_length);
   c.set_max_policy_lag(20);
   c.set_success_rate_step(learner.success_rate_step);
   // The training recipe (docs/learning.md): a wide entropy bonus early that decays, and a
@@ -232,6 +233,19 @@ void SetDoomDefaults(TrainConfig* c) {
   c->set_discriminator_channels(32);
   c->set_discriminator_hidden(64);
   c->set_normalize("dynamic");
+  // The paper trains the ViZDoom agents with Pathak et al.'s A3C hyper-parameters: 20-action
+  // rollouts (here windows of the batch's episodes, learner/learner.h unroll_length), Adam
+  // 1e-4, gamma 0.99 (ViZDoom's default), entropy 0.01, all constant. Measured against the
+  // grids' recipe on the dense-spawn expert (docs/learning.md, "Windows along long
+  // episodes").
+  c->set_unroll_length(20);
+  c->set_gamma(0.99);
+  c->set_learning_rate(1e-4);
+  c->set_learning_rate_end(1e-4);
+  c->set_learning_rate_decay_steps(0);
+  c->set_entropy_coef(0.01);
+  c->set_entropy_coef_end(0.01);
+  c->set_entropy_decay_steps(0);
   // Episodes are up to 525 actions (grids': 25 to 50), so fewer of them make a batch: 16 of
   // 42x42 RGB frames are up to 8400 states (180 MB of observations), and ATD pairs each state
   // with 8 random others instead of all (up to 275k pairs an episode). Starting points, not
@@ -332,6 +346,7 @@ learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
   l.c_bar = c.c_bar();
   l.value_clip = c.value_clip();
   l.grad_clip = c.grad_clip();
+  l.normalize_advantages = !c.raw_advantages();
   l.epsilon = c.epsilon();
   l.success_rate_step = c.success_rate_step();
   l.learning_rate_end = c.learning_rate_end();
@@ -341,6 +356,7 @@ learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
   l.env_reward_weight = c.env_reward_weight();
   l.imitation_weight = c.imitation_weight();
   l.compute_threads = LearnerThreadsOf(c);
+  l.unroll_length = c.unroll_length();
   learner::ValidateLearnerConfig(l);
   return l;
 }

@@ -96,6 +96,47 @@ TEST_P(LearnerRebuildTest, TheLearnersLogProbabilitiesAreTheActors) {
   EXPECT_GT(spread, 0.3);
 }
 
+// An unrolled update (windows of 3 actions, learner/learner.h unroll_length) carries each
+// episode's LSTM state from window to window: the learner's log-probabilities in every window
+// are still the actor's. A learning rate of 1e-9 keeps the weights between windows where the
+// actor had them; they come from a learner that first made the policy peaked.
+TEST(LearnerRebuildUnrollTest, WindowsCarryTheActorsLstmState) {
+  model::UseOneComputeThread();
+  env::GridConfig grid;
+  grid.kind = env::GridKind::kPartial;
+  grid.size = 9;
+  grid.reward = env::RewardKind::kDense;
+  grid = env::ValidateGridConfig(grid);
+  model::PolicyNetworkConfig sizes;
+  sizes.channels = 4;
+  sizes.norm_groups = 2;
+  sizes.hidden = 16;
+  sizes.head = model::HeadKind::kLstm;
+  const model::PolicyNetworkConfig network = actor::NetworkConfigFor(grid, sizes);
+  learner::LearnerConfig config;
+  config.learning_rate = 0.05;
+  config.grad_clip = 100.0;
+  learner::Learner peaked(grid, network, config, 3);
+  for (int round = 0; round < 3; ++round) peaked.Update(Play(grid, network, peaked, 10 + round));
+  config.learning_rate = 1e-9;
+  config.unroll_length = 3;
+  learner::Learner unrolled(grid, network, config, 3);
+  unrolled.LoadCheckpoint(peaked.SaveCheckpoint({}));
+  const std::vector<TrajectoryMessage> batch = Play(grid, network, unrolled, 20);
+  int64_t longest = 0;
+  double spread = 0;
+  const double uniform = -std::log(static_cast<double>(env::NumActions(grid.moves)));
+  for (const TrajectoryMessage& m : batch) {
+    longest = std::max<int64_t>(longest, m.trajectory().actions_size());
+    for (const float lp : m.behaviour_log_probs()) spread = std::max(spread, lp - uniform);
+  }
+  const learner::UpdateMetrics metrics = unrolled.Update(batch);
+  EXPECT_EQ(metrics.optimizer_steps, (longest + 2) / 3);
+  EXPECT_GE(metrics.optimizer_steps, 3);
+  EXPECT_LT(metrics.max_abs_log_ratio, 2e-5);
+  EXPECT_GT(spread, 0.3);
+}
+
 std::vector<RebuildCase> AllCases() {
   std::vector<RebuildCase> cases;
   for (env::GridKind kind : {env::GridKind::kFull, env::GridKind::kPartial}) {
