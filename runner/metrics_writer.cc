@@ -175,6 +175,9 @@ void MetricsWriter::Write(int64_t step, const std::vector<double>& values) {
     v->set_simple_value(static_cast<float>(values[i]));
   }
   std::fprintf(csv_, "\n");
+  // Each row reaches the file at once, for `tail -f` and plots of a running job: a doom-myway
+  // update takes seconds, and stdio's 4 KiB buffer held 25 rows (minutes) until a checkpoint.
+  std::fflush(csv_);
   events_->Write(event.SerializeAsString());
 }
 

@@ -29,6 +29,7 @@ class MetricsWriter {
   MetricsWriter(const MetricsWriter&) = delete;
   MetricsWriter& operator=(const MetricsWriter&) = delete;
 
+  // Appends a row; the CSV's reaches the file before Write returns (not fsynced).
   void Write(int64_t step, const std::vector<double>& values);
   // Flushes the CSV and fsyncs the event file.
   void Flush();

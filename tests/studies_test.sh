@@ -5,7 +5,8 @@
 # reference, keeps the expert in every row and table, counts a cell whose row is kept and
 # whose folder is gone as finished (a study carried to another machine), and refuses bad
 # settings by name; studies/figures.sh draws the bar chart and the learning curves as PNG, and
-# studies/path_strip.sh the paths of two policies on the same maps.
+# studies/path_strip.sh the paths of two policies on the same maps; studies/doom.sh runs the
+# ViZDoom comparison's cells on doom-myway at a toy size and resumes them.
 # The figures need gnuplot (./deploy/install_deps.sh --tests installs it).
 # usage: studies_test.sh RILO_BINARY
 set -u
@@ -176,4 +177,34 @@ if command -v gnuplot >/dev/null; then
 else
   bad "gnuplot is not installed (./deploy/install_deps.sh --tests)"
 fi
+
+# 7. studies/doom.sh at a toy size (16x16 frames, 50-action episodes, a few hundred env steps):
+# the expert, its demos, one method with and without self-exploration and the sparse baseline
+# for two learners; a second call resumes every run and keeps one row each; bad settings are
+# refused by value, and a folder of another seed is refused.
+printf 'timeout_tics: 200\n' >"$tmp/short.pbtxt"
+doom=(--expert-steps 600 --steps 600 --learners "single right" --methods csd --episodes 2 --demos 2
+  --runs "$tmp/doom" --rilo "$rilo" --quiet
+  --train-flags "--config $tmp/short.pbtxt --frame-size 16 --channels 4 --hidden 16 --batch 2 --envs 2 --disc-batch 2")
+"$repo/studies/doom.sh" "${doom[@]}" >"$tmp/doom.out" 2>&1 || bad "doom.sh failed: $(tail -5 "$tmp/doom.out")"
+want="expert-single-dense right-csd-s1 right-csd-se-s1 right-sparse-s1 single-csd-s1 single-csd-se-s1 single-sparse-s1 "
+[ "$(cut -f1 "$tmp/doom/cells.tsv" | sort | tr '\n' ' ')" = "$want" ] && ok || bad "doom cells: $(cat "$tmp/doom/cells.tsv")"
+grep -q "^wrote $tmp/doom/demos-2.tfrecord: 2 doom-myway single demos by the $tmp/doom/expert-single-dense expert" \
+  "$tmp/doom/demos-2.tfrecord.txt" && ok || bad "doom demos: $(cat "$tmp/doom/demos-2.tfrecord.txt")"
+grep -q '^| single-csd-se-s1 | single | csd | on | 1 | [0-9.]* | goal [0-9]*, trap 0, timeout [0-9]* | [-0-9.]* | [0-9.]* | 600 |' \
+  "$tmp/doom/doom.md" && ok || bad "doom.md: $(cat "$tmp/doom/doom.md")"
+grep -q "^spawn: \"sparse\"$" "$tmp/doom/right-csd-s1/config.pbtxt" && grep -q '^moves: "right"$' "$tmp/doom/right-csd-s1/config.pbtxt" &&
+  grep -q '^spawn: "dense"$' "$tmp/doom/expert-single-dense/config.pbtxt" && ok || bad "doom cell configs"
+"$repo/studies/doom.sh" "${doom[@]}" --steps 1200 --learners single --se on --no-baseline >"$tmp/doom2.out" 2>&1 ||
+  bad "doom.sh resumed failed: $(tail -5 "$tmp/doom2.out")"
+[ "$(grep -c '^single-csd-se-s1	' "$tmp/doom/cells.tsv")" = 1 ] && [ "$(cut -f10 -d'	' <(grep '^single-csd-se-s1	' "$tmp/doom/cells.tsv"))" -ge 1200 ] &&
+  [ "$(wc -l <"$tmp/doom/cells.tsv")" = 7 ] && ok || bad "doom resume: $(cat "$tmp/doom/cells.tsv")"
+for args in "--learners left" "--methods gail" "--se maybe" "--steps many"; do
+  # shellcheck disable=SC2086 # the arguments are words
+  out=$("$repo/studies/doom.sh" $args --rilo "$rilo" 2>&1) && bad "doom.sh $args exited 0" || ok
+  grep -qF "'${args#* }'" <<<"$out" && ok || bad "doom.sh $args does not name the value: $out"
+done
+sed -i 's/^seed: 1$/seed: 5/' "$tmp/doom/expert-single-dense/config.pbtxt"
+out=$("$repo/studies/doom.sh" "${doom[@]}" 2>&1) && bad "doom.sh resumed a seed-5 expert as seed 1" || ok
+grep -q "was made with another seed ('seed: 5')" <<<"$out" && ok || bad "doom seed: $out"
 finish

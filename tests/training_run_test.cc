@@ -227,6 +227,17 @@ TEST_F(TrainingRunTest, AResumeAddsNewColumnsToAnOlderMetricsFile) {
             "3,0.125,16,0.25,0\n");
 }
 
+// A running job's metrics.csv shows each row as it is written, before any Flush.
+TEST_F(TrainingRunTest, MetricsRowsReachTheFileAsTheyAreWritten) {
+  fs::create_directories(dir_);
+  runner::MetricsWriter writer(dir_, {"loss"}, -1);
+  writer.Write(1, {0.5});
+  EXPECT_EQ(ReadFileToString((fs::path(dir_) / "metrics.csv").string()), "step,loss\n1,0.5\n");
+  writer.Write(2, {0.25});
+  EXPECT_EQ(ReadFileToString((fs::path(dir_) / "metrics.csv").string()),
+            "step,loss\n1,0.5\n2,0.25\n");
+}
+
 TEST_F(TrainingRunTest, SessionsInTheSameSecondEachGetAnEventFile) {
   fs::create_directories(dir_);
   const std::vector<std::string> columns = {"loss"};

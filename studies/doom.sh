@@ -1,0 +1,174 @@
+#!/usr/bin/env bash
+# The paper's ViZDoom comparison (section 4.3) on doom-myway: trains the `single` expert on the
+# dense spawn with the dense reward, records its demos (states only), then for each learner
+# action space on the sparse spawn trains every method with and without self-exploration and
+# the plain sparse-reward baseline (no demos), and evaluates each: success rate, mean actions
+# on success, and mean actions over all episodes (a timeout counted with its 525 actions, as
+# the paper counts its 2100 tics).
+# Resumable: a run folder that exists continues from its newest checkpoint (a finished one
+# only re-evaluates), so the study can be stopped with Ctrl-C and started again; a folder made
+# with another seed is refused. Keeps every cell's figures in RUNS/cells.tsv and prints the
+# markdown table of all of them, also written to RUNS/doom.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source studies/lib.sh
+
+usage() {
+  cat <<'EOF_USAGE'
+usage: studies/doom.sh [--expert-steps N] [--steps N] [--seeds "1 2 ..."]
+                       [--learners "single multi right"] [--methods "csd ssd rtgd atd"]
+                       [--se both|on|off] [--no-baseline] [--demos N] [--episodes N] [--runs DIR] [--train-flags "FLAGS"] [--rilo PATH]
+                       [--quiet]
+  --expert-steps N  env steps of the dense-spawn expert (default 5000000; a finished run
+                    is extended)
+  --steps N         env steps per learner cell (default 2000000)
+  --seeds LIST      learner seeds (default 1); the expert and its demos are seed 1's
+  --learners LIST   learner action spaces (default: single multi right)
+  --methods LIST    discriminator inputs (default: csd ssd rtgd atd)
+  --se MODE         self-exploration: both (default), on or off
+  --no-baseline     leave out the sparse-reward runs without demos
+  --demos N         expert episodes recorded (default 30, the paper's), on its own (dense)
+                    spawn
+  --episodes N      evaluation episodes per run (default 100)
+  --runs DIR        where the run folders go (default runs/doom)
+  --train-flags F   more `rilo train` flags for every new run (stored in its config)
+  --rilo PATH       the rilo binary (default build/bin/rilo)
+  --quiet           no training progress display
+EOF_USAGE
+}
+
+expert_steps=5000000
+steps=2000000
+seeds=1
+learners="single multi right"
+methods="csd ssd rtgd atd"
+se=both
+baseline=1
+demos=30
+episodes=100
+runs=runs/doom
+train_flags=""
+rilo=build/bin/rilo
+quiet=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --expert-steps) expert_steps=$2; shift 2 ;;
+    --steps) steps=$2; shift 2 ;;
+    --seeds) seeds=$2; shift 2 ;;
+    --learners) learners=$2; shift 2 ;;
+    --methods) methods=$2; shift 2 ;;
+    --se) se=$2; shift 2 ;;
+    --no-baseline) baseline=0; shift ;;
+    --demos) demos=$2; shift 2 ;;
+    --episodes) episodes=$2; shift 2 ;;
+    --runs) runs=$2; shift 2 ;;
+    --train-flags) train_flags=$2; shift 2 ;;
+    --rilo) rilo=$2; shift 2 ;;
+    --quiet) quiet=(--quiet); shift ;;
+    -h | --help) usage; exit 0 ;;
+    *) echo "doom.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
+  esac
+done
+refuse() { echo "doom.sh: $*" >&2; exit 2; }
+for n in "$expert_steps" "$steps" "$demos" "$episodes" $seeds; do
+  [[ "$n" =~ ^[0-9]+$ ]] || refuse "'$n' is not a count"
+done
+[ -n "$seeds" ] || refuse "--seeds is empty"
+for l in $learners; do
+  case "$l" in single | multi | right) ;; *) refuse "--learners '$l': accepted: single, multi, right" ;; esac
+done
+for m in $methods; do
+  case "$m" in csd | ssd | rtgd | atd) ;; *) refuse "--methods '$m': accepted: csd, ssd, rtgd, atd" ;; esac
+done
+case "$se" in both) se_modes="off on" ;; on | off) se_modes=$se ;; *)
+  refuse "--se '$se': accepted: both, on, off" ;;
+esac
+[ -x "$rilo" ] || refuse "no rilo binary at $rilo (run ./deploy/build.sh)"
+mkdir -p "$runs"
+tsv="$runs/cells.tsv"
+touch "$tsv"
+
+# train DIR SEED BUDGET FLAGS...: a new doom-myway run, or the folder's run resumed to BUDGET.
+train() {
+  local dir=$1 seed=$2 budget=$3
+  shift 3
+  if [ -f "$dir/config.pbtxt" ]; then
+    grep -qxF "seed: $seed" "$dir/config.pbtxt" ||
+      refuse "$dir was made with another seed ('$(grep -E '^seed:' "$dir/config.pbtxt")'); give another --runs"
+    "$rilo" train --resume "$dir" --steps "$budget" "${quiet[@]}"
+  else
+    # shellcheck disable=SC2086 # the extra flags are words to split
+    "$rilo" train --env doom-myway --seed "$seed" "$@" $train_flags --steps "$budget" \
+      --out "$dir" "${quiet[@]}"
+  fi
+}
+
+# evaluate NAME DIR LEARNER METHOD SE SEED: plays the run's policy on its own spawn and keeps
+# its row in cells.tsv.
+evaluate() {
+  local name=$1 dir=$2
+  local result
+  result=$("$rilo" eval --policy "$dir" --episodes "$episodes" --quiet)
+  echo "$result"
+  read -r success outcomes on_success _ < <(eval_fields <<<"$result")
+  all=$(sed -n 's/^mean steps over all episodes \([0-9.]*\).*/\1/p' <<<"$result")
+  (
+    flock 9
+    grep -v "^$name	" "$tsv" >"$tsv.tmp" || true
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$3" "$4" "$5" "$6" "$success" \
+      "$outcomes" "$on_success" "${all:--}" "$(last_metric "$dir" env_steps)" \
+      "$(printf '%.0f' "$(last_metric "$dir" elapsed_s)")" >>"$tsv.tmp"
+    mv "$tsv.tmp" "$tsv"
+  ) 9>"$runs/.cells.lock"
+}
+
+expert="$runs/expert-single-dense"
+echo "== expert: single, dense spawn, dense reward -> $expert ($expert_steps env steps)"
+train "$expert" 1 "$expert_steps" --moves single --spawn dense --reward dense
+evaluate expert-single-dense "$expert" single expert - 1
+
+# The expert plays its own env (the dense spawn); newer weights make new demos.
+demo_log="$runs/demos-$demos.tfrecord"
+if [ ! -f "$demo_log" ] || [ "$expert/policy.pb" -nt "$demo_log" ]; then
+  echo "== $demos demos of $expert -> $demo_log"
+  "$rilo" demos --expert "$expert" --episodes "$demos" --out "$demo_log" --force "${quiet[@]}" |
+    tee "$demo_log.txt"
+fi
+
+for seed in $seeds; do
+  for learner in $learners; do
+    for method in $methods; do
+      for mode in $se_modes; do
+        name="$learner-$method-s$seed"
+        se_flag=()
+        if [ "$mode" = on ]; then
+          name="$learner-$method-se-s$seed"
+          se_flag=(--self-explore)
+        fi
+        echo "== $name ($steps env steps)"
+        train "$runs/$name" "$seed" "$steps" --moves "$learner" --spawn sparse \
+          --demos "$demo_log" --method "$method" "${se_flag[@]}"
+        evaluate "$name" "$runs/$name" "$learner" "$method" "$mode" "$seed"
+      done
+    done
+    if [ "$baseline" = 1 ]; then
+      name="$learner-sparse-s$seed"
+      echo "== $name: the sparse reward alone ($steps env steps)"
+      train "$runs/$name" "$seed" "$steps" --moves "$learner" --spawn sparse --reward sparse
+      evaluate "$name" "$runs/$name" "$learner" sparse - "$seed"
+    fi
+  done
+done
+
+{
+  echo "| run | learner | method | SE | seed | success | outcomes | actions on success | actions, all episodes | env steps | train s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  sort -t$'\t' -k2,2 -k3,3 -k4,4 -k5,5n "$tsv" | awk -F'\t' '{
+    o = $7; gsub(/_/, " ", o)
+    printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, o, $8, $9, $10, $11
+  }'
+  echo
+  echo "(studies/doom.sh: doom-myway, learners on the sparse spawn, $demos expert demos from the"
+  echo "dense spawn; eval: $episodes sampled episodes on each run's own spawn, seed 12345;"
+  echo "a timeout counts with its actions, 525 at the default 2100 tics; figures from $tsv)"
+} | tee "$runs/doom.md"
