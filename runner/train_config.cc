@@ -235,17 +235,18 @@ void SetDoomDefaults(TrainConfig* c) {
   c->set_normalize("dynamic");
   // The paper trains the ViZDoom agents with Pathak et al.'s A3C hyper-parameters: 20-action
   // rollouts (here windows of the batch's episodes, learner/learner.h unroll_length), Adam
-  // 1e-4, gamma 0.99 (ViZDoom's default), entropy 0.01, all constant. Measured against the
-  // grids' recipe on the dense-spawn expert (docs/learning.md, "Windows along long
-  // episodes").
+  // 1e-4 (constant), gamma 0.99 (ViZDoom's default). Not their entropy bonus of 0.01: beside
+  // rilo's normalized advantages it let the dense-spawn expert's policy collapse on both
+  // seeds tried, so the grids' schedule (0.05 to 0.005) over 2M steps (docs/learning.md,
+  // "Windows along long episodes").
   c->set_unroll_length(20);
   c->set_gamma(0.99);
   c->set_learning_rate(1e-4);
   c->set_learning_rate_end(1e-4);
   c->set_learning_rate_decay_steps(0);
-  c->set_entropy_coef(0.01);
-  c->set_entropy_coef_end(0.01);
-  c->set_entropy_decay_steps(0);
+  c->set_entropy_coef(0.05);
+  c->set_entropy_coef_end(0.005);
+  c->set_entropy_decay_steps(2000000);
   // Episodes are up to 525 actions (grids': 25 to 50), so fewer of them make a batch: 16 of
   // 42x42 RGB frames are up to 8400 states (180 MB of observations), and ATD pairs each state
   // with 8 random others instead of all (up to 275k pairs an episode). Starting points, not

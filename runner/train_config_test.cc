@@ -50,14 +50,16 @@ TEST(TrainConfigTest, DoomDefaultsArePathaksPolicyAndThePapersD) {
   EXPECT_EQ(d.conv_layers, 3);
   EXPECT_EQ(d.hidden, 64);
   EXPECT_EQ(d.normalization, discriminator::Normalization::kDynamic);
-  // Pathak et al.'s A3C training: 20-action rollouts, Adam 1e-4, gamma 0.99, entropy 0.01.
+  // Pathak et al.'s A3C training: 20-action rollouts, Adam 1e-4, gamma 0.99; the entropy
+  // bonus is the grids' schedule, over 2M steps.
   const learner::LearnerConfig l = LearnerConfigOf(c);
   EXPECT_EQ(l.unroll_length, 20);
   EXPECT_EQ(l.gamma, 0.99);
   EXPECT_EQ(l.learning_rate, 1e-4);
   EXPECT_EQ(l.learning_rate_decay_steps, 0u);
-  EXPECT_EQ(l.entropy_coef, 0.01);
-  EXPECT_EQ(l.entropy_decay_steps, 0u);
+  EXPECT_EQ(l.entropy_coef, 0.05);
+  EXPECT_EQ(l.entropy_coef_end, 0.005);
+  EXPECT_EQ(l.entropy_decay_steps, 2000000u);
   EXPECT_EQ(LearnerConfigOf(DefaultTrainConfig()).unroll_length, 0);  // the grids' whole episodes
   EXPECT_TRUE(l.normalize_advantages);
   TrainConfig raw = c;
