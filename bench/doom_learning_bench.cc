@@ -112,12 +112,10 @@ void BM_DoomDiscriminatorStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * States(batch));
 }
 BENCHMARK(BM_DoomDiscriminatorStep)
-    ->ArgNames({"length", "threads", "unroll"})
-    ->Args({100, 1, 0})
-    ->Args({100, 2, 0})
-    ->Args({525, 1, 0})
-    ->Args({525, 1, 20})
-    ->Args({525, 2, 20})
+    ->ArgNames({"length", "threads"})
+    ->Args({100, 1})
+    ->Args({100, 2})
+    ->Args({525, 1})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -213,6 +213,15 @@ std::vector<float> WeightsOf(const Learner& learner) {
   return out;
 }
 
+double MaxDifference(const std::vector<float>& a, const std::vector<float>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double most = 0;
+  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    most = std::max(most, static_cast<double>(std::abs(a[i] - b[i])));
+  }
+  return most;
+}
+
 // A sharded update computes the whole batch's gradient: the same updates on 2 and 3 threads
 // land where one thread does, up to float rounding, for both heads. A shard that normalized
 // its loss or its advantages by its own states, or lost a shard's gradient, moves the weights
@@ -233,13 +242,7 @@ TEST(LearnerTest, ShardedUpdatesMatchTheOneThreadUpdate) {
       metrics.push_back(m);
     }
     for (size_t k = 1; k < weights.size(); ++k) {
-      ASSERT_EQ(weights[k].size(), weights[0].size());
-      double max_difference = 0;
-      for (size_t i = 0; i < weights[0].size(); ++i) {
-        max_difference =
-            std::max(max_difference, static_cast<double>(std::abs(weights[k][i] - weights[0][i])));
-      }
-      EXPECT_LT(max_difference, 2e-5) << "threads " << k + 1;
+      EXPECT_LT(MaxDifference(weights[k], weights[0]), 2e-5) << "threads " << k + 1;
       EXPECT_NEAR(metrics[k].policy_loss, metrics[0].policy_loss, 1e-5);
       EXPECT_NEAR(metrics[k].value_loss, metrics[0].value_loss, 1e-5);
       EXPECT_NEAR(metrics[k].entropy, metrics[0].entropy, 1e-5);
@@ -247,15 +250,6 @@ TEST(LearnerTest, ShardedUpdatesMatchTheOneThreadUpdate) {
       EXPECT_EQ(metrics[k].states, metrics[0].states);
     }
   }
-}
-
-double MaxDifference(const std::vector<float>& a, const std::vector<float>& b) {
-  EXPECT_EQ(a.size(), b.size());
-  double most = 0;
-  for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
-    most = std::max(most, static_cast<double>(std::abs(a[i] - b[i])));
-  }
-  return most;
 }
 
 // A window at least as long as every episode is the whole-episode update, step for step.

@@ -53,22 +53,32 @@ std::vector<TrajectoryMessage> Play(const env::EnvConfig& grid,
   return finished;
 }
 
-TEST_P(LearnerRebuildTest, TheLearnersLogProbabilitiesAreTheActors) {
-  model::UseOneComputeThread();
+// A 9x9 dense-reward grid of `kind` and `moves`.
+env::GridConfig SmallGrid(env::GridKind kind, env::MoveStyle moves) {
   env::GridConfig grid;
-  grid.kind = GetParam().kind;
-  grid.moves = GetParam().moves;
+  grid.kind = kind;
+  grid.moves = moves;
   grid.size = 9;
   grid.reward = env::RewardKind::kDense;
-  grid = env::ValidateGridConfig(grid);
+  return env::ValidateGridConfig(grid);
+}
+
+// A small policy for `grid` with the paper's head, as the train config picks it: LSTM on
+// grid-p, feed-forward on grid-f.
+model::PolicyNetworkConfig SmallNetwork(const env::GridConfig& grid) {
   model::PolicyNetworkConfig sizes;
   sizes.channels = 4;
   sizes.norm_groups = 2;
   sizes.hidden = 16;
-  // The paper's heads, as the train config picks them: LSTM on grid-p, feed-forward on grid-f.
   sizes.head =
       grid.kind == env::GridKind::kPartial ? model::HeadKind::kLstm : model::HeadKind::kFeedForward;
-  const model::PolicyNetworkConfig network = actor::NetworkConfigFor(grid, sizes);
+  return actor::NetworkConfigFor(grid, sizes);
+}
+
+TEST_P(LearnerRebuildTest, TheLearnersLogProbabilitiesAreTheActors) {
+  model::UseOneComputeThread();
+  const env::GridConfig grid = SmallGrid(GetParam().kind, GetParam().moves);
+  const model::PolicyNetworkConfig network = SmallNetwork(grid);
   learner::LearnerConfig config;
   config.learning_rate = 0.05;  // a few large steps move the policy far from uniform
   config.grad_clip = 100.0;
@@ -102,17 +112,9 @@ TEST_P(LearnerRebuildTest, TheLearnersLogProbabilitiesAreTheActors) {
 // actor had them; they come from a learner that first made the policy peaked.
 TEST(LearnerRebuildUnrollTest, WindowsCarryTheActorsLstmState) {
   model::UseOneComputeThread();
-  env::GridConfig grid;
-  grid.kind = env::GridKind::kPartial;
-  grid.size = 9;
-  grid.reward = env::RewardKind::kDense;
-  grid = env::ValidateGridConfig(grid);
-  model::PolicyNetworkConfig sizes;
-  sizes.channels = 4;
-  sizes.norm_groups = 2;
-  sizes.hidden = 16;
-  sizes.head = model::HeadKind::kLstm;
-  const model::PolicyNetworkConfig network = actor::NetworkConfigFor(grid, sizes);
+  const env::GridConfig grid = SmallGrid(env::GridKind::kPartial, env::MoveStyle::kFourWay);
+  const model::PolicyNetworkConfig network = SmallNetwork(grid);
+  ASSERT_EQ(network.head, model::HeadKind::kLstm);
   learner::LearnerConfig config;
   config.learning_rate = 0.05;
   config.grad_clip = 100.0;
