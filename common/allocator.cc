@@ -8,8 +8,22 @@
 
 namespace rilo {
 
+// GCC says a sanitizer is on with __SANITIZE_*__, clang with __has_feature.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define RILO_SANITIZER_MALLOC 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
+#define RILO_SANITIZER_MALLOC 1
+#endif
+#endif
+
 bool KeepFreedMemoryForReuse() {
-#if defined(__GLIBC__)
+#if defined(RILO_SANITIZER_MALLOC)
+  // The sanitizers bring their own malloc, which answers mallopt and ignores it (ThreadSanitizer
+  // maps every large block afresh: allocator_test failed there).
+  return false;
+#elif defined(__GLIBC__)
   // M_MMAP_MAX 0: every block from the heap (threads' arenas fall back to the main one for
   // blocks larger than their 64 MiB heaps); M_TRIM_THRESHOLD at its largest: never shrink it.
   return mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_TRIM_THRESHOLD, INT_MAX) == 1;

@@ -32,7 +32,7 @@ long FaultsOfABigBlock() {
 // A freed big block is reused without faulting its pages in again (glibc's default gives it
 // back to the kernel, and the next one faults all 65536 pages again).
 TEST(AllocatorTest, AFreedBigBlockIsReusedWithoutPageFaults) {
-  if (!KeepFreedMemoryForReuse()) GTEST_SKIP() << "not glibc's malloc (a sanitizer's?)";
+  if (!KeepFreedMemoryForReuse()) GTEST_SKIP() << "not glibc's malloc, or a sanitizer's";
   const long first = FaultsOfABigBlock();
   const long second = FaultsOfABigBlock();
   EXPECT_GT(first, 30000);  // most of the 65536 pages
