@@ -17,8 +17,8 @@ usage() {
   cat <<'EOF_USAGE'
 usage: studies/doom.sh [--expert-steps N] [--steps N] [--seeds "1 2 ..."]
                        [--learners "single multi right"] [--methods "csd ssd rtgd atd"]
-                       [--se both|on|off] [--no-baseline] [--demos N] [--episodes N] [--runs DIR] [--train-flags "FLAGS"] [--rilo PATH]
-                       [--quiet]
+                       [--se both|on|off] [--no-baseline] [--demos N] [--episodes N]
+                       [--runs DIR] [--train-flags "FLAGS"] [--rilo PATH] [--quiet]
   --expert-steps N  env steps of the dense-spawn expert (default 5000000; a finished run
                     is extended)
   --steps N         env steps per learner cell (default 2000000)
