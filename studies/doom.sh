@@ -126,6 +126,11 @@ expert="$runs/expert-single-dense"
 echo "== expert: single, dense spawn, dense reward -> $expert ($expert_steps env steps)"
 train "$expert" 1 "$expert_steps" --moves single --spawn dense --reward dense
 evaluate expert-single-dense "$expert" single expert - 1
+expert_success=$(awk -F'\t' '$1 == "expert-single-dense" {print $6}' "$tsv")
+if awk -v s="$expert_success" 'BEGIN {exit !(s < 0.9)}'; then
+  echo "warning: the expert ($expert) reached the vest in only $expert_success of its eval" \
+    "episodes (the paper's reaches it reliably); its demos show what it does" >&2
+fi
 
 # The expert plays its own env (the dense spawn); newer weights make new demos.
 demo_log="$runs/demos-$demos.tfrecord"

@@ -189,6 +189,8 @@ doom=(--expert-steps 600 --steps 600 --learners "single right" --methods csd --e
 "$repo/studies/doom.sh" "${doom[@]}" >"$tmp/doom.out" 2>&1 || bad "doom.sh failed: $(tail -5 "$tmp/doom.out")"
 want="expert-single-dense right-csd-s1 right-csd-se-s1 right-sparse-s1 single-csd-s1 single-csd-se-s1 single-sparse-s1 "
 [ "$(cut -f1 "$tmp/doom/cells.tsv" | sort | tr '\n' ' ')" = "$want" ] && ok || bad "doom cells: $(cat "$tmp/doom/cells.tsv")"
+grep -q "warning: the expert ($tmp/doom/expert-single-dense) reached the vest in only" "$tmp/doom.out" &&
+  ok || bad "no warning of a weak doom expert: $(cat "$tmp/doom.out")"
 grep -q "^wrote $tmp/doom/demos-2.tfrecord: 2 doom-myway single demos by the $tmp/doom/expert-single-dense expert" \
   "$tmp/doom/demos-2.tfrecord.txt" && ok || bad "doom demos: $(cat "$tmp/doom/demos-2.tfrecord.txt")"
 grep -q '^| single-csd-se-s1 | single | csd | on | 1 | [0-9.]* | goal [0-9]*, trap 0, timeout [0-9]* | [-0-9.]* | [0-9.]* | 600 |' \
