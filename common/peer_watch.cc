@@ -1,9 +1,13 @@
 #include "common/peer_watch.h"
 
+#include <algorithm>
+
 #include "common/error.h"
 
 namespace rilo {
 namespace {
+
+constexpr std::chrono::milliseconds kLongestNoticeGap{60'000};
 
 long long WholeSeconds(PeerWatch::Clock::duration d) {
   return std::chrono::duration_cast<std::chrono::seconds>(d).count();
@@ -22,7 +26,8 @@ PeerWatch::PeerWatch(std::shared_ptr<spdlog::logger> logger, std::string waiting
 
 void PeerWatch::Heard() {
   since_ = Clock::now();
-  next_notice_ = since_ + notice_;
+  gap_ = notice_;
+  next_notice_ = since_ + gap_;
 }
 
 void PeerWatch::Check() {
@@ -33,7 +38,8 @@ void PeerWatch::Check() {
                    std::to_string(WholeSeconds(timeout_)) + ")");
   }
   if (notice_.count() > 0 && now >= next_notice_) {
-    next_notice_ = now + notice_;
+    gap_ = std::max(notice_, std::min(2 * gap_, kLongestNoticeGap));
+    next_notice_ = now + gap_;
     logger_->info("still waiting for {} after {} s", waiting_for_, WholeSeconds(now - since_));
   }
 }

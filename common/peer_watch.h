@@ -1,6 +1,8 @@
-// How long a role has gone without hearing from a peer: while it waits it says so in its log
-// every `notice`, and after `timeout` it gives up with a PeerLost naming what it waited for,
-// so that no role of a distributed job waits forever on a peer that is gone.
+// How long a role has gone without hearing from a peer: while it waits it says so in its log,
+// first after `notice` and then at twice the last gap each time, up to a line a minute (a role
+// that waits seconds on every update, as an actor beside a slow learner does, logs a few lines,
+// not one every `notice`), and after `timeout` it gives up with a PeerLost naming what it
+// waited for, so that no role of a distributed job waits forever on a peer that is gone.
 // Thread safety: one thread uses a watch.
 #ifndef RILO_COMMON_PEER_WATCH_H_
 #define RILO_COMMON_PEER_WATCH_H_
@@ -34,6 +36,7 @@ class PeerWatch {
   std::string waiting_for_;
   std::chrono::milliseconds timeout_;
   std::chrono::milliseconds notice_;
+  std::chrono::milliseconds gap_;  // until the next notice of this wait
   Clock::time_point since_;
   Clock::time_point next_notice_;
 };
