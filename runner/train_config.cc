@@ -233,26 +233,33 @@ void SetDoomDefaults(TrainConfig* c) {
   c->set_discriminator_channels(32);
   c->set_discriminator_hidden(64);
   c->set_normalize("dynamic");
-  // The paper trains the ViZDoom agents with Pathak et al.'s A3C hyper-parameters: 20-action
-  // rollouts (here windows of the batch's episodes, learner/learner.h unroll_length), Adam
-  // 1e-4 (constant), gamma 0.99 (ViZDoom's default). Not their entropy bonus of 0.01: beside
-  // rilo's normalized advantages it let the dense-spawn expert's policy collapse on both
-  // seeds tried, so the grids' schedule (0.05 to 0.005) over 2M steps (docs/learning.md,
-  // "Windows along long episodes").
+  // The paper trains the ViZDoom agents with Pathak et al.'s A3C: 20-action rollouts (here
+  // windows of the batch's episodes, learner/learner.h unroll_length), Adam 1e-4 (constant),
+  // gamma 0.99 (ViZDoom's default), raw advantages, an entropy bonus of 0.01, gradients
+  // clipped at norm 40, value loss at half weight. With those and a dense reward ten times
+  // the first one (DoomConfig::dense_scale 100, value targets clipped at 50 to hold its
+  // returns), 4 environments and 4 episodes an update, the dense-spawn `single` expert
+  // reached a training success of 1.0 by 1M env steps on both seeds tried; the grids' loss
+  // (normalized advantages, their entropy schedule) rose to 0.41 and 0.77 and fell back on
+  // the same two seeds (docs/learning.md, "Windows along long episodes").
   c->set_unroll_length(20);
   c->set_gamma(0.99);
   c->set_learning_rate(1e-4);
   c->set_learning_rate_end(1e-4);
   c->set_learning_rate_decay_steps(0);
-  c->set_entropy_coef(0.05);
-  c->set_entropy_coef_end(0.005);
-  c->set_entropy_decay_steps(2000000);
-  // Episodes are up to 525 actions (grids': 25 to 50), so fewer of them make a batch: 16 of
-  // 42x42 RGB frames are up to 8400 states (180 MB of observations), and ATD pairs each state
-  // with 8 random others instead of all (up to 275k pairs an episode). Starting points, not
-  // yet tuned by measurement.
-  c->set_batch_episodes(16);
-  c->set_envs_per_actor(16);
+  c->set_raw_advantages(true);
+  c->set_entropy_coef(0.01);
+  c->set_entropy_coef_end(0.01);
+  c->set_entropy_decay_steps(0);
+  c->set_grad_clip(40.0);
+  c->set_value_coef(0.5);
+  c->set_value_clip(50.0);
+  // Episodes are up to 525 actions (grids': 25 to 50), so few of them make a batch: 4 of
+  // 42x42 RGB frames are up to 2100 states, and with 4 environments an actor's episodes were
+  // acted by weights about 2 updates old (16 and 16: about 5). ATD pairs each state with 8
+  // random others instead of all (up to 275k pairs an episode), not tuned by measurement.
+  c->set_batch_episodes(4);
+  c->set_envs_per_actor(4);
   c->set_atd_pairs_per_step(8);
 }
 

@@ -50,21 +50,28 @@ TEST(TrainConfigTest, DoomDefaultsArePathaksPolicyAndThePapersD) {
   EXPECT_EQ(d.conv_layers, 3);
   EXPECT_EQ(d.hidden, 64);
   EXPECT_EQ(d.normalization, discriminator::Normalization::kDynamic);
-  // Pathak et al.'s A3C training: 20-action rollouts, Adam 1e-4, gamma 0.99; the entropy
-  // bonus is the grids' schedule, over 2M steps.
+  // Pathak et al.'s A3C training: 20-action rollouts, Adam 1e-4, gamma 0.99, raw
+  // advantages, entropy 0.01, clip 40, value at half weight; value targets up to 50.
   const learner::LearnerConfig l = LearnerConfigOf(c);
   EXPECT_EQ(l.unroll_length, 20);
   EXPECT_EQ(l.gamma, 0.99);
   EXPECT_EQ(l.learning_rate, 1e-4);
   EXPECT_EQ(l.learning_rate_decay_steps, 0u);
-  EXPECT_EQ(l.entropy_coef, 0.05);
-  EXPECT_EQ(l.entropy_coef_end, 0.005);
-  EXPECT_EQ(l.entropy_decay_steps, 2000000u);
-  EXPECT_EQ(LearnerConfigOf(DefaultTrainConfig()).unroll_length, 0);  // the grids' whole episodes
-  EXPECT_TRUE(l.normalize_advantages);
-  TrainConfig raw = c;
-  raw.set_raw_advantages(true);
-  EXPECT_FALSE(LearnerConfigOf(raw).normalize_advantages);
+  EXPECT_EQ(l.entropy_coef, 0.01);
+  EXPECT_EQ(l.entropy_coef_end, 0.01);
+  EXPECT_EQ(l.entropy_decay_steps, 0u);
+  EXPECT_FALSE(l.normalize_advantages);
+  EXPECT_EQ(l.grad_clip, 40.0);
+  EXPECT_EQ(l.value_clip, 50.0);
+  EXPECT_EQ(c.batch_episodes(), 4);
+  EXPECT_EQ(c.envs_per_actor(), 4);
+  const learner::LearnerConfig grids = LearnerConfigOf(DefaultTrainConfig());
+  EXPECT_EQ(grids.unroll_length, 0);  // the grids' whole episodes
+  EXPECT_TRUE(grids.normalize_advantages);
+  // The dense reward's scale travels to the env (the expert's shaping).
+  TrainConfig dense = DoomDefaults();
+  dense.set_reward("dense");
+  EXPECT_EQ(env::DoomOf(EnvConfigOf(dense))->dense_scale, 100.0);
 
   c.set_frame_stack(4);
   c.set_grey(true);

@@ -19,7 +19,7 @@ usage: studies/doom.sh [--expert-steps N] [--steps N] [--seeds "1 2 ..."]
                        [--learners "single multi right"] [--methods "csd ssd rtgd atd"]
                        [--se both|on|off] [--no-baseline] [--demos N] [--episodes N]
                        [--runs DIR] [--train-flags "FLAGS"] [--rilo PATH] [--quiet]
-  --expert-steps N  env steps of the dense-spawn expert (default 5000000; a finished run
+  --expert-steps N  env steps of the dense-spawn expert (default 1500000; a finished run
                     is extended)
   --steps N         env steps per learner cell (default 2000000)
   --seeds LIST      learner seeds (default 1); the expert and its demos are seed 1's
@@ -37,7 +37,7 @@ usage: studies/doom.sh [--expert-steps N] [--steps N] [--seeds "1 2 ..."]
 EOF_USAGE
 }
 
-expert_steps=5000000
+expert_steps=1500000
 steps=2000000
 seeds=1
 learners="single multi right"

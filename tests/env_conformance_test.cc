@@ -285,7 +285,8 @@ TEST_P(DoomConformanceTest, RandomRolloutsKeepTheContract) {
         ASSERT_EQ(r.reward, at_vest ? 1.0f : 0.0f);
       } else {
         // Shaping is at most a step's walk (4 tics of at most 8.4 units) over the scale.
-        ASSERT_LE(std::fabs(r.reward - (at_vest ? 1.0f : 0.0f)), 4 * 8.4 / 1000.0 + 1e-6);
+        ASSERT_LE(std::fabs(r.reward - (at_vest ? 1.0f : 0.0f)),
+                  4 * 8.4 / world.config().dense_scale + 1e-6);
       }
       ASSERT_LE(world.steps(), world.max_actions());
     } while (!r.done());

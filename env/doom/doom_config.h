@@ -49,9 +49,11 @@ struct DoomConfig {
   // as Pathak clipped it). dense: plus (d_before - d_after) / dense_scale per step, d the
   // geodesic distance to the vest (distance_field.h).
   RewardKind reward = RewardKind::kSparse;
-  // Geodesic map units worth +1 of shaping. 1000 is below the sparse spawn's 1283, so the
-  // whole walk pays about as much as the vest; not yet tuned by measurement.
-  double dense_scale = 1000.0;
+  // Geodesic map units worth +1 of shaping: about 0.3 an action at top speed, the sparse
+  // spawn's walk of 1283 units worth 12.8. At 1000 (0.03 an action) an A3C loss on raw
+  // advantages left the expert's policy uniform (docs/learning.md, "Windows along long
+  // episodes").
+  double dense_scale = 100.0;
   int action_repeat = 4;    // tics per action, 1 to 35
   int timeout_tics = 2100;  // the episode ends at this tic (ViZDoom's default), 1 to 100000
   int frame_width = 42;     // the observation's frame, kMinFrameSide to kMaxFrameSide
