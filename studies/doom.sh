@@ -7,7 +7,10 @@
 # the paper counts its 2100 tics).
 # Resumable: a run folder that exists continues from its newest checkpoint (a finished one
 # only re-evaluates), so the study can be stopped with Ctrl-C and started again; a folder made
-# with another seed is refused. Keeps every cell's figures in RUNS/cells.tsv and prints the
+# with another seed is refused. A cell with a row in RUNS/cells.tsv and no run folder counts
+# as finished, and an expert with its row and its demos log but no folder is not trained
+# again: a study carried to another machine goes on from RUNS/cells.tsv and the demos alone
+# (studies/kept/doom/). Keeps every cell's figures in RUNS/cells.tsv and prints the
 # markdown table of all of them, also written to RUNS/doom.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,6 +37,8 @@ usage: studies/doom.sh [--expert-steps N] [--steps N] [--seeds "1 2 ..."]
   --train-flags F   more `rilo train` flags for every new run (stored in its config)
   --rilo PATH       the rilo binary (default build/bin/rilo)
   --quiet           no training progress display
+A cell with a row in RUNS/cells.tsv and no run folder counts as finished; so does the expert
+when RUNS/demos-N.tfrecord is there too (studies/kept/doom/ holds both for this study).
 EOF_USAGE
 }
 
@@ -122,45 +127,60 @@ evaluate() {
   ) 9>"$runs/.cells.lock"
 }
 
+# has_row NAME: the cell has its row in cells.tsv.
+has_row() { awk -F'\t' -v n="$1" '$1 == n {found = 1} END {exit !found}' "$tsv"; }
+
 expert="$runs/expert-single-dense"
-echo "== expert: single, dense spawn, dense reward -> $expert ($expert_steps env steps)"
-train "$expert" 1 "$expert_steps" --moves single --spawn dense --reward dense
-evaluate expert-single-dense "$expert" single expert - 1
+demo_log="$runs/demos-$demos.tfrecord"
+if [ ! -d "$expert" ] && [ -f "$demo_log" ] && has_row expert-single-dense; then
+  echo "== expert: finished earlier (its row is in $tsv, its demos in $demo_log, its folder" \
+    "is elsewhere)"
+else
+  echo "== expert: single, dense spawn, dense reward -> $expert ($expert_steps env steps)"
+  train "$expert" 1 "$expert_steps" --moves single --spawn dense --reward dense
+  evaluate expert-single-dense "$expert" single expert - 1
+  # The expert plays its own env (the dense spawn); newer weights make new demos.
+  if [ ! -f "$demo_log" ] || [ "$expert/policy.pb" -nt "$demo_log" ]; then
+    echo "== $demos demos of $expert -> $demo_log"
+    "$rilo" demos --expert "$expert" --episodes "$demos" --out "$demo_log" --force "${quiet[@]}" |
+      tee "$demo_log.txt"
+  fi
+fi
 expert_success=$(awk -F'\t' '$1 == "expert-single-dense" {print $6}' "$tsv")
 if awk -v s="$expert_success" 'BEGIN {exit !(s < 0.9)}'; then
   echo "warning: the expert ($expert) reached the vest in only $expert_success of its eval" \
     "episodes (the paper's reaches it reliably); its demos show what it does" >&2
 fi
 
-# The expert plays its own env (the dense spawn); newer weights make new demos.
-demo_log="$runs/demos-$demos.tfrecord"
-if [ ! -f "$demo_log" ] || [ "$expert/policy.pb" -nt "$demo_log" ]; then
-  echo "== $demos demos of $expert -> $demo_log"
-  "$rilo" demos --expert "$expert" --episodes "$demos" --out "$demo_log" --force "${quiet[@]}" |
-    tee "$demo_log.txt"
-fi
+# cell NAME LEARNER METHOD SE SEED FLAGS...: trains and evaluates one learner cell, or says
+# that it finished earlier.
+cell() {
+  local name=$1 learner=$2 method=$3 mode=$4 seed=$5
+  shift 5
+  if [ ! -d "$runs/$name" ] && has_row "$name"; then
+    echo "== $name: finished earlier (its row is in $tsv, its folder is elsewhere)"
+    return
+  fi
+  echo "== $name ($steps env steps)"
+  train "$runs/$name" "$seed" "$steps" --moves "$learner" --spawn sparse "$@"
+  evaluate "$name" "$runs/$name" "$learner" "$method" "$mode" "$seed"
+}
 
 for seed in $seeds; do
   for learner in $learners; do
     for method in $methods; do
       for mode in $se_modes; do
-        name="$learner-$method-s$seed"
-        se_flag=()
         if [ "$mode" = on ]; then
-          name="$learner-$method-se-s$seed"
-          se_flag=(--self-explore)
+          cell "$learner-$method-se-s$seed" "$learner" "$method" on "$seed" --demos "$demo_log" \
+            --method "$method" --self-explore
+        else
+          cell "$learner-$method-s$seed" "$learner" "$method" off "$seed" --demos "$demo_log" \
+            --method "$method"
         fi
-        echo "== $name ($steps env steps)"
-        train "$runs/$name" "$seed" "$steps" --moves "$learner" --spawn sparse \
-          --demos "$demo_log" --method "$method" "${se_flag[@]}"
-        evaluate "$name" "$runs/$name" "$learner" "$method" "$mode" "$seed"
       done
     done
     if [ "$baseline" = 1 ]; then
-      name="$learner-sparse-s$seed"
-      echo "== $name: the sparse reward alone ($steps env steps)"
-      train "$runs/$name" "$seed" "$steps" --moves "$learner" --spawn sparse --reward sparse
-      evaluate "$name" "$runs/$name" "$learner" sparse - "$seed"
+      cell "$learner-sparse-s$seed" "$learner" sparse - "$seed" --reward sparse
     fi
   done
 done

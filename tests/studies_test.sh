@@ -209,4 +209,12 @@ done
 sed -i 's/^seed: 1$/seed: 5/' "$tmp/doom/expert-single-dense/config.pbtxt"
 out=$("$repo/studies/doom.sh" "${doom[@]}" 2>&1) && bad "doom.sh resumed a seed-5 expert as seed 1" || ok
 grep -q "was made with another seed ('seed: 5')" <<<"$out" && ok || bad "doom seed: $out"
+# Carried to another machine: rows and demos without the folders count as finished.
+mkdir "$tmp/doom-elsewhere"
+mv "$tmp/doom/expert-single-dense" "$tmp/doom/single-csd-s1" "$tmp/doom-elsewhere/"
+out=$("$repo/studies/doom.sh" "${doom[@]}" --learners single --se off --no-baseline 2>&1) ||
+  bad "doom.sh without the folders failed: $out"
+grep -q "^== expert: finished earlier" <<<"$out" && grep -q "^== single-csd-s1: finished earlier" <<<"$out" &&
+  [ ! -e "$tmp/doom/expert-single-dense" ] && [ ! -e "$tmp/doom/single-csd-s1" ] &&
+  [ "$(wc -l <"$tmp/doom/cells.tsv")" = 7 ] && ok || bad "doom.sh retrained a finished cell: $out"
 finish
