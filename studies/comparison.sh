@@ -236,7 +236,7 @@ if [ "$slurm" -eq 1 ]; then
   for ((k = 1; k <= total; k++)); do
     # shellcheck disable=SC2086 # the cell's words
     name=$(cell_name ${cells[k - 1]})
-    if grep -q "^$name	" "$cells_tsv" && { [ ! -d "$runs/$name" ] || {
+    if has_row "$cells_tsv" "$name" && { [ ! -d "$runs/$name" ] || {
       [ -f "$runs/$name/metrics.csv" ] && [ "$(last_metric "$runs/$name" env_steps)" -ge "$steps" ]; }; }; then
       continue
     fi
@@ -375,7 +375,7 @@ for ((k = 1; k <= total; k++)); do
   [ "$map" = grid-p ] && count=$demos_p && batch=$batch_p
   name=$(cell_name "$map" "$expert" "$learner" "$method" "$se" "$seed")
   out="$runs/$name"
-  if [ ! -d "$out" ] && grep -q "^$name	" "$cells_tsv"; then
+  if [ ! -d "$out" ] && has_row "$cells_tsv" "$name"; then
     echo "== cell $k/$total: $name: finished earlier (its row is in $cells_tsv, its folder is elsewhere)"
     continue
   fi

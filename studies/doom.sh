@@ -127,12 +127,9 @@ evaluate() {
   ) 9>"$runs/.cells.lock"
 }
 
-# has_row NAME: the cell has its row in cells.tsv.
-has_row() { awk -F'\t' -v n="$1" '$1 == n {found = 1} END {exit !found}' "$tsv"; }
-
 expert="$runs/expert-single-dense"
 demo_log="$runs/demos-$demos.tfrecord"
-if [ ! -d "$expert" ] && [ -f "$demo_log" ] && has_row expert-single-dense; then
+if [ ! -d "$expert" ] && [ -f "$demo_log" ] && has_row "$tsv" expert-single-dense; then
   echo "== expert: finished earlier (its row is in $tsv, its demos in $demo_log, its folder" \
     "is elsewhere)"
 else
@@ -157,7 +154,7 @@ fi
 cell() {
   local name=$1 learner=$2 method=$3 mode=$4 seed=$5
   shift 5
-  if [ ! -d "$runs/$name" ] && has_row "$name"; then
+  if [ ! -d "$runs/$name" ] && has_row "$tsv" "$name"; then
     echo "== $name: finished earlier (its row is in $tsv, its folder is elsewhere)"
     return
   fi
@@ -170,13 +167,10 @@ for seed in $seeds; do
   for learner in $learners; do
     for method in $methods; do
       for mode in $se_modes; do
-        if [ "$mode" = on ]; then
-          cell "$learner-$method-se-s$seed" "$learner" "$method" on "$seed" --demos "$demo_log" \
-            --method "$method" --self-explore
-        else
-          cell "$learner-$method-s$seed" "$learner" "$method" off "$seed" --demos "$demo_log" \
-            --method "$method"
-        fi
+        se_flag=() se_name=""
+        [ "$mode" = on ] && se_flag=(--self-explore) se_name=-se
+        cell "$learner-$method$se_name-s$seed" "$learner" "$method" "$mode" "$seed" \
+          --demos "$demo_log" --method "$method" "${se_flag[@]}"
       done
     done
     if [ "$baseline" = 1 ]; then

@@ -6,6 +6,9 @@ last_metric() {
                         END {print $c}' "$1/metrics.csv"
 }
 
+# Whether a study's cells.tsv holds a row for the cell: has_row CELLS_TSV NAME.
+has_row() { awk -F'\t' -v n="$2" '$1 == n {found = 1} END {exit !found}' "$1"; }
+
 # Fields of `rilo eval` output on stdin, as "success outcomes mean optimum ratio outside both
 # mine theirs": success rate, "goal G, trap T, timeout O" with spaces replaced by _, mean steps
 # on success, the planner's optimum on the same maps, their ratio, the share of moves outside
