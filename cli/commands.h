@@ -56,7 +56,9 @@ inline constexpr const char* kDoomEnv = "doom-myway";
 struct DoomFlags {
   std::string spawn = "sparse";
   std::string actions = "single";
-  std::vector<CLI::Option*> options;
+  std::vector<CLI::Option*> options;  // --spawn, --actions
+  bool spawn_given() const { return options.front()->count() > 0; }
+  bool actions_given() const { return options.back()->count() > 0; }
   bool given() const {
     for (const CLI::Option* o : options) {
       if (o->count() > 0) return true;

@@ -44,18 +44,20 @@ void RunDemos(const DemosFlags& flags) {
                      ": accepted: planner (grids), geodesic (doom-myway), or a trained run "
                      "folder / policy.pb");
   }
-  if (!scripted && (flags.grid.given() || flags.doom.given())) {
+  // A trained expert brings its env; only a doom-myway one's spawn may differ (its demos
+  // recorded where the learners start, say).
+  if (!scripted && (flags.grid.given() || flags.doom.actions_given())) {
     throw InputError(
-        "--env, --moves, --size, --start-cells, --wall-rule, --spawn and --actions "
-        "come from the policy " +
-        expert + "; drop them");
+        "--env, --moves, --size, --start-cells, --wall-rule and --actions come from the "
+        "policy " +
+        expert + "; drop them (a doom-myway policy takes --spawn)");
   }
   if (scripted && geodesic != doom) {
     throw InputError("--expert " + expert + " plays " + (planner ? "grids" : kDoomEnv) +
                      "; accepted for " + flags.grid.env + ": " + (doom ? "geodesic" : "planner") +
                      ", or a trained run folder / policy.pb");
   }
-  RequireFlagsOfOneEnv(flags.grid, flags.doom);
+  if (scripted) RequireFlagsOfOneEnv(flags.grid, flags.doom);  // a policy's: checked on loading
   expert::DemoRecording recording;
   if (doom) {
     recording.env = DoomConfigOf(flags.doom);
@@ -67,6 +69,9 @@ void RunDemos(const DemosFlags& flags) {
   recording.out = flags.out;
   recording.overwrite = flags.force;
   recording.producer = "rilo demos --expert " + expert;
+  if (!scripted && flags.doom.spawn_given()) {
+    recording.policy_spawn = env::doom::ParseSpawnRule(flags.doom.spawn);
+  }
 
   RemoveOnFailure cleanup(flags.out);
   recording.stop = &g_stop;
@@ -116,8 +121,9 @@ void AddDemosCommand(CLI::App& app) {
   AddDoomFlags(cmd, &flags->doom);
   cmd->add_option("--expert", flags->expert,
                   "the expert: planner (grids: optimal shortest paths), geodesic (doom-myway: "
-                  "down the distance field to the vest), a trained run folder or policy.pb, or "
-                  "auto (the env's scripted one)")
+                  "down the distance field to the vest), a trained run folder or policy.pb (its "
+                  "env; a doom-myway one at its own spawn unless --spawn is given), or auto "
+                  "(the env's scripted one)")
       ->capture_default_str();
   cmd->add_option("--episodes", flags->episodes, "episodes to record")
       ->check(UnsignedIn(1, 100000000))

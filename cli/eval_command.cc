@@ -39,6 +39,7 @@ struct EvalFlags {
   std::string paths_out;
   std::string maps_from;
   std::string episode_png;
+  std::string spawn;  // doom-myway: where episodes start; empty: the policy's own
   bool quiet = false;
 };
 
@@ -53,8 +54,15 @@ bool TauOf(const EvalFlags& f) {
 
 void RunEval(const EvalFlags& f) {
   model::UseOneComputeThread();
-  const model::LoadedPolicy policy = model::ReadSnapshot(f.policy);
+  model::LoadedPolicy policy = model::ReadSnapshot(f.policy);
   const env::GridConfig* grid = env::GridOf(policy.env);
+  if (!f.spawn.empty()) {
+    if (grid) {
+      throw InputError("--spawn is for doom-myway policies; " + f.policy + " plays " +
+                       env::EnvDescription(policy.env));
+    }
+    policy.env = env::WithSpawn(policy.env, env::doom::ParseSpawnRule(f.spawn));
+  }
   if (grid && !f.episode_png.empty()) {
     throw InputError("--episode-png is for doom-myway policies; a grid's paths: --paths-out");
   }
@@ -226,6 +234,9 @@ void AddEvalCommand(CLI::App& app) {
   cmd->add_option("--episode-png", f->episode_png,
                   "doom-myway: draw the first finished episode (its path on the map, then every "
                   "8th frame and the last) to this new PNG file");
+  cmd->add_option("--spawn", f->spawn,
+                  "doom-myway: start the episodes here instead of at the policy's own spawn")
+      ->check(CLI::IsMember(env::doom::SpawnRuleNames()));
   cmd->callback([f] { RunEval(*f); });
 }
 

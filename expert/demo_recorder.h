@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "env/registry/env_config.h"
@@ -26,6 +27,9 @@ struct DemoRecording {
   // Set (from a signal handler or another thread) to stop after the episode in progress: the
   // log is closed whole, with fewer trajectories than its header requested.
   const std::atomic<bool>* stop = nullptr;
+  // A trained doom-myway expert's episodes start here instead of at the spawn it trained on
+  // (unset: its own). The scripted experts take theirs from `env`.
+  std::optional<env::doom::SpawnRule> policy_spawn;
 };
 
 struct DemoSummary {

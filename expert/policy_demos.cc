@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "actor/actor.h"
+#include "common/error.h"
 #include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
 #include "trajectory_log/state_record.h"
@@ -16,6 +17,13 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
   const model::LoadedPolicy policy = model::ReadSnapshot(policy_path);
   actor::ActorConfig config;
   config.env = env::WithReward(policy.env, env::RewardKind::kSparse);
+  if (recording.policy_spawn) {
+    if (env::DoomOf(policy.env) == nullptr) {
+      throw InputError("a spawn is for doom-myway experts; " + policy_path + " plays " +
+                       env::EnvDescription(policy.env));
+    }
+    config.env = env::WithSpawn(config.env, *recording.policy_spawn);
+  }
   config.num_envs = 64;
   config.epsilon = 0.0;
   config.greedy = true;

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The paper's ViZDoom comparison (section 4.3) on doom-myway: trains the `single` expert on the
-# dense spawn with the dense reward, records its demos (states only), then for each learner
+# dense spawn with the dense reward, records its demos (states only; from its own spawn or,
+# with --demo-spawn sparse, from the learners'), then for each learner
 # action space on the sparse spawn trains every method with and without self-exploration and
 # the plain sparse-reward baseline (no demos), and evaluates each: success rate, mean actions
 # on success, and mean actions over all episodes (a timeout counted with its 525 actions, as
@@ -20,7 +21,8 @@ usage() {
   cat <<'EOF_USAGE'
 usage: studies/doom.sh [--expert-steps N] [--steps N] [--seeds "1 2 ..."]
                        [--learners "single multi right"] [--methods "csd ssd rtgd atd"]
-                       [--se both|on|off] [--no-baseline] [--demos N] [--episodes N]
+                       [--se both|on|off] [--no-baseline] [--demos N]
+                       [--demo-spawn dense|sparse] [--episodes N]
                        [--runs DIR] [--train-flags "FLAGS"] [--rilo PATH] [--quiet]
   --expert-steps N  env steps of the dense-spawn expert (default 1500000; a finished run
                     is extended)
@@ -30,8 +32,10 @@ usage: studies/doom.sh [--expert-steps N] [--steps N] [--seeds "1 2 ..."]
   --methods LIST    discriminator inputs (default: csd ssd rtgd atd)
   --se MODE         self-exploration: both (default), on or off
   --no-baseline     leave out the sparse-reward runs without demos
-  --demos N         expert episodes recorded (default 30, the paper's), on its own (dense)
-                    spawn
+  --demos N         expert episodes recorded (default 30, the paper's)
+  --demo-spawn S    where the expert's demos start: dense (default, its own spawn) or sparse
+                    (the learners'; the paper does not say which); a cell folder made with
+                    the other demos is refused
   --episodes N      evaluation episodes per run (default 100)
   --runs DIR        where the run folders go (default runs/doom)
   --train-flags F   more `rilo train` flags for every new run (stored in its config)
@@ -50,6 +54,7 @@ methods="csd ssd rtgd atd"
 se=both
 baseline=1
 demos=30
+demo_spawn=dense
 episodes=100
 runs=runs/doom
 train_flags=""
@@ -65,6 +70,7 @@ while [ $# -gt 0 ]; do
     --se) se=$2; shift 2 ;;
     --no-baseline) baseline=0; shift ;;
     --demos) demos=$2; shift 2 ;;
+    --demo-spawn) demo_spawn=$2; shift 2 ;;
     --episodes) episodes=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --train-flags) train_flags=$2; shift 2 ;;
@@ -85,6 +91,7 @@ done
 for m in $methods; do
   case "$m" in csd | ssd | rtgd | atd) ;; *) refuse "--methods '$m': accepted: csd, ssd, rtgd, atd" ;; esac
 done
+case "$demo_spawn" in dense | sparse) ;; *) refuse "--demo-spawn '$demo_spawn': accepted: dense, sparse" ;; esac
 case "$se" in both) se_modes="off on" ;; on | off) se_modes=$se ;; *)
   refuse "--se '$se': accepted: both, on, off" ;;
 esac
@@ -128,7 +135,9 @@ evaluate() {
 }
 
 expert="$runs/expert-single-dense"
+# The dense spawn's log keeps the name it had before --demo-spawn.
 demo_log="$runs/demos-$demos.tfrecord"
+[ "$demo_spawn" = dense ] || demo_log="$runs/demos-$demos-$demo_spawn.tfrecord"
 if [ ! -d "$expert" ] && [ -f "$demo_log" ] && has_row "$tsv" expert-single-dense; then
   echo "== expert: finished earlier (its row is in $tsv, its demos in $demo_log, its folder" \
     "is elsewhere)"
@@ -136,11 +145,14 @@ else
   echo "== expert: single, dense spawn, dense reward -> $expert ($expert_steps env steps)"
   train "$expert" 1 "$expert_steps" --moves single --spawn dense --reward dense
   evaluate expert-single-dense "$expert" single expert - 1
-  # The expert plays its own env (the dense spawn); newer weights make new demos.
+  # Newer weights make new demos.
   if [ ! -f "$demo_log" ] || [ "$expert/policy.pb" -nt "$demo_log" ]; then
-    echo "== $demos demos of $expert -> $demo_log"
-    "$rilo" demos --expert "$expert" --episodes "$demos" --out "$demo_log" --force "${quiet[@]}" |
-      tee "$demo_log.txt"
+    echo "== $demos demos of $expert from the $demo_spawn spawn -> $demo_log"
+    # The expert's own spawn is the dense one: no --spawn then (binaries before it took one).
+    spawn_flag=()
+    [ "$demo_spawn" = dense ] || spawn_flag=(--spawn "$demo_spawn")
+    "$rilo" demos --expert "$expert" "${spawn_flag[@]}" --episodes "$demos" --out "$demo_log" \
+      --force "${quiet[@]}" | tee "$demo_log.txt"
   fi
 fi
 expert_success=$(awk -F'\t' '$1 == "expert-single-dense" {print $6}' "$tsv")
@@ -157,6 +169,12 @@ cell() {
   if [ ! -d "$runs/$name" ] && has_row "$tsv" "$name"; then
     echo "== $name: finished earlier (its row is in $tsv, its folder is elsewhere)"
     return
+  fi
+  # Cell names do not say which demos a cell imitates: a folder of other demos is refused.
+  local have
+  have=$(sed -n 's/^demos: "\(.*\)"$/\1/p' "$runs/$name/config.pbtxt" 2>/dev/null || true)
+  if [ -n "$have" ] && [ "$method" != sparse ] && [ "$have" != "$demo_log" ]; then
+    refuse "$runs/$name imitates $have, not $demo_log (--demo-spawn $demo_spawn); give another --runs"
   fi
   echo "== $name ($steps env steps)"
   train "$runs/$name" "$seed" "$steps" --moves "$learner" --spawn sparse "$@"
@@ -188,6 +206,6 @@ done
   }'
   echo
   echo "(studies/doom.sh: doom-myway, learners on the sparse spawn, $demos expert demos from the"
-  echo "dense spawn; eval: $episodes sampled episodes on each run's own spawn, seed 12345;"
+  echo "$demo_spawn spawn; eval: $episodes sampled episodes on each run's own spawn, seed 12345;"
   echo "a timeout counts with its actions, 525 at the default 2100 tics; figures from $tsv)"
 } | tee "$runs/doom.md"

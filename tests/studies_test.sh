@@ -180,8 +180,9 @@ fi
 
 # 7. studies/doom.sh at a toy size (16x16 frames, 50-action episodes, a few hundred env steps):
 # the expert, its demos, one method with and without self-exploration and the sparse baseline
-# for two learners; a second call resumes every run and keeps one row each; bad settings are
-# refused by value, and a folder of another seed is refused.
+# for two learners; a second call resumes every run and keeps one row each; demos from the
+# sparse spawn are recorded there; bad settings are refused by value, and a folder of another
+# seed or of other demos is refused.
 printf 'timeout_tics: 200\n' >"$tmp/short.pbtxt"
 doom=(--expert-steps 600 --steps 600 --learners "single right" --methods csd --episodes 2 --demos 2
   --runs "$tmp/doom" --rilo "$rilo" --quiet
@@ -201,7 +202,15 @@ grep -q "^spawn: \"sparse\"$" "$tmp/doom/right-csd-s1/config.pbtxt" && grep -q '
   bad "doom.sh resumed failed: $(tail -5 "$tmp/doom2.out")"
 [ "$(grep -c '^single-csd-se-s1	' "$tmp/doom/cells.tsv")" = 1 ] && [ "$(cut -f10 -d'	' <(grep '^single-csd-se-s1	' "$tmp/doom/cells.tsv"))" -ge 1200 ] &&
   [ "$(wc -l <"$tmp/doom/cells.tsv")" = 7 ] && ok || bad "doom resume: $(cat "$tmp/doom/cells.tsv")"
-for args in "--learners left" "--methods gail" "--se maybe" "--steps many"; do
+# Demos from the learners' spawn: recorded there, and a cell folder of the other demos refused.
+out=$("$repo/studies/doom.sh" "${doom[@]}" --demo-spawn sparse --learners single --se on --no-baseline 2>&1) &&
+  bad "doom.sh --demo-spawn sparse resumed a cell of the dense demos" || ok
+grep -qF "single-csd-se-s1 imitates $tmp/doom/demos-2.tfrecord, not $tmp/doom/demos-2-sparse.tfrecord" <<<"$out" &&
+  ok || bad "doom.sh --demo-spawn: $out"
+"$rilo" log stat "$tmp/doom/demos-2-sparse.tfrecord" | grep -q "env: *doom-myway, sparse spawn" &&
+  "$rilo" log stat "$tmp/doom/demos-2.tfrecord" | grep -q "env: *doom-myway, dense spawn" && ok ||
+  bad "doom demos' spawns: $("$rilo" log stat "$tmp/doom/demos-2-sparse.tfrecord")"
+for args in "--learners left" "--methods gail" "--se maybe" "--steps many" "--demo-spawn far"; do
   # shellcheck disable=SC2086 # the arguments are words
   out=$("$repo/studies/doom.sh" $args --rilo "$rilo" 2>&1) && bad "doom.sh $args exited 0" || ok
   grep -qF "'${args#* }'" <<<"$out" && ok || bad "doom.sh $args does not name the value: $out"

@@ -280,6 +280,19 @@ show=$("$rilo" eval --policy "$tmp/doom" --episodes 4)
 grep -q "doom-myway, single actions, dense spawn" <<<"$show" && grep -q "mean steps over all episodes" <<<"$show" &&
   ok || bad "eval doom: $show"
 expect_fail "--paths-out is for grid policies" eval --policy "$tmp/doom" --paths-out "$tmp/doom-paths.txt"
+# Away from its own spawn: evaluated, and its demos recorded, where the learners start.
+show=$("$rilo" eval --policy "$tmp/doom" --episodes 2 --spawn sparse --quiet)
+grep -q "doom-myway, single actions, sparse spawn" <<<"$show" && ok || bad "eval doom --spawn: $show"
+expect_fail "--spawn is for doom-myway policies" eval --policy "$run" --spawn sparse
+expect_fail "far" eval --policy "$tmp/doom" --spawn far
+expect_ok demos --expert "$tmp/doom" --spawn sparse --episodes 2 --out "$tmp/doom-sparse.tfrecord" --quiet
+expect_ok demos --expert "$tmp/doom" --episodes 2 --out "$tmp/doom-own.tfrecord" --quiet
+"$rilo" log stat "$tmp/doom-sparse.tfrecord" | grep -q "env: *doom-myway, sparse spawn" &&
+  "$rilo" log stat "$tmp/doom-own.tfrecord" | grep -q "env: *doom-myway, dense spawn" && ok ||
+  bad "demos --spawn: $("$rilo" log stat "$tmp/doom-sparse.tfrecord")"
+expect_fail "--actions come from the policy" demos --expert "$tmp/doom" --actions multi --out "$tmp/never.tfrecord"
+expect_fail "a spawn is for doom-myway experts" demos --expert "$run" --spawn dense --out "$tmp/never.tfrecord"
+[ ! -e "$tmp/never.tfrecord" ] && ok || bad "a refused demos left $tmp/never.tfrecord"
 # A person can watch what the policy does: its first episode as a strip of frames.
 show=$("$rilo" eval --policy "$tmp/doom" --episodes 2 --quiet --episode-png "$tmp/doom-episode.png")
 grep -q "drawn to $tmp/doom-episode.png" <<<"$show" &&

@@ -1,5 +1,6 @@
 #include "env/registry/env_config.h"
 
+#include "common/error.h"
 #include "env/doom/doom_observation.h"
 #include "env/doom/doom_world.h"
 #include "env/grid_observation.h"
@@ -44,6 +45,16 @@ EnvConfig ValidateEnvConfig(const EnvConfig& config) {
 EnvConfig WithReward(const EnvConfig& config, RewardKind reward) {
   EnvConfig out = config;
   std::visit([reward](auto& settings) { settings.reward = reward; }, out.settings);
+  return out;
+}
+
+EnvConfig WithSpawn(const EnvConfig& config, doom::SpawnRule spawn) {
+  const doom::DoomConfig* doom = DoomOf(config);
+  if (doom == nullptr) {
+    throw InputError("a spawn is doom-myway's; this config is " + EnvDescription(config));
+  }
+  doom::DoomConfig out = *doom;
+  out.spawn = spawn;
   return out;
 }
 

@@ -42,6 +42,9 @@ EnvConfig ValidateEnvConfig(const EnvConfig& config);
 
 // The same settings paying `reward` (evaluation plays the task's own, sparse).
 EnvConfig WithReward(const EnvConfig& config, RewardKind reward);
+// The same doom-myway settings with the player starting at `spawn` (a policy evaluated or
+// recorded away from its own spawn). Throws InputError for a grid's, naming its env.
+EnvConfig WithSpawn(const EnvConfig& config, doom::SpawnRule spawn);
 
 // Of a validated config.
 ObservationSpec ObservationSpecOf(const EnvConfig& config);
