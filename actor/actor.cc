@@ -122,7 +122,7 @@ void Actor::StartEpisode(int i) {
   }
 }
 
-void Actor::Step(std::vector<TrajectoryMessage>* finished) {
+void Actor::Step(std::vector<TrajectoryMessage>* finished, std::vector<int>* finished_envs) {
   const int n = config_.num_envs;
   float* maps = impl_->maps.data_ptr<float>();
   float* features = impl_->features.data_ptr<float>();
@@ -178,6 +178,7 @@ void Actor::Step(std::vector<TrajectoryMessage>* finished) {
       stamp->set_incarnation(incarnation_);
       stamp->set_sequence(sequence_++);
       finished->push_back(std::move(running_[i]));
+      if (finished_envs != nullptr) finished_envs->push_back(i);
       running_[i] = TrajectoryMessage();
       StartEpisode(i);
     }

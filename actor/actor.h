@@ -61,8 +61,9 @@ class Actor {
   // weights that do not fit the network.
   bool ApplyUpdate(const PolicyUpdate& update);
 
-  // Steps every environment once; episodes that finish are appended to `finished`.
-  void Step(std::vector<TrajectoryMessage>* finished);
+  // Steps every environment once; episodes that finish are appended to `finished` and, when
+  // `finished_envs` is given, the index of the environment that played each to it.
+  void Step(std::vector<TrajectoryMessage>* finished, std::vector<int>* finished_envs = nullptr);
 
   // -1 until the first update is applied.
   int64_t policy_version() const { return version_; }

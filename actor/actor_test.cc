@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
 #include <torch/torch.h>
 
+#include "actor/episode_quota.h"
 #include "actor/evaluated_paths.h"
 #include "actor/evaluation.h"
 #include "common/error.h"
@@ -209,6 +211,60 @@ env::GridConfig TrappedGrid(env::MoveStyle moves) {
   g.size = 9;
   g.moves = moves;
   return env::ValidateGridConfig(g);
+}
+
+// Each environment counts its first episodes, as many as its share; none past it.
+TEST(EpisodeQuotaTest, SharesTheWantedEpisodesAmongTheEnvironments) {
+  EpisodeQuota quota(10, 4);  // 3, 3, 2, 2
+  const int plays[] = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 3, 3, 3};
+  int taken[4] = {0, 0, 0, 0};
+  for (int env : plays) taken[env] += quota.Take(env);
+  EXPECT_EQ(taken[0], 3);
+  EXPECT_EQ(taken[1], 3);
+  EXPECT_EQ(taken[2], 2);
+  EXPECT_EQ(taken[3], 2);
+  EXPECT_TRUE(quota.done());
+  EpisodeQuota few(2, 4);  // the last two environments count nothing
+  EXPECT_FALSE(few.Take(3));
+  EXPECT_TRUE(few.Take(1));
+  EXPECT_FALSE(few.done());
+  EXPECT_TRUE(few.Take(0));
+  EXPECT_TRUE(few.done());
+}
+
+// An evaluation of as many episodes as environments is one round: its success rate must not
+// lean towards the episodes that end early. A policy that wanders on grid-f's maps without
+// inner traps mostly steps into a border trap within a few actions, and reaches the goal or
+// runs out of actions later; counting the first episodes to finish takes a second trap of
+// the same environment in place of a later success (before the fix: 3.1% against 6.4%). The
+// rate over 40 such rounds must match that of 80 rounds in one run (where the end's bias
+// weighs 80 times less), within 3 standard errors of the two (1,280 and 2,560 episodes).
+TEST(EvaluationTest, ASuccessRateDoesNotFavourEpisodesThatEndEarly) {
+  const env::GridConfig grid = OpenGrid();
+  const PolicyUpdate weights = RandomPolicy(Network(grid), 5);
+  EvaluationConfig round;
+  round.num_envs = 32;
+  round.episodes = 32;
+  uint64_t successes = 0;
+  uint64_t episodes = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    round.seed = seed;
+    const EvaluationResult r = Evaluate(grid, Network(grid), weights, round);
+    successes += r.successes;
+    episodes += r.episodes;
+  }
+  EvaluationConfig long_run = round;
+  long_run.episodes = 32 * 80;
+  long_run.seed = 1000;
+  const EvaluationResult all = Evaluate(grid, Network(grid), weights, long_run);
+  const double p = static_cast<double>(all.successes) / static_cast<double>(all.episodes);
+  ASSERT_GT(p, 0.03) << "the wandering policy should reach some goals";
+  ASSERT_LT(p, 0.9) << "and run out of actions in some episodes";
+  const double rounds = static_cast<double>(successes) / static_cast<double>(episodes);
+  const double se =
+      std::sqrt(p * (1 - p) *
+                (1.0 / static_cast<double>(episodes) + 1.0 / static_cast<double>(all.episodes)));
+  EXPECT_NEAR(rounds, p, 3 * se) << "one-round rate " << rounds << ", long run " << p;
 }
 
 // Given maps are played once each, in their order, whatever the slot count (here fewer slots

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "actor/actor.h"
+#include "actor/episode_quota.h"
 #include "common/error.h"
 #include "env/planner.h"
 
@@ -76,11 +77,16 @@ EvaluationResult Evaluate(const env::EnvConfig& env_config,
   uint64_t optimal_steps = 0;
   std::vector<TrajectoryMessage> finished;
   env::DistanceField distances;
-  // Every environment plays its episodes to the end; the first `episodes` finished count.
+  // Every environment plays its episodes to the end. Drawn maps: each environment's first
+  // episodes count, as many as its share (episode_quota.h: the first to finish would favour
+  // short episodes); given maps: each map's first play.
+  EpisodeQuota quota(config.maps ? 0 : wanted, actor_config.num_envs);
+  std::vector<int> finished_envs;
   while (result.episodes < wanted) {
-    actor.Step(&finished);
-    for (const TrajectoryMessage& m : finished) {
-      if (result.episodes == wanted) break;
+    actor.Step(&finished, &finished_envs);
+    for (size_t f = 0; f < finished.size(); ++f) {
+      const TrajectoryMessage& m = finished[f];
+      if (!config.maps && !quota.Take(finished_envs[f])) continue;
       const Trajectory& t = m.trajectory();
       const auto n = static_cast<uint64_t>(t.actions_size());
       const bool success = t.outcome() == OUTCOME_GOAL;
@@ -124,6 +130,7 @@ EvaluationResult Evaluate(const env::EnvConfig& env_config,
       }
     }
     finished.clear();
+    finished_envs.clear();
     if (progress) progress(result.episodes);
   }
   if (result.episodes > 0) {

@@ -1,8 +1,10 @@
 #include "expert/policy_demos.h"
 
+#include <algorithm>
 #include <vector>
 
 #include "actor/actor.h"
+#include "actor/episode_quota.h"
 #include "common/error.h"
 #include "model/compute_threads.h"
 #include "model/policy_snapshot.h"
@@ -24,7 +26,7 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
     }
     config.env = env::WithSpawn(config.env, *recording.policy_spawn);
   }
-  config.num_envs = 64;
+  config.num_envs = static_cast<int>(std::min<uint64_t>(64, recording.episodes));
   config.epsilon = 0.0;
   config.greedy = true;
   config.seed = recording.seed;
@@ -42,6 +44,10 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
   summary.env = env::EnvName(policy.env);
   summary.moves = env::MovesName(policy.env);
   std::vector<TrajectoryMessage> finished;
+  std::vector<int> finished_envs;
+  // Each environment's first episodes, as many as its share: the first to finish would be
+  // the shortest (actor/episode_quota.h), demos from the spawns nearest the goal.
+  actor::EpisodeQuota quota(recording.episodes, config.num_envs);
   Trajectory demo;
   uint64_t written = 0;
   while (written < recording.episodes) {
@@ -49,9 +55,10 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
       summary.interrupted = true;
       break;
     }
-    actor.Step(&finished);
-    for (TrajectoryMessage& m : finished) {
-      if (written == recording.episodes) break;
+    actor.Step(&finished, &finished_envs);
+    for (size_t f = 0; f < finished.size(); ++f) {
+      TrajectoryMessage& m = finished[f];
+      if (!quota.Take(finished_envs[f])) continue;
       // States only: the layout and positions (grids) or poses (doom-myway), how it ended.
       demo.Clear();
       demo.mutable_layout()->Swap(m.mutable_trajectory()->mutable_layout());
@@ -64,6 +71,7 @@ DemoSummary RecordPolicyDemos(const std::string& policy_path, const DemoRecordin
       if (progress) progress(written);
     }
     finished.clear();
+    finished_envs.clear();
   }
   writer.Close();
   summary.bytes = writer.bytes();
