@@ -171,9 +171,11 @@ cell() {
     return
   fi
   # Cell names do not say which demos a cell imitates: a folder of other demos is refused.
+  # The config holds the log's absolute path, so the file names are compared (a study
+  # folder may move).
   local have
   have=$(sed -n 's/^demos: "\(.*\)"$/\1/p' "$runs/$name/config.pbtxt" 2>/dev/null || true)
-  if [ -n "$have" ] && [ "$method" != sparse ] && [ "$have" != "$demo_log" ]; then
+  if [ -n "$have" ] && [ "$method" != sparse ] && [ "${have##*/}" != "${demo_log##*/}" ]; then
     refuse "$runs/$name imitates $have, not $demo_log (--demo-spawn $demo_spawn); give another --runs"
   fi
   echo "== $name ($steps env steps)"

@@ -198,7 +198,8 @@ grep -q '^| single-csd-se-s1 | single | csd | on | 1 | [0-9.]* | goal [0-9]*, tr
   "$tmp/doom/doom.md" && ok || bad "doom.md: $(cat "$tmp/doom/doom.md")"
 grep -q "^spawn: \"sparse\"$" "$tmp/doom/right-csd-s1/config.pbtxt" && grep -q '^moves: "right"$' "$tmp/doom/right-csd-s1/config.pbtxt" &&
   grep -q '^spawn: "dense"$' "$tmp/doom/expert-single-dense/config.pbtxt" && ok || bad "doom cell configs"
-"$repo/studies/doom.sh" "${doom[@]}" --steps 1200 --learners single --se on --no-baseline >"$tmp/doom2.out" 2>&1 ||
+# (through another spelling of the folder: a run's config holds its demos' absolute path)
+"$repo/studies/doom.sh" "${doom[@]}" --runs "$tmp/./doom" --steps 1200 --learners single --se on --no-baseline >"$tmp/doom2.out" 2>&1 ||
   bad "doom.sh resumed failed: $(tail -5 "$tmp/doom2.out")"
 [ "$(grep -c '^single-csd-se-s1	' "$tmp/doom/cells.tsv")" = 1 ] && [ "$(cut -f10 -d'	' <(grep '^single-csd-se-s1	' "$tmp/doom/cells.tsv"))" -ge 1200 ] &&
   [ "$(wc -l <"$tmp/doom/cells.tsv")" = 7 ] && ok || bad "doom resume: $(cat "$tmp/doom/cells.tsv")"
