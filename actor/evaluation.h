@@ -68,11 +68,12 @@ struct EvaluationResult {
   }
 };
 
-// Plays `config.episodes` episodes of `env` (or each of `config.maps` once) with the given
-// weights; `progress` (may be empty) gets the count of finished episodes after every batched
-// step. `episodes` (may be null) gets every counted episode: in the order of `config.maps`
-// where given, else in the order they finished. Throws InputError when the weights do not fit
-// the network or a map does not fit the env.
+// Plays `config.episodes` episodes of `env` (each environment its first ones, an equal share:
+// episode_quota.h) or each of `config.maps` once, with the given weights; `progress` (may be
+// empty) gets the count of finished episodes after every batched step. `episodes` (may be null)
+// gets every counted episode: in the order of `config.maps` where given, else in the order they
+// finished. Throws InputError when the weights do not fit the network or a map does not fit the
+// env.
 EvaluationResult Evaluate(const env::EnvConfig& env, const model::PolicyNetworkConfig& network,
                           const PolicyUpdate& weights, const EvaluationConfig& config,
                           const std::function<void(uint64_t)>& progress = {},
