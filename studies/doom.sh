@@ -100,13 +100,18 @@ mkdir -p "$runs"
 tsv="$runs/cells.tsv"
 touch "$tsv"
 
+# check_seed DIR SEED: refuses a run folder made with another seed.
+check_seed() {
+  [ ! -f "$1/config.pbtxt" ] || grep -qxF "seed: $2" "$1/config.pbtxt" ||
+    refuse "$1 was made with another seed ('$(grep -E '^seed:' "$1/config.pbtxt")'); give another --runs"
+}
+
 # train DIR SEED BUDGET FLAGS...: a new doom-myway run, or the folder's run resumed to BUDGET.
 train() {
   local dir=$1 seed=$2 budget=$3
   shift 3
+  check_seed "$dir" "$seed"
   if [ -f "$dir/config.pbtxt" ]; then
-    grep -qxF "seed: $seed" "$dir/config.pbtxt" ||
-      refuse "$dir was made with another seed ('$(grep -E '^seed:' "$dir/config.pbtxt")'); give another --runs"
     "$rilo" train --resume "$dir" --steps "$budget" "${quiet[@]}"
   else
     # shellcheck disable=SC2086 # the extra flags are words to split
@@ -142,9 +147,17 @@ if [ ! -d "$expert" ] && [ -f "$demo_log" ] && has_row "$tsv" expert-single-dens
   echo "== expert: finished earlier (its row is in $tsv, its demos in $demo_log, its folder" \
     "is elsewhere)"
 else
-  echo "== expert: single, dense spawn, dense reward -> $expert ($expert_steps env steps)"
-  train "$expert" 1 "$expert_steps" --moves single --spawn dense --reward dense
-  evaluate expert-single-dense "$expert" single expert - 1
+  # A finished expert with its row is not resumed: two calls in one folder at once would both
+  # resume it, and its run's lock would refuse the second.
+  check_seed "$expert" 1
+  if has_row "$tsv" expert-single-dense && [ -f "$expert/metrics.csv" ] &&
+    [ "$(last_metric "$expert" env_steps)" -ge "$expert_steps" ]; then
+    echo "== expert: $expert finished earlier ($(last_metric "$expert" env_steps) env steps; its row is in $tsv)"
+  else
+    echo "== expert: single, dense spawn, dense reward -> $expert ($expert_steps env steps)"
+    train "$expert" 1 "$expert_steps" --moves single --spawn dense --reward dense
+    evaluate expert-single-dense "$expert" single expert - 1
+  fi
   # Newer weights make new demos.
   if [ ! -f "$demo_log" ] || [ "$expert/policy.pb" -nt "$demo_log" ]; then
     echo "== $demos demos of $expert from the $demo_spawn spawn -> $demo_log"

@@ -203,6 +203,12 @@ grep -q "^spawn: \"sparse\"$" "$tmp/doom/right-csd-s1/config.pbtxt" && grep -q '
   bad "doom.sh resumed failed: $(tail -5 "$tmp/doom2.out")"
 [ "$(grep -c '^single-csd-se-s1	' "$tmp/doom/cells.tsv")" = 1 ] && [ "$(cut -f10 -d'	' <(grep '^single-csd-se-s1	' "$tmp/doom/cells.tsv"))" -ge 1200 ] &&
   [ "$(wc -l <"$tmp/doom/cells.tsv")" = 7 ] && ok || bad "doom resume: $(cat "$tmp/doom/cells.tsv")"
+# A finished expert is not resumed: a second call in the folder goes on while a first holds
+# the expert's run lock (here flock(1) holds it).
+out=$(flock "$tmp/doom/expert-single-dense/run.lock" "$repo/studies/doom.sh" "${doom[@]}" --learners single --se off --no-baseline 2>&1) ||
+  bad "doom.sh beside a held expert failed: $out"
+grep -q "^== expert: $tmp/doom/expert-single-dense finished earlier ([0-9]* env steps" <<<"$out" && ok ||
+  bad "doom.sh resumed a finished expert: $out"
 # Demos from the learners' spawn: recorded there, and a cell folder of the other demos refused.
 out=$("$repo/studies/doom.sh" "${doom[@]}" --demo-spawn sparse --learners single --se on --no-baseline 2>&1) &&
   bad "doom.sh --demo-spawn sparse resumed a cell of the dense demos" || ok
