@@ -187,7 +187,7 @@ cell() {
   # The config holds the log's absolute path, so the file names are compared (a study
   # folder may move).
   local have
-  have=$(sed -n 's/^demos: "\(.*\)"$/\1/p' "$runs/$name/config.pbtxt" 2>/dev/null || true)
+  have=$(config_string "$runs/$name" demos)
   if [ -n "$have" ] && [ "$method" != sparse ] && [ "${have##*/}" != "${demo_log##*/}" ]; then
     refuse "$runs/$name imitates $have, not $demo_log (--demo-spawn $demo_spawn); give another --runs"
   fi

@@ -6,6 +6,12 @@ last_metric() {
                         END {print $c}' "$1/metrics.csv"
 }
 
+# A string field of a run's config.pbtxt ("" when the field or the file is not there):
+# config_string RUN_DIR FIELD.
+config_string() {
+  sed -n "s/^$2: \"\(.*\)\"\$/\1/p" "$1/config.pbtxt" 2>/dev/null || true
+}
+
 # Whether a study's cells.tsv holds a row for the cell: has_row CELLS_TSV NAME.
 has_row() { awk -F'\t' -v n="$2" '$1 == n {found = 1} END {exit !found}' "$1"; }
 
