@@ -5,7 +5,9 @@
 # action space on the sparse spawn trains every method with and without self-exploration and
 # the plain sparse-reward baseline (no demos), and evaluates each: success rate, mean actions
 # on success, and mean actions over all episodes (a timeout counted with its 525 actions, as
-# the paper counts its 2100 tics).
+# the paper counts its 2100 tics), once as the policy chooses and once with the random actions
+# it trained with (its config's epsilon, 0.05 by default: some policies reach the vest only
+# when those unstick them).
 # Resumable: a run folder that exists continues from its newest checkpoint (a finished one
 # only re-evaluates), so the study can be stopped with Ctrl-C and started again; a folder made
 # with another seed is refused. A cell with a row in RUNS/cells.tsv and no run folder counts
@@ -36,7 +38,7 @@ usage: studies/doom.sh [--expert-steps N] [--steps N] [--seeds "1 2 ..."]
   --demo-spawn S    where the expert's demos start: dense (default, its own spawn) or sparse
                     (the learners'; the paper does not say which); a cell folder made with
                     the other demos is refused
-  --episodes N      evaluation episodes per run (default 100)
+  --episodes N      evaluation episodes per run and epsilon (default 300)
   --runs DIR        where the run folders go (default runs/doom)
   --train-flags F   more `rilo train` flags for every new run (stored in its config)
   --rilo PATH       the rilo binary (default build/bin/rilo)
@@ -55,7 +57,7 @@ se=both
 baseline=1
 demos=30
 demo_spawn=dense
-episodes=100
+episodes=300
 runs=runs/doom
 train_flags=""
 rilo=build/bin/rilo
@@ -120,21 +122,34 @@ train() {
   fi
 }
 
-# evaluate NAME DIR LEARNER METHOD SE SEED: plays the run's policy on its own spawn and keeps
-# its row in cells.tsv.
+# play_policy DIR EPSILON: `rilo eval` of the run's policy on its own spawn, echoed, and its
+# figures as "success outcomes actions-on-success actions-over-all".
+play_policy() {
+  local result all
+  result=$("$rilo" eval --policy "$1" --episodes "$episodes" --epsilon "$2" --quiet)
+  echo "$result" >&2
+  all=$(sed -n 's/^mean steps over all episodes \([0-9.]*\).*/\1/p' <<<"$result")
+  read -r success outcomes on_success _ < <(eval_fields <<<"$result")
+  echo "$success $outcomes $on_success ${all:--}"
+}
+
+# evaluate NAME DIR LEARNER METHOD SE SEED: plays the run's policy without random actions and
+# with its training's epsilon, and keeps its row in cells.tsv (columns 12-14: the second play).
 evaluate() {
   local name=$1 dir=$2
-  local result
-  result=$("$rilo" eval --policy "$dir" --episodes "$episodes" --quiet)
-  echo "$result"
-  read -r success outcomes on_success _ < <(eval_fields <<<"$result")
-  all=$(sed -n 's/^mean steps over all episodes \([0-9.]*\).*/\1/p' <<<"$result")
+  local epsilon plain random
+  epsilon=$(config_value "$dir" epsilon)
+  plain=$(play_policy "$dir" 0)
+  random=$(play_policy "$dir" "${epsilon:-0.05}")
+  read -r success outcomes on_success all <<<"$plain"
+  read -r e_success _ e_on_success e_all <<<"$random"
   (
     flock 9
     grep -v "^$name	" "$tsv" >"$tsv.tmp" || true
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$3" "$4" "$5" "$6" "$success" \
-      "$outcomes" "$on_success" "${all:--}" "$(last_metric "$dir" env_steps)" \
-      "$(printf '%.0f' "$(last_metric "$dir" elapsed_s)")" >>"$tsv.tmp"
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$3" "$4" "$5" "$6" \
+      "$success" "$outcomes" "$on_success" "$all" "$(last_metric "$dir" env_steps)" \
+      "$(printf '%.0f' "$(last_metric "$dir" elapsed_s)")" "$e_success" "$e_on_success" "$e_all" \
+      >>"$tsv.tmp"
     mv "$tsv.tmp" "$tsv"
   ) 9>"$runs/.cells.lock"
 }
@@ -213,14 +228,18 @@ for seed in $seeds; do
 done
 
 {
-  echo "| run | learner | method | SE | seed | success | outcomes | actions on success | actions, all episodes | env steps | train s |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| run | learner | method | SE | seed | success | outcomes | actions on success | actions, all episodes | success, epsilon | actions on success, epsilon | actions, all, epsilon | env steps | train s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  # Rows from before the second play have 11 columns: "-" there.
   sort -t$'\t' -k2,2 -k3,3 -k4,4 -k5,5n "$tsv" | awk -F'\t' '{
     o = $7; gsub(/_/, " ", o)
-    printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, o, $8, $9, $10, $11
+    for (c = 12; c <= 14; c++) if ($c == "") $c = "-"
+    printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, o, $8, $9, $12, $13, $14, $10, $11
   }'
   echo
   echo "(studies/doom.sh: doom-myway, learners on the sparse spawn, $demos expert demos from the"
-  echo "$demo_spawn spawn; eval: $episodes sampled episodes on each run's own spawn, seed 12345;"
-  echo "a timeout counts with its actions, 525 at the default 2100 tics; figures from $tsv)"
+  echo "$demo_spawn spawn; eval: $episodes sampled episodes on each run's own spawn, seed 12345,"
+  echo "without random actions and (epsilon columns) with its training's epsilon, 0.05 unless its"
+  echo "config says; a timeout counts with its actions, 525 at the default 2100 tics; figures from"
+  echo "$tsv)"
 } | tee "$runs/doom.md"

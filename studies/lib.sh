@@ -12,6 +12,12 @@ config_string() {
   sed -n "s/^$2: \"\(.*\)\"\$/\1/p" "$1/config.pbtxt" 2>/dev/null || true
 }
 
+# A bare (number or word) field of a run's config.pbtxt ("" when the field or the file is not
+# there): config_value RUN_DIR FIELD.
+config_value() {
+  sed -n "s/^$2: \([^\"]*\)\$/\1/p" "$1/config.pbtxt" 2>/dev/null || true
+}
+
 # Whether a study's cells.tsv holds a row for the cell: has_row CELLS_TSV NAME.
 has_row() { awk -F'\t' -v n="$2" '$1 == n {found = 1} END {exit !found}' "$1"; }
 

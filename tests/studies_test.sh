@@ -182,8 +182,9 @@ fi
 # the expert, its demos, one method with and without self-exploration and the sparse baseline
 # for two learners; a second call resumes every run and keeps one row each; demos from the
 # sparse spawn are recorded there; bad settings are refused by value, and a folder of another
-# seed or of other demos is refused.
-printf 'timeout_tics: 200\n' >"$tmp/short.pbtxt"
+# seed or of other demos is refused. Each run is played twice, without random actions and with
+# its config's epsilon (0.2 here).
+printf 'timeout_tics: 200\nepsilon: 0.2\n' >"$tmp/short.pbtxt"
 doom=(--expert-steps 600 --steps 600 --learners "single right" --methods csd --episodes 2 --demos 2
   --runs "$tmp/doom" --rilo "$rilo" --quiet
   --train-flags "--config $tmp/short.pbtxt --frame-size 16 --channels 4 --hidden 16 --batch 2 --envs 2 --disc-batch 2")
@@ -194,7 +195,10 @@ grep -q "warning: the expert ($tmp/doom/expert-single-dense) reached the vest in
   ok || bad "no warning of a weak doom expert: $(cat "$tmp/doom.out")"
 grep -q "^wrote $tmp/doom/demos-2.tfrecord: 2 doom-myway single demos by the $tmp/doom/expert-single-dense expert" \
   "$tmp/doom/demos-2.tfrecord.txt" && ok || bad "doom demos: $(cat "$tmp/doom/demos-2.tfrecord.txt")"
-grep -q '^| single-csd-se-s1 | single | csd | on | 1 | [0-9.]* | goal [0-9]*, trap 0, timeout [0-9]* | [-0-9.]* | [0-9.]* | 600 |' \
+[ "$(grep -c '^episodes 2 (sampled, epsilon 0.000, ' "$tmp/doom.out")" = 7 ] &&
+  [ "$(grep -c '^episodes 2 (sampled, epsilon 0.200, ' "$tmp/doom.out")" = 7 ] &&
+  awk -F'\t' 'NF != 14 {exit 1}' "$tmp/doom/cells.tsv" && ok || bad "doom plays: $(cat "$tmp/doom.out")"
+grep -q '^| single-csd-se-s1 | single | csd | on | 1 | [0-9.]* | goal [0-9]*, trap 0, timeout [0-9]* | [-0-9.]* | [0-9.]* | [0-9.]* | [-0-9.]* | [0-9.]* | 600 |' \
   "$tmp/doom/doom.md" && ok || bad "doom.md: $(cat "$tmp/doom/doom.md")"
 grep -q "^spawn: \"sparse\"$" "$tmp/doom/right-csd-s1/config.pbtxt" && grep -q '^moves: "right"$' "$tmp/doom/right-csd-s1/config.pbtxt" &&
   grep -q '^spawn: "dense"$' "$tmp/doom/expert-single-dense/config.pbtxt" && ok || bad "doom cell configs"
