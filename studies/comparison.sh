@@ -393,7 +393,7 @@ for ((k = 1; k <= total; k++)); do
     want=("size: $size" "batch_episodes: $batch")
     # rilo train stores the demos' absolute path (older folders: the path as given).
     if [ "$method" != dense ] && [ "$method" != sparse ]; then
-      have_demos=$(config_string "$out" demos)
+      have_demos=$(config_field "$out" demos)
       if [ "$(realpath -m "$have_demos")" != "$(realpath -m "$demos")" ]; then
         echo "comparison.sh: $out was made with other settings (wants demos $demos, has" \
           "'$have_demos'); give another --runs folder" >&2

@@ -138,7 +138,7 @@ play_policy() {
 evaluate() {
   local name=$1 dir=$2
   local epsilon plain random
-  epsilon=$(config_value "$dir" epsilon)
+  epsilon=$(config_field "$dir" epsilon)
   plain=$(play_policy "$dir" 0)
   random=$(play_policy "$dir" "${epsilon:-0.05}")
   read -r success outcomes on_success all <<<"$plain"
@@ -202,7 +202,7 @@ cell() {
   # The config holds the log's absolute path, so the file names are compared (a study
   # folder may move).
   local have
-  have=$(config_string "$runs/$name" demos)
+  have=$(config_field "$runs/$name" demos)
   if [ -n "$have" ] && [ "$method" != sparse ] && [ "${have##*/}" != "${demo_log##*/}" ]; then
     refuse "$runs/$name imitates $have, not $demo_log (--demo-spawn $demo_spawn); give another --runs"
   fi

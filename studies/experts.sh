@@ -84,7 +84,7 @@ for cell in $cells; do
   echo "== $env $moves, ${size}x${size}, seed $seed, recipe $recipe -> $out ($steps env steps)"
   if [ -f "$out/config.pbtxt" ]; then
     # A folder's name holds neither the size nor the seed nor the recipe: check them.
-    have_recipe=$(config_string "$out" recipe)
+    have_recipe=$(config_field "$out" recipe)
     for want in "size: $size" "seed: $seed"; do
       if ! grep -qxF "$want" "$out/config.pbtxt"; then
         echo "experts.sh: $out was made with other settings (wants '$want', has" \

@@ -6,16 +6,10 @@ last_metric() {
                         END {print $c}' "$1/metrics.csv"
 }
 
-# A string field of a run's config.pbtxt ("" when the field or the file is not there):
-# config_string RUN_DIR FIELD.
-config_string() {
-  sed -n "s/^$2: \"\(.*\)\"\$/\1/p" "$1/config.pbtxt" 2>/dev/null || true
-}
-
-# A bare (number or word) field of a run's config.pbtxt ("" when the field or the file is not
-# there): config_value RUN_DIR FIELD.
-config_value() {
-  sed -n "s/^$2: \([^\"]*\)\$/\1/p" "$1/config.pbtxt" 2>/dev/null || true
+# A top-level field of a run's config.pbtxt, a string without its quotes ("" when the field
+# or the file is not there): config_field RUN_DIR FIELD.
+config_field() {
+  sed -n "s/^$2: \"\{0,1\}\([^\"]*\)\"\{0,1\}\$/\1/p" "$1/config.pbtxt" 2>/dev/null || true
 }
 
 # Whether a study's cells.tsv holds a row for the cell: has_row CELLS_TSV NAME.
