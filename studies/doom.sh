@@ -122,15 +122,16 @@ train() {
   fi
 }
 
-# play_policy DIR EPSILON: `rilo eval` of the run's policy on its own spawn, echoed, and its
-# figures as "success outcomes actions-on-success actions-over-all".
+# play_policy DIR EPSILON: `rilo eval` of the run's policy on its own spawn, echoed; sets
+# played="success outcomes actions-on-success actions-over-all". Not called in $(...): errexit
+# does not reach into a command substitution, and a failed eval must stop the study.
 play_policy() {
-  local result all
+  local result all success outcomes on_success
   result=$("$rilo" eval --policy "$1" --episodes "$episodes" --epsilon "$2" --quiet)
-  echo "$result" >&2
+  echo "$result"
   all=$(sed -n 's/^mean steps over all episodes \([0-9.]*\).*/\1/p' <<<"$result")
   read -r success outcomes on_success _ < <(eval_fields <<<"$result")
-  echo "$success $outcomes $on_success ${all:--}"
+  played="$success $outcomes $on_success ${all:--}"
 }
 
 # evaluate NAME DIR LEARNER METHOD SE SEED: plays the run's policy without random actions and
@@ -139,8 +140,10 @@ evaluate() {
   local name=$1 dir=$2
   local epsilon plain random
   epsilon=$(config_field "$dir" epsilon)
-  plain=$(play_policy "$dir" 0)
-  random=$(play_policy "$dir" "${epsilon:-0.05}")
+  play_policy "$dir" 0
+  plain=$played
+  play_policy "$dir" "${epsilon:-0.05}"
+  random=$played
   read -r success outcomes on_success all <<<"$plain"
   read -r e_success _ e_on_success e_all <<<"$random"
   (

@@ -213,6 +213,16 @@ out=$(flock "$tmp/doom/expert-single-dense/run.lock" "$repo/studies/doom.sh" "${
   bad "doom.sh beside a held expert failed: $out"
 grep -q "^== expert: $tmp/doom/expert-single-dense finished earlier ([0-9]* env steps" <<<"$out" && ok ||
   bad "doom.sh resumed a finished expert: $out"
+# A failed evaluation stops the study and leaves the cell's row as it was (a rilo whose eval
+# fails; the runs themselves are finished).
+printf '#!/usr/bin/env bash\n[ "$1" != eval ] || { echo "eval failed" >&2; exit 1; }\nexec "%s" "$@"\n' \
+  "$rilo" >"$tmp/rilo-no-eval"
+chmod +x "$tmp/rilo-no-eval"
+cp "$tmp/doom/cells.tsv" "$tmp/cells-before.tsv"
+out=$("$repo/studies/doom.sh" "${doom[@]}" --rilo "$tmp/rilo-no-eval" --learners single --se off --no-baseline 2>&1) &&
+  bad "doom.sh went on past a failed evaluation: $out" || ok
+grep -q "eval failed" <<<"$out" && cmp -s "$tmp/doom/cells.tsv" "$tmp/cells-before.tsv" && ok ||
+  bad "doom.sh after a failed evaluation: $out; $(diff "$tmp/cells-before.tsv" "$tmp/doom/cells.tsv")"
 # Demos from the learners' spawn: recorded there, and a cell folder of the other demos refused.
 out=$("$repo/studies/doom.sh" "${doom[@]}" --demo-spawn sparse --learners single --se on --no-baseline 2>&1) &&
   bad "doom.sh --demo-spawn sparse resumed a cell of the dense demos" || ok
