@@ -336,17 +336,21 @@ demos_of() {
   else
     demos="$runs/demos-$1$size-a2c-$2-$3.tfrecord"
   fi
+  # The subshell's status is tested (`|| exit 1`), which turns errexit off inside it: each
+  # step that can fail says so itself, or a failed `rilo demos` would leave its partial log
+  # in place as the demos.
   (
     flock 9
     if [ ! -f "$demos" ]; then
       if [ "$expert_kind" = planner ]; then
         "$rilo" demos --env "$1" --size "$size" --moves "$2" --expert planner --episodes "$3" \
-          --start-cells "$start_cells" --seed 1 --out "$demos.tmp" --force --quiet >"$demos.txt"
+          --start-cells "$start_cells" --seed 1 --out "$demos.tmp" --force --quiet >"$demos.txt" ||
+          { rm -f "$demos.tmp"; exit 1; }
       else
         local expert
-        expert=$(expert_of "$1" "$2")
+        expert=$(expert_of "$1" "$2") || exit 1
         "$rilo" demos --expert "$expert" --episodes "$3" --seed 1 --out "$demos.tmp" --force \
-          --quiet >"$demos.txt"
+          --quiet >"$demos.txt" || { rm -f "$demos.tmp"; exit 1; }
         # The paper's experts solve their task; say so when this one falls short of the targets
         # (docs/learning.md: 95% on grid-f, 90% on grid-p).
         local rate target=0.95
@@ -357,7 +361,7 @@ demos_of() {
             "$rate of its demos (target $target); its failures are in the demos too" >&2
         fi
       fi
-      mv "$demos.tmp" "$demos"
+      mv "$demos.tmp" "$demos" || exit 1
       local summary
       summary=$(<"$demos.txt")
       printf '%s\n' "${summary//"$demos.tmp"/"$demos"}" >"$demos.txt"  # the name it has now

@@ -105,6 +105,25 @@ rel=$(realpath --relative-to="$repo" "$tmp/relative")
   [ "$(last_metric "$tmp/relative/grid-f-a2c-4-way-to-king-csd-s1" env_steps)" -ge 3000 ] && ok ||
   bad "resuming with a relative --runs: $(tail -3 "$tmp/rel1.out" "$tmp/rel2.out")"
 
+# A failed `rilo demos` stops the study: its partial log is not kept as the demos, and no cell
+# trains (a rilo whose demos writes part of its --out and fails).
+cat >"$tmp/rilo-no-demos" <<EOF_WRAPPER
+#!/usr/bin/env bash
+if [ "\$1" = demos ]; then
+  while [ \$# -gt 0 ] && [ "\$1" != --out ]; do shift; done
+  echo partial >"\$2"
+  echo "demos failed" >&2
+  exit 1
+fi
+exec "$rilo" "\$@"
+EOF_WRAPPER
+chmod +x "$tmp/rilo-no-demos"
+out=$("$repo/studies/comparison.sh" "${study[@]}" --methods csd --rilo "$tmp/rilo-no-demos" \
+  --runs "$tmp/no-demos" 2>&1) && bad "comparison.sh went on past a failed rilo demos: $out" || ok
+grep -q "demos failed" <<<"$out" && [ ! -e "$tmp/no-demos/demos-grid-f7-a2c-4-way-50.tfrecord" ] &&
+  [ ! -e "$tmp/no-demos/grid-f-a2c-4-way-to-king-csd-s1" ] && ok ||
+  bad "after a failed rilo demos: $out; $(ls "$tmp/no-demos")"
+
 # 4. Bad settings, each named.
 fails() { # NEEDLE ARGS...
   local needle=$1 out
