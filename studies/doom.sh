@@ -26,6 +26,7 @@ usage: studies/doom.sh [--expert-steps N] [--steps N] [--seeds "1 2 ..."]
                        [--se both|on|off] [--no-baseline] [--demos N]
                        [--demo-spawn dense|sparse] [--episodes N]
                        [--runs DIR] [--train-flags "FLAGS"] [--rilo PATH] [--quiet]
+                       [--table-only]
   --expert-steps N  env steps of the dense-spawn expert (default 1500000; a finished run
                     is extended)
   --steps N         env steps per learner cell (default 2000000)
@@ -43,6 +44,7 @@ usage: studies/doom.sh [--expert-steps N] [--steps N] [--seeds "1 2 ..."]
   --train-flags F   more `rilo train` flags for every new run (stored in its config)
   --rilo PATH       the rilo binary (default build/bin/rilo)
   --quiet           no training progress display
+  --table-only      rebuild RUNS/doom.md from RUNS/cells.tsv; trains and plays nothing
 A cell with a row in RUNS/cells.tsv and no run folder counts as finished; so does the expert
 when RUNS/demos-N.tfrecord is there too (studies/kept/doom/ holds both for this study).
 EOF_USAGE
@@ -62,6 +64,7 @@ runs=runs/doom
 train_flags=""
 rilo=build/bin/rilo
 quiet=()
+table_only=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --expert-steps) expert_steps=$2; shift 2 ;;
@@ -78,6 +81,7 @@ while [ $# -gt 0 ]; do
     --train-flags) train_flags=$2; shift 2 ;;
     --rilo) rilo=$2; shift 2 ;;
     --quiet) quiet=(--quiet); shift ;;
+    --table-only) table_only=1; shift ;;
     -h | --help) usage; exit 0 ;;
     *) echo "doom.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -97,10 +101,14 @@ case "$demo_spawn" in dense | sparse) ;; *) refuse "--demo-spawn '$demo_spawn': 
 case "$se" in both) se_modes="off on" ;; on | off) se_modes=$se ;; *)
   refuse "--se '$se': accepted: both, on, off" ;;
 esac
-[ -x "$rilo" ] || refuse "no rilo binary at $rilo (run ./deploy/build.sh)"
-mkdir -p "$runs"
 tsv="$runs/cells.tsv"
-touch "$tsv"
+if [ "$table_only" = 1 ]; then
+  [ -s "$tsv" ] || refuse "--table-only: $tsv is missing or empty (no cell has finished there)"
+else
+  [ -x "$rilo" ] || refuse "no rilo binary at $rilo (run ./deploy/build.sh)"
+  mkdir -p "$runs"
+  touch "$tsv"
+fi
 
 # check_seed DIR SEED: refuses a run folder made with another seed.
 check_seed() {
@@ -156,6 +164,61 @@ evaluate() {
     mv "$tsv.tmp" "$tsv"
   ) 9>"$runs/.cells.lock"
 }
+
+# write_tables: RUNS/doom.md (printed too) from RUNS/cells.tsv: every row, then the paper's
+# table (learners by method and SE).
+write_tables() {
+  {
+    echo "| run | learner | method | SE | seed | success | outcomes | actions on success | actions, all episodes | success, epsilon | actions on success, epsilon | actions, all, epsilon | env steps | train s |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    # Rows from before the second play have 11 columns: "-" there.
+    sort -t$'\t' -k2,2 -k3,3 -k4,4 -k5,5n "$tsv" | awk -F'\t' '{
+      o = $7; gsub(/_/, " ", o)
+      for (c = 12; c <= 14; c++) if ($c == "") $c = "-"
+      printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, o, $8, $9, $12, $13, $14, $10, $11
+    }'
+    echo
+    echo "(studies/doom.sh: doom-myway, learners on the sparse spawn, $demos expert demos from the"
+    echo "$demo_spawn spawn; eval: $episodes sampled episodes on each run's own spawn, seed 12345,"
+    echo "without random actions and (epsilon columns) with its training's epsilon, 0.05 unless its"
+    echo "config says; a timeout counts with its actions, 525 at the default 2100 tics; figures from"
+    echo "$tsv)"
+    echo
+    echo "The paper's table: each learner's success without random actions / actions over all"
+    echo "episodes, a cell's seeds in order (\"-\": not run):"
+    echo
+    echo "| learner | CSD | CSD + SE | SSD | SSD + SE | RTGD | RTGD + SE | ATD | ATD + SE | sparse reward alone |"
+    echo "|---|---|---|---|---|---|---|---|---|---|"
+    awk -F'\t' '
+      $3 == "expert" { next }
+      {
+        column = $3 == "sparse" ? "sparse" : $3 ($4 == "on" ? "-se" : "")
+        figure[$2, column, $5] = sprintf("%.1f%% / %.0f", 100 * $6, $9)
+        if ($5 + 0 > last_seed) last_seed = $5 + 0
+        ran[$2] = 1
+      }
+      END {
+        split("csd csd-se ssd ssd-se rtgd rtgd-se atd atd-se sparse", columns, " ")
+        split("single multi right", learners, " ")
+        for (l = 1; l <= 3; l++) {
+          if (!(learners[l] in ran)) continue
+          line = "| " learners[l] " |"
+          for (c = 1; c <= 9; c++) {
+            text = ""
+            for (s = 1; s <= last_seed; s++)
+              if ((learners[l], columns[c], s) in figure)
+                text = text (text == "" ? "" : ", ") figure[learners[l], columns[c], s]
+            line = line " " (text == "" ? "-" : text) " |"
+          }
+          print line
+        }
+      }' "$tsv"
+  } | tee "$runs/doom.md"
+}
+if [ "$table_only" = 1 ]; then
+  write_tables
+  exit 0
+fi
 
 expert="$runs/expert-single-dense"
 # The dense spawn's log keeps the name it had before --demo-spawn.
@@ -230,19 +293,4 @@ for seed in $seeds; do
   done
 done
 
-{
-  echo "| run | learner | method | SE | seed | success | outcomes | actions on success | actions, all episodes | success, epsilon | actions on success, epsilon | actions, all, epsilon | env steps | train s |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-  # Rows from before the second play have 11 columns: "-" there.
-  sort -t$'\t' -k2,2 -k3,3 -k4,4 -k5,5n "$tsv" | awk -F'\t' '{
-    o = $7; gsub(/_/, " ", o)
-    for (c = 12; c <= 14; c++) if ($c == "") $c = "-"
-    printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $3, $4, $5, $6, o, $8, $9, $12, $13, $14, $10, $11
-  }'
-  echo
-  echo "(studies/doom.sh: doom-myway, learners on the sparse spawn, $demos expert demos from the"
-  echo "$demo_spawn spawn; eval: $episodes sampled episodes on each run's own spawn, seed 12345,"
-  echo "without random actions and (epsilon columns) with its training's epsilon, 0.05 unless its"
-  echo "config says; a timeout counts with its actions, 525 at the default 2100 tics; figures from"
-  echo "$tsv)"
-} | tee "$runs/doom.md"
+write_tables

@@ -202,7 +202,7 @@ fi
 # for two learners; a second call resumes every run and keeps one row each; demos from the
 # sparse spawn are recorded there; bad settings are refused by value, and a folder of another
 # seed or of other demos is refused. Each run is played twice, without random actions and with
-# its config's epsilon (0.2 here).
+# its config's epsilon (0.2 here). The page has the paper's table, and --table-only writes it.
 printf 'timeout_tics: 200\nepsilon: 0.2\n' >"$tmp/short.pbtxt"
 doom=(--expert-steps 600 --steps 600 --learners "single right" --methods csd --episodes 2 --demos 2
   --runs "$tmp/doom" --rilo "$rilo" --quiet
@@ -219,6 +219,20 @@ grep -q "^wrote $tmp/doom/demos-2.tfrecord: 2 doom-myway single demos by the $tm
   awk -F'\t' 'NF != 14 {exit 1}' "$tmp/doom/cells.tsv" && ok || bad "doom plays: $(cat "$tmp/doom.out")"
 grep -q '^| single-csd-se-s1 | single | csd | on | 1 | [0-9.]* | goal [0-9]*, trap 0, timeout [0-9]* | [-0-9.]* | [0-9.]* | [0-9.]* | [-0-9.]* | [0-9.]* | 600 |' \
   "$tmp/doom/doom.md" && ok || bad "doom.md: $(cat "$tmp/doom/doom.md")"
+# The paper's table: a learner's row has CSD with and without SE and the baseline, "-" for the
+# methods that did not run; --table-only writes the same page again without a rilo.
+f='[0-9.]*% / [0-9]*'
+grep -q "^| single | $f | $f | - | - | - | - | - | - | $f |\$" "$tmp/doom/doom.md" &&
+  grep -q "^| right | $f | $f | - | - | - | - | - | - | $f |\$" "$tmp/doom/doom.md" && ok ||
+  bad "the paper's table: $(cat "$tmp/doom/doom.md")"
+cp "$tmp/doom/doom.md" "$tmp/doom-before.md"
+rm "$tmp/doom/doom.md"
+"$repo/studies/doom.sh" "${doom[@]}" --rilo "$tmp/no-rilo" --table-only >"$tmp/table.out" 2>&1 &&
+  cmp -s "$tmp/doom/doom.md" "$tmp/doom-before.md" && ok ||
+  bad "--table-only: $(cat "$tmp/table.out"; diff "$tmp/doom-before.md" "$tmp/doom/doom.md")"
+out=$("$repo/studies/doom.sh" --table-only --runs "$tmp/no-study" 2>&1) && bad "--table-only without rows exited 0" || ok
+grep -qF "$tmp/no-study/cells.tsv is missing or empty" <<<"$out" && [ ! -e "$tmp/no-study" ] && ok ||
+  bad "--table-only without rows: $out"
 grep -q "^spawn: \"sparse\"$" "$tmp/doom/right-csd-s1/config.pbtxt" && grep -q '^moves: "right"$' "$tmp/doom/right-csd-s1/config.pbtxt" &&
   grep -q '^spawn: "dense"$' "$tmp/doom/expert-single-dense/config.pbtxt" && ok || bad "doom cell configs"
 # (through another spelling of the folder: a run's config holds its demos' absolute path)
