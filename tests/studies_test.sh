@@ -20,6 +20,22 @@ repo=$(cd "$here/.." && pwd)
 # shellcheck source=studies/lib.sh
 . "$repo/studies/lib.sh"
 
+# failing_rilo COMMAND: $tmp/rilo-no-COMMAND, a rilo whose COMMAND writes part of its --out
+# (where it has one), says "COMMAND failed" and exits 1; every other command is the real one.
+failing_rilo() {
+  cat >"$tmp/rilo-no-$1" <<EOF_WRAPPER
+#!/usr/bin/env bash
+if [ "\$1" = $1 ]; then
+  while [ \$# -gt 0 ] && [ "\$1" != --out ]; do shift; done
+  [ \$# -lt 2 ] || echo partial >"\$2"
+  echo "$1 failed" >&2
+  exit 1
+fi
+exec "$rilo" "\$@"
+EOF_WRAPPER
+  chmod +x "$tmp/rilo-no-$1"
+}
+
 tiny=(--channels 4 --hidden 16)
 # 1. An expert, its table row, and a refusal of its folder for another seed.
 "$repo/studies/experts.sh" --size 7 --steps 3000 --cells grid-f:4-way --episodes 20 \
@@ -107,17 +123,7 @@ rel=$(realpath --relative-to="$repo" "$tmp/relative")
 
 # A failed `rilo demos` stops the study: its partial log is not kept as the demos, and no cell
 # trains (a rilo whose demos writes part of its --out and fails).
-cat >"$tmp/rilo-no-demos" <<EOF_WRAPPER
-#!/usr/bin/env bash
-if [ "\$1" = demos ]; then
-  while [ \$# -gt 0 ] && [ "\$1" != --out ]; do shift; done
-  echo partial >"\$2"
-  echo "demos failed" >&2
-  exit 1
-fi
-exec "$rilo" "\$@"
-EOF_WRAPPER
-chmod +x "$tmp/rilo-no-demos"
+failing_rilo demos
 out=$("$repo/studies/comparison.sh" "${study[@]}" --methods csd --rilo "$tmp/rilo-no-demos" \
   --runs "$tmp/no-demos" 2>&1) && bad "comparison.sh went on past a failed rilo demos: $out" || ok
 grep -q "demos failed" <<<"$out" && [ ! -e "$tmp/no-demos/demos-grid-f7-a2c-4-way-50.tfrecord" ] &&
@@ -248,9 +254,7 @@ grep -q "^== expert: $tmp/doom/expert-single-dense finished earlier ([0-9]* env 
   bad "doom.sh resumed a finished expert: $out"
 # A failed evaluation stops the study and leaves the cell's row as it was (a rilo whose eval
 # fails; the runs themselves are finished).
-printf '#!/usr/bin/env bash\n[ "$1" != eval ] || { echo "eval failed" >&2; exit 1; }\nexec "%s" "$@"\n' \
-  "$rilo" >"$tmp/rilo-no-eval"
-chmod +x "$tmp/rilo-no-eval"
+failing_rilo eval
 cp "$tmp/doom/cells.tsv" "$tmp/cells-before.tsv"
 out=$("$repo/studies/doom.sh" "${doom[@]}" --rilo "$tmp/rilo-no-eval" --learners single --se off --no-baseline 2>&1) &&
   bad "doom.sh went on past a failed evaluation: $out" || ok
