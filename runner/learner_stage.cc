@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <ctime>
 #include <future>
 #include <map>
 
@@ -26,14 +27,22 @@ constexpr const char* kLearnerCheckpoint = "ckpt";
 // The columns of every metrics row; imitation adds the learner's view of tau and r_imt.
 std::vector<std::string> LearnerColumns(bool imitation) {
   std::vector<std::string> columns = {
-      "env_steps",     "elapsed_s",    "states_per_s", "episodes",      "success", "v",
-      "mean_length",   "mean_return",  "policy_loss",  "value_loss",    "entropy", "grad_norm",
-      "learning_rate", "entropy_coef", "policy_lag",   "max_policy_lag"};
+      "env_steps",     "elapsed_s",    "states_per_s", "episodes",       "success", "v",
+      "mean_length",   "mean_return",  "policy_loss",  "value_loss",     "entropy", "grad_norm",
+      "learning_rate", "entropy_coef", "policy_lag",   "max_policy_lag", "cpu_s"};
   if (imitation) {
     columns.push_back("tau_rate");
     columns.push_back("imitation_return");
   }
   return columns;
+}
+
+// CPU seconds of every thread of this process since it started (clock_gettime's
+// CLOCK_PROCESS_CPUTIME_ID): in `rilo train` the actors' and the discriminator's too.
+double ProcessCpuSeconds() {
+  timespec t{};
+  if (clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t) != 0) return 0;
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 int64_t CounterOr(const std::map<std::string, int64_t>& counters, const std::string& name) {
@@ -70,6 +79,7 @@ LearnerStage::LearnerStage(const TrainConfig& config, fs::path out, bool resume,
   }
   learned_steps_ = static_cast<uint64_t>(CounterOr(counters, "env_steps"));
   earlier_ms_ = CounterOr(counters, "elapsed_ms");
+  earlier_cpu_ms_ = CounterOr(counters, "cpu_ms");  // 0 from runs older than the column
   resumed_from_ = loaded.string();
   std::fprintf(log, "resuming from %s: version %lld, %llu env steps, v %.3f\n",
                resumed_from_.c_str(), static_cast<long long>(learner_->version()),
@@ -82,6 +92,10 @@ LearnerStage::~LearnerStage() {
   thread_.join();
 }
 
+double LearnerStage::CpuSeconds() const {
+  return 1e-3 * static_cast<double>(earlier_cpu_ms_) + ProcessCpuSeconds();
+}
+
 double LearnerStage::ElapsedSeconds() const {
   return 1e-3 * static_cast<double>(earlier_ms_) +
          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -92,7 +106,8 @@ void LearnerStage::Checkpoint() {
       checkpoint_dir_ / CheckpointFileName(kLearnerCheckpoint, learner_->version()),
       learner_->SaveCheckpoint(
           {{"env_steps", static_cast<int64_t>(learned_steps_)},
-           {"elapsed_ms", static_cast<int64_t>(std::llround(1e3 * ElapsedSeconds()))}}));
+           {"elapsed_ms", static_cast<int64_t>(std::llround(1e3 * ElapsedSeconds()))},
+           {"cpu_ms", static_cast<int64_t>(std::llround(1e3 * CpuSeconds()))}}));
   PruneCheckpointFiles(checkpoint_dir_, kLearnerCheckpoint, config_.keep_checkpoints());
   PolicyUpdate weights;
   learner_->MakePolicyUpdate(&weights);
@@ -123,7 +138,8 @@ void LearnerStage::OnUpdate(const learner::UpdateMetrics& m) {
                              m.learning_rate,
                              m.entropy_coef,
                              m.policy_lag,
-                             static_cast<double>(m.max_policy_lag)};
+                             static_cast<double>(m.max_policy_lag),
+                             CpuSeconds()};
   if (!config_.demos().empty()) row.insert(row.end(), {m.tau_rate, m.mean_imitation_return});
   if (extra_.append) extra_.append(&row);
   message_columns_.Append(&row);

@@ -89,6 +89,8 @@ class LearnerStage {
   void OnUpdate(const learner::UpdateMetrics& m);
   void Checkpoint();
   double ElapsedSeconds() const;
+  // The CPU time of the runs this one resumes and of this process so far (all its threads).
+  double CpuSeconds() const;
 
   TrainConfig config_;
   std::filesystem::path out_;
@@ -97,7 +99,8 @@ class LearnerStage {
   std::unique_ptr<learner::Learner> learner_;
   uint64_t learned_steps_ = 0;
   uint64_t start_steps_ = 0;
-  int64_t earlier_ms_ = 0;  // training time of the runs this one resumes
+  int64_t earlier_ms_ = 0;      // training time of the runs this one resumes
+  int64_t earlier_cpu_ms_ = 0;  // their CPU time
   std::string resumed_from_;
   std::chrono::steady_clock::time_point start_;
   ExtraMetrics extra_;

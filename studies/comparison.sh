@@ -456,12 +456,13 @@ for ((k = 1; k <= total; k++)); do
     "${against[@]}" --quiet)
   read -r success _ mean optimum _ outside both mine theirs < <(eval_fields <<<"$result")
   seconds=$(printf '%.0f' "$(last_metric "$out" elapsed_s)")
+  cpu=$(cpu_seconds "$out")
   (
     flock 9
     grep -v "^$name	" "$cells_tsv" >"$cells_tsv.tmp" || true
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$map" "$learner" "$method" \
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$name" "$map" "$learner" "$method" \
       "$se" "$seed" "$success" "$mean" "$optimum" "$outside" "$seconds" \
-      "$(expert_label "$method" "$expert")" "$both" "$mine" "$theirs" "$learned" "${stop%% *}" \
+      "$(expert_label "$method" "$expert")" "$both" "$mine" "$theirs" "$learned" "${stop%% *}" "$cpu" \
       >>"$cells_tsv.tmp"
     mv "$cells_tsv.tmp" "$cells_tsv"
     # The learning curve in 50 spans of the budget (the same spans for every seed, so that
@@ -471,33 +472,35 @@ for ((k = 1; k <= total; k++)); do
     mv "$curves_tsv.tmp" "$curves_tsv"
   ) 9>"$lock"
   echo "   success $success, steps on success $mean (planner $optimum), outside $expert $outside," \
-    "where the expert also solved ($both maps): $mine against its $theirs, $seconds s," \
-    "$learned env steps (ended by $stop)"
+    "where the expert also solved ($both maps): $mine against its $theirs, $seconds s" \
+    "(CPU $cpu s), $learned env steps (ended by $stop)"
 done
 
 # The table, one row per (map, expert, learner, method, se), mean and spread (min-max) over
 # seeds; the references (expert "-") first.
 table() {
-  echo "| map | expert | learner | method | SE | seeds | success mean (min-max) | steps on success | planner | outside expert's moves | steps where the expert also solved: learner / expert | env steps (min-max), ended by | train s |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| map | expert | learner | method | SE | seeds | success mean (min-max) | steps on success | planner | outside expert's moves | steps where the expert also solved: learner / expert | env steps (min-max), ended by | train s | CPU s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
   cells_rows "$cells_tsv" | sort -t$'\t' -k2,2 -k12,12 -k3,3 -k4,4 -k5,5 | awk -F'\t' '
     function flush() {
       if (n == 0) return
-      printf "| %s | %s | %s | %s | %s | %d | %.1f%% (%.1f-%.1f) | %s | %s | %s | %s | %s | %.0f |\n", k2, k12, k3, k4, k5, n,
+      printf "| %s | %s | %s | %s | %s | %d | %.1f%% (%.1f-%.1f) | %s | %s | %s | %s | %s | %.0f | %s |\n", k2, k12, k3, k4, k5, n,
              100 * s / n, 100 * lo, 100 * hi, (ms > 0 ? sprintf("%.2f", m / ms) : "-"),
              (ms > 0 ? sprintf("%.2f", p / ms) : "-"), (xs > 0 ? sprintf("%.3f", x / xs) : "-"),
              (bs > 0 ? sprintf("%.2f / %.2f (%d maps)", bm / bs, bt / bs, bn / bs) : "-"),
-             (es > 0 ? sprintf("%.2fM-%.2fM, %s", elo / 1e6, ehi / 1e6, ended) : "-"), t / n
+             (es > 0 ? sprintf("%.2fM-%.2fM, %s", elo / 1e6, ehi / 1e6, ended) : "-"), t / n,
+             (cs > 0 ? sprintf("%.0f", c / cs) (cs < n ? sprintf(" (%d of %d)", cs, n) : "") : "-")
     }
     {
       key = $2 FS $12 FS $3 FS $4 FS $5
-      if (key != last) { flush(); n = s = m = ms = p = x = xs = t = bs = bm = bt = bn = es = 0; lo = 1; hi = 0;
+      if (key != last) { flush(); n = s = m = ms = p = x = xs = t = bs = bm = bt = bn = es = c = cs = 0; lo = 1; hi = 0;
                          ended = ""; delete why; last = key;
                          k2 = $2; k12 = $12; k3 = $3; k4 = $4; k5 = $5 }
       n++; s += $7; if ($7 < lo) lo = $7; if ($7 > hi) hi = $7; t += $11
       if ($8 != "-") { m += $8; p += $9; ms++ }
       if ($10 != "-") { x += $10; xs++ }
       if ($13 != "" && $14 != "-") { bn += $13; bm += $14; bt += $15; bs++ }
+      if ($18 != "" && $18 != "-") { c += $18; cs++ }
       if ($16 != "") {
         if (es == 0 || $16 < elo) elo = $16; if (es == 0 || $16 > ehi) ehi = $16; es++
         why[$17]++; ended = ""; for (w in why) ended = ended (ended == "" ? "" : ", ") w " " why[w]

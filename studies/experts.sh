@@ -114,22 +114,24 @@ for cell in $cells; do
   read -r sampled _ < <(eval_fields <<<"$sampled_result")
   learned=$(last_metric "$out" env_steps)
   seconds=$(printf '%.0f' "$(last_metric "$out" elapsed_s)")
+  cpu=$(cpu_seconds "$out")
   (
     flock 9
     grep -v "^$env	$moves	" "$tsv" >"$tsv.tmp" || true
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$env" "$moves" "$size" "$seed" \
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$env" "$moves" "$size" "$seed" \
       "$recipe" "$success" "$outcomes" "$sampled" "$mean" "$optimum" "$ratio" "$learned" \
-      "$seconds" >>"$tsv.tmp"
+      "$seconds" "$cpu" >>"$tsv.tmp"
     mv "$tsv.tmp" "$tsv"
   ) 9>"$runs/.experts.lock"
 done
 
 {
-  echo "| env | moves | greedy success | outcomes | sampled success | steps on success | planner | ratio | env steps | train s |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
+  echo "| env | moves | greedy success | outcomes | sampled success | steps on success | planner | ratio | env steps | train s | CPU s |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
   sort -t$'\t' -k1,1 -k2,2 "$tsv" | awk -F'\t' '{
     o = $7; gsub(/_/, " ", o)
-    printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $6, o, $8, $9, $10, $11, $12, $13
+    printf "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", $1, $2, $6, o, $8, $9, $10, $11, $12, $13,
+      (NF >= 14 ? $14 : "-")
   }'
   echo
   echo "(studies/experts.sh: ${size}x${size} maps, seed $seed, recipe $recipe, dense reward; eval:"

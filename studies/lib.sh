@@ -6,6 +6,17 @@ last_metric() {
                         END {print $c}' "$1/metrics.csv"
 }
 
+# The CPU seconds a run has used over all its sessions (metrics.csv's cpu_s: every thread of
+# the training process), rounded; "-" for a run from before the column, and for one resumed
+# from such a run (its older rows have "nan": those sessions' CPU is not known):
+# cpu_seconds RUN_DIR.
+cpu_seconds() {
+  awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "cpu_s") c = i; next}
+           c && ($c == "nan" || $c == "-nan") {unknown = 1}
+           {last = $c}
+           END {if (!c || unknown || last == "") print "-"; else printf "%.0f\n", last}' "$1/metrics.csv"
+}
+
 # A top-level field of a run's config.pbtxt, a string without its quotes ("" when the field
 # or the file is not there): config_field RUN_DIR FIELD.
 config_field() {

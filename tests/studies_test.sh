@@ -43,7 +43,7 @@ tiny=(--channels 4 --hidden 16)
   bad "experts.sh failed: $(tail -5 "$tmp/experts.out")"
 [ "$(cut -f1-5 "$tmp/experts/experts.tsv")" = "$(printf 'grid-f\t4-way\t7\t1\trilo')" ] && ok ||
   bad "experts.tsv: $(cat "$tmp/experts/experts.tsv")"
-grep -qE '^\| grid-f \| 4-way \| [0-9.]+ \| goal [0-9]+, trap [0-9]+, timeout [0-9]+ \| [0-9.]+ \|' \
+grep -qE '^\| grid-f \| 4-way \| [0-9.]+ \| goal [0-9]+, trap [0-9]+, timeout [0-9]+ \| [0-9.]+ \|.* \| [0-9]+ \|$' \
   "$tmp/experts/experts.md" && ok || bad "experts.md: $(cat "$tmp/experts/experts.md")"
 "$repo/studies/experts.sh" --size 7 --seed 2 --steps 3000 --cells grid-f:4-way --runs "$tmp/experts" \
   --rilo "$rilo" --quiet >"$tmp/seed2.out" 2>&1 && bad "experts.sh resumed a seed-1 folder as seed 2" || ok
@@ -79,6 +79,22 @@ grep -q '^| grid-f | a2c:4-way | king | csd | off | 1 | ' "$tmp/study/results.md
   grep -q '^| grid-f | - | king | dense | off | 1 | ' "$tmp/study/results.md" &&
   grep -qE '^\| grid-f \| a2c:4-way \| king \| [0-9.]+ \| - \| - \| - \| - \| - \| - \| - \| [0-9.]+ \| - \|$' \
     "$tmp/study/results.md" && ok || bad "the tables: $(cat "$tmp/study/results.md")"
+# Each cell's CPU seconds (metrics.csv's cpu_s), in its row and in the table.
+awk -F'\t' '!($18 ~ /^[0-9]+$/ && $18 > 0) {exit 1}' "$tmp/study/cells.tsv" && ok ||
+  bad "the CPU column: $(cat "$tmp/study/cells.tsv")"
+grep -qE '^\| grid-f \| a2c:4-way \| king \| csd \| off \| 1 \| .* \| [0-9]+ \| [0-9]+ \|$' "$tmp/study/results.md" &&
+  ok || bad "the table's CPU column: $(cat "$tmp/study/results.md")"
+# A run resumed from one older than the column has "nan" rows: its CPU is not known.
+(
+  # shellcheck source=../studies/lib.sh
+  . "$repo/studies/lib.sh"
+  mkdir -p "$tmp/cpu/new" "$tmp/cpu/resumed" "$tmp/cpu/old"
+  printf 'step,env_steps,cpu_s\n1,10,1.2\n2,20,3.6\n' >"$tmp/cpu/new/metrics.csv"
+  printf 'step,env_steps,cpu_s\n1,10,nan\n2,20,3.6\n' >"$tmp/cpu/resumed/metrics.csv"
+  printf 'step,env_steps\n1,10\n2,20\n' >"$tmp/cpu/old/metrics.csv"
+  echo "$(cpu_seconds "$tmp/cpu/new") $(cpu_seconds "$tmp/cpu/resumed") $(cpu_seconds "$tmp/cpu/old")"
+) >"$tmp/cpu.out"
+[ "$(cat "$tmp/cpu.out")" = "4 - -" ] && ok || bad "cpu_seconds: $(cat "$tmp/cpu.out"), wants 4 - -"
 [ "$(cut -f1 "$tmp/study/curves.tsv" | sort -u | wc -l)" -eq 2 ] && ok ||
   bad "curves.tsv lacks a cell: $(cut -f1 "$tmp/study/curves.tsv" | sort | uniq -c)"
 

@@ -81,8 +81,23 @@ expect_fail 'recipe = "tuned" is invalid; accepted: rilo, paper' train --config 
   --out "$run"
 # "auto" trains wherever it runs: bf16 convolutions where the CPU has them, else fp32.
 expect_ok train "${small[@]}" --precision auto --steps 1000 --out "$tmp/auto-precision" --quiet
+# cpu_of FILE: the CPU seconds (user + system) of the shell's ended children in `times >FILE`
+# (the builtin runs in this shell there; in a command substitution it would see a subshell's).
+cpu_of() {
+  awk 'NR == 2 {n = 0; for (i = 1; i <= 2; i++) {split($i, t, /[ms]/); n += 60 * t[1] + t[2]}; print n}' "$1"
+}
+times >"$tmp/times-before"
 expect_ok train "${small[@]}" --steps 3000 --out "$run"
+times >"$tmp/times-after"
+cpu_used=$(awk -v a="$(cpu_of "$tmp/times-before")" -v b="$(cpu_of "$tmp/times-after")" 'BEGIN {print b - a}')
 [ -s "$run/policy.pb" ] && ok || bad "train wrote no policy.pb"
+# cpu_s is the process's CPU time, all its threads: positive, never falling, and no more than
+# the process used as its parent saw it (the last row comes before the last checkpoint and
+# the shutdown).
+awk -F, -v used="$cpu_used" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "cpu_s") c = i; next}
+    {if ($c < last) fell = 1; last = $c}
+    END {exit !(c > 0 && !fell && last > 0 && last <= used + 0.02)}' "$run/metrics.csv" &&
+  ok || bad "cpu_s in metrics.csv: $(tail -1 "$run/metrics.csv"), the process used $cpu_used s"
 rows=$(($(wc -l <"$run/metrics.csv") - 1))
 [ "$rows" -ge 3 ] && ok || bad "metrics.csv has $rows rows"
 head -1 "$run/metrics.csv" | grep -q "^step,env_steps" && ok || bad "metrics.csv header"
@@ -105,6 +120,8 @@ fi
 # Resume continues the version count; a damaged newest checkpoint falls back to the one before.
 last=$(tail -1 "$run/metrics.csv" | cut -d, -f1)
 last_elapsed=$(tail -1 "$run/metrics.csv" | cut -d, -f3)
+last_cpu=$(awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "cpu_s") c = i} END {print $c}' \
+  "$run/metrics.csv")
 newest=$(ls "$run/checkpoints" | sort | tail -1)
 printf 'garbage' >"$run/checkpoints/ckpt-9999999999.pt"
 # A row past the newest checkpoint, as a run killed between checkpoints leaves behind.
@@ -125,6 +142,10 @@ dups=$(cut -d, -f1 "$run/metrics.csv" | sort | uniq -d | wc -l)
 # elapsed_s counts the training time of both runs.
 awk -F, -v last="$last" -v e="$last_elapsed" 'NR > 1 && $1 == last + 1 {exit !($3 >= e)}' \
   "$run/metrics.csv" && ok || bad "elapsed_s restarted after resuming"
+# ... and cpu_s their CPU time: the resumed run's first row carries the first run's on.
+awk -F, -v last="$last" -v cpu="$last_cpu" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "cpu_s") c = i; next}
+    $1 == last + 1 {exit !($c >= cpu)}' "$run/metrics.csv" && ok ||
+  bad "cpu_s restarted after resuming (the first run ended at $last_cpu)"
 # TensorBoard shows no step twice after the resume (the killed run's extra row is trimmed).
 tb_steps=""
 for f in "$run"/events.out.tfevents.*; do
