@@ -48,7 +48,7 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                   before 2026-12-17 used the 4-way planner)
   --experts LIST  the experts' move styles (default all four, the paper's Figure 3)
   --expert-steps N  env steps of each trained expert (default 5000000 on 13x13 maps, the
-                  experts of docs/learning.md; 1000000 below)
+                  experts of docs/learning.md; 3000000 below)
   --expert-runs DIR the trained experts' run folders (default: studies/experts.sh's for the
                   size: runs/experts for 13x13, else runs/experts-NxN), MAP-MOVES each; a
                   folder with policy.pb and config.pbtxt alone is a kept expert, used as
@@ -164,7 +164,8 @@ for moves in $experts $learners; do
   esac
 done
 if [ -z "$expert_steps" ]; then
-  expert_steps=1000000
+  # 9x9: the grid-f 4-way expert reached 87.3% greedy at 1M and 97.3% at 3M (docs/learning.md).
+  expert_steps=3000000
   [ "$size" -ge 13 ] 2>/dev/null && expert_steps=5000000
 fi
 for n in "$steps" "$size" "$demos_f" "$demos_p" "$batch_p" "$episodes" "$expert_steps" "$plateau" ${only_cell:+"$only_cell"}; do
