@@ -144,7 +144,8 @@ awk -F, -v last="$last" -v e="$last_elapsed" 'NR > 1 && $1 == last + 1 {exit !($
   "$run/metrics.csv" && ok || bad "elapsed_s restarted after resuming"
 # ... and cpu_s their CPU time: the resumed run's first row carries the first run's on.
 awk -F, -v last="$last" -v cpu="$last_cpu" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "cpu_s") c = i; next}
-    $1 == last + 1 {exit !($c >= cpu)}' "$run/metrics.csv" && ok ||
+    c && $1 == last + 1 {carried = ($c >= cpu + 0); found = 1}
+    END {exit !(found && carried && cpu > 0)}' "$run/metrics.csv" && ok ||
   bad "cpu_s restarted after resuming (the first run ended at $last_cpu)"
 # TensorBoard shows no step twice after the resume (the killed run's extra row is trimmed).
 tb_steps=""
