@@ -34,7 +34,8 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                              [--demos-f N] [--demos-p N] [--batch-p N] [--episodes N]
                              [--start-cells paper|left-triangle] [--wall-rule paper|over-walls]
                              [--train-flags "FLAGS"] [--runs DIR] [--rilo PATH]
-                             [--slurm [--slurm-args "SBATCH OPTIONS"]] [--cell K] [--table-only]
+                             [--jobs N | --slurm [--slurm-args "SBATCH OPTIONS"] | --cell K]
+                             [--table-only]
   --steps N       env steps per learner (default 250000, the quickstart's)
   --plateau W     train each cell a window of W env steps at a time until its training
                   success over the last W is less than 1 point above the W before, or
@@ -81,6 +82,10 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
                   every node sees
   --slurm-args A  more sbatch options for the array, e.g. "--partition=cpu --time=12:00:00"
   --cell K        run only the K-th cell of the list (1-based; what each array task does)
+  --jobs N        run N cells at once on this machine (default 1): N workers, each taking the
+                  next cell that no other holds and that has no row yet; each cell's output
+                  goes to RUNS/jobs/cell-K.out, and a line a cell to this one. Ctrl-C or
+                  SIGTERM stops every worker's cell after its checkpoint; run again to go on
   --table-only    rebuild RUNS/results.md from RUNS/cells.tsv and train nothing
 A cell with a row in RUNS/cells.tsv and no run folder counts as finished: a study carried to
 another machine goes on with RUNS/cells.tsv (and the experts' folders) alone.
@@ -108,7 +113,7 @@ rilo=build/bin/rilo
 train_flags=""
 start_cells=paper
 wall_rule=paper
-slurm=0 slurm_args="" only_cell="" table_only=0
+slurm=0 slurm_args="" only_cell="" table_only=0 jobs=1
 while [ $# -gt 0 ]; do
   case "$1" in
     --steps) steps=$2; shift 2 ;;
@@ -135,6 +140,7 @@ while [ $# -gt 0 ]; do
     --slurm) slurm=1; shift ;;
     --slurm-args) slurm_args=$2; shift 2 ;;
     --cell) only_cell=$2; shift 2 ;;
+    --jobs) jobs=$2; shift 2 ;;
     --table-only) table_only=1; shift ;;
     -h | --help) usage; exit 0 ;;
     *) echo "comparison.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
@@ -181,6 +187,13 @@ done
 for se in $se_list; do
   [[ "$se" == off || "$se" == on ]] || { echo "comparison.sh: --se takes off and/or on, not '$se'" >&2; exit 2; }
 done
+[[ "$jobs" =~ ^[0-9]+$ ]] && [ "$jobs" -ge 1 ] ||
+  { echo "comparison.sh: --jobs '$jobs': accepted: a whole number of cells at once, 1 or more" >&2; exit 2; }
+if [ "$jobs" -gt 1 ] && { [ "$slurm" -eq 1 ] || [ -n "$only_cell" ]; }; then
+  echo "comparison.sh: --jobs $jobs runs the cells on this machine; --slurm and --cell pick" \
+    "other ways: give one of them" >&2
+  exit 2
+fi
 [ -x "$rilo" ] || { echo "comparison.sh: no rilo binary at $rilo (run ./deploy/build.sh)" >&2; exit 2; }
 [ -n "$expert_runs" ] || { [ "$size" = 13 ] && expert_runs=runs/experts || expert_runs=runs/experts-${size}x${size}; }
 mkdir -p "$runs"
@@ -230,6 +243,15 @@ cell_name() { # MAP EXPERT LEARNER METHOD SE SEED
 # cells.tsv rows without the 12th column (the expert) were made with the 4-way planner.
 expert_label() { [ "$1" = dense ] || [ "$1" = sparse ] && echo "-" || echo "$expert_kind:$2"; }
 
+# This study's settings as this script's arguments, for --slurm's array tasks and --jobs'
+# workers to add --cell to.
+here=$(pwd)
+again=("$here/studies/comparison.sh" --steps "$steps" --size "$size" --maps "$maps"
+  --expert "$expert_kind" --experts "$experts" --expert-steps "$expert_steps"
+  --expert-runs "$(realpath -m "$expert_runs")" --plateau "$plateau" --learners "$learners" --methods "$methods" --se "$se_list" --seeds "$seeds"
+  --demos-f "$demos_f" --demos-p "$demos_p" --batch-p "$batch_p" --episodes "$episodes"
+  --start-cells "$start_cells" --wall-rule "$wall_rule" --train-flags "$train_flags" --runs "$(realpath "$runs")" --rilo "$(realpath "$rilo")")
+
 # --slurm: the unfinished cells as one job array of this script with --cell, and return.
 if [ "$slurm" -eq 1 ]; then
   command -v sbatch >/dev/null || { echo "comparison.sh: --slurm needs sbatch on PATH" >&2; exit 2; }
@@ -248,12 +270,6 @@ if [ "$slurm" -eq 1 ]; then
     exit 0
   fi
   mkdir -p "$runs/slurm"
-  here=$(pwd)
-  again=("$here/studies/comparison.sh" --steps "$steps" --size "$size" --maps "$maps"
-    --expert "$expert_kind" --experts "$experts" --expert-steps "$expert_steps"
-    --expert-runs "$(realpath -m "$expert_runs")" --plateau "$plateau" --learners "$learners" --methods "$methods" --se "$se_list" --seeds "$seeds"
-    --demos-f "$demos_f" --demos-p "$demos_p" --batch-p "$batch_p" --episodes "$episodes"
-    --start-cells "$start_cells" --wall-rule "$wall_rule" --train-flags "$train_flags" --runs "$(realpath "$runs")" --rilo "$(realpath "$rilo")")
   list=$(IFS=,; echo "${todo[*]}")
   # shellcheck disable=SC2086 # the sbatch options are words to split
   job=$(sbatch --parsable --job-name=rilo-comparison --array="$list" --ntasks=1 --cpus-per-task=2 \
@@ -370,6 +386,71 @@ demos_of() {
   ) 9>"$demos.lock" || exit 1
   echo "$demos"
 }
+
+# --jobs N: N workers, each its own process group (so that one signal stops a worker's whole
+# cell, and the wait for its rilo to save is a wait for the group), each going down the list and running, as this script with --cell, the next cell
+# whose lock (RUNS/.cell-NAME.lock) it gets and that has no row yet (or a row and a run that
+# has not stopped). A worker stops at its first failed cell; the others finish theirs.
+if [ "$jobs" -gt 1 ] && [ "$table_only" -eq 0 ]; then
+  mkdir -p "$runs/jobs"
+  finished() { # NAME
+    has_row "$cells_tsv" "$1" && { [ ! -d "$runs/$1" ] || [ -n "$(stop_reason "$runs/$1")" ]; }
+  }
+  worker() { # W
+    local k name rc
+    for ((k = 1; k <= total; k++)); do
+      # shellcheck disable=SC2086 # the cell's words
+      name=$(cell_name ${cells[k - 1]})
+      rc=0
+      (
+        flock -n 9 || exit 201     # another worker holds it
+        finished "$name" && exit 202
+        echo "== cell $k/$total: $name: started by worker $1 ($runs/jobs/cell-$k.out)"
+        echo "== $(date '+%F %T'): $name, worker $1" >>"$runs/jobs/cell-$k.out"
+        "${again[@]}" --cell "$k" >>"$runs/jobs/cell-$k.out" 2>&1
+      ) 9>"$runs/.cell-$name.lock" || rc=$?
+      case $rc in
+        0) echo "== cell $k/$total: $name: done ($(grep -h '^   success' "$runs/jobs/cell-$k.out" |
+             sed 's/^   //; s/,.*//'))" ;;
+        201 | 202) ;;
+        *)
+          echo "comparison.sh: cell $k/$total ($name) failed (exit $rc); worker $1 stops." \
+            "Its output, $runs/jobs/cell-$k.out, ends:" >&2
+          tail -5 "$runs/jobs/cell-$k.out" | sed 's/^/  /' >&2
+          return 1 ;;
+      esac
+    done
+  }
+  echo "comparison.sh: $total cells, $jobs at once (each cell's output in $runs/jobs/)"
+  workers=()
+  stopped=0
+  trap 'stopped=1; for p in "${workers[@]}"; do kill -TERM -- "-$p" 2>/dev/null || true; done' INT TERM
+  set -m  # each worker in a process group of its own
+  for ((w = 1; w <= jobs; w++)); do
+    worker "$w" &
+    workers+=("$!")
+  done
+  set +m
+  failed=0
+  for p in "${workers[@]}"; do
+    rc=0
+    wait "$p" || rc=$?
+    # A signal's trap ends the wait before the worker does: wait on.
+    while kill -0 "$p" 2>/dev/null; do rc=0; wait "$p" || rc=$?; done
+    [ "$rc" -eq 0 ] || failed=1
+  done
+  trap - INT TERM
+  if [ "$stopped" -eq 1 ]; then
+    # The scripts die at once; a rilo that was training saves its checkpoint first.
+    for p in "${workers[@]}"; do
+      while kill -0 -- "-$p" 2>/dev/null; do sleep 0.2; done
+    done
+    echo "comparison.sh: stopped; each cell that was running kept its checkpoint: run again to go on" >&2
+    exit 130
+  fi
+  [ "$failed" -eq 0 ] || exit 1
+  table_only=1  # every cell has its row: the table below
+fi
 
 for ((k = 1; k <= total; k++)); do
   [ "$table_only" -eq 1 ] && break

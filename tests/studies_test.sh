@@ -3,8 +3,8 @@
 # studies/experts.sh trains and tabulates an expert and refuses its folder for another seed;
 # studies/comparison.sh makes a trained (a2c) expert's demos, runs an imitation cell and a
 # reference, keeps the expert in every row and table, counts a cell whose row is kept and
-# whose folder is gone as finished (a study carried to another machine), and refuses bad
-# settings by name; studies/figures.sh draws the bar chart and the learning curves as PNG, and
+# whose folder is gone as finished (a study carried to another machine), runs cells two at a
+# time with --jobs (and stops them on SIGTERM), and refuses bad settings by name; studies/figures.sh draws the bar chart and the learning curves as PNG, and
 # studies/path_strip.sh the paths of two policies on the same maps; studies/doom.sh runs the
 # ViZDoom comparison's cells on doom-myway at a toy size and resumes them.
 # The figures need gnuplot (./deploy/install_deps.sh --tests installs it).
@@ -189,6 +189,48 @@ else
 fi
 grep -qE "^\| grid-f \| - \| 4-way \| dense \| off \| 1 \| .* \| 0\.[0-9]+M-0\.[0-9]+M, $ended 1 \|" \
   "$tmp/plateau/results.md" && ok || bad "the table's ended-by column: $(cat "$tmp/plateau/results.md")"
+
+# 5b. --jobs: two workers run each of six cells once, both at work; a second call finds them
+# all done; SIGTERM stops the running cells after their checkpoints (no rilo left behind),
+# and a call again finishes them; a failed cell stops its worker and the study and names its
+# output; bad values are refused.
+jobs=("${study[@]}" --methods csd --learners "4-way king knight" --seeds "1 2" --jobs 2)
+"$repo/studies/comparison.sh" "${jobs[@]}" --runs "$tmp/jobs" >"$tmp/jobs.out" 2>&1 ||
+  bad "--jobs 2 failed: $(tail -5 "$tmp/jobs.out")"
+started=$(grep -c ': started by worker ' "$tmp/jobs.out")
+[ "$(cut -f1 "$tmp/jobs/cells.tsv" | sort -u | wc -l)" = 6 ] && [ "$(wc -l <"$tmp/jobs/cells.tsv")" = 6 ] &&
+  [ "$started" = 6 ] && [ "$(grep ': started by worker ' "$tmp/jobs.out" | cut -d: -f2 | sort -u | wc -l)" = 6 ] &&
+  grep -q ': started by worker 1 ' "$tmp/jobs.out" && grep -q ': started by worker 2 ' "$tmp/jobs.out" &&
+  [ -s "$tmp/jobs/jobs/cell-6.out" ] && grep -q '^| grid-f | a2c:4-way | knight | csd | off | 2 | ' "$tmp/jobs/results.md" &&
+  ok || bad "--jobs 2: $(cat "$tmp/jobs.out" "$tmp/jobs/cells.tsv")"
+cp "$tmp/jobs/cells.tsv" "$tmp/jobs-before.tsv"
+"$repo/studies/comparison.sh" "${jobs[@]}" --runs "$tmp/jobs" >"$tmp/jobs2.out" 2>&1 &&
+  ! grep -q 'started by worker' "$tmp/jobs2.out" && cmp -s "$tmp/jobs/cells.tsv" "$tmp/jobs-before.tsv" &&
+  ok || bad "--jobs 2 again: $(cat "$tmp/jobs2.out")"
+"$repo/studies/comparison.sh" "${jobs[@]}" --steps 100000000 --runs "$tmp/jobs-term" >"$tmp/term.out" 2>&1 &
+study_pid=$!
+for _ in $(seq 600); do
+  [ "$(find "$tmp/jobs-term" -name 'ckpt-*.pt' 2>/dev/null | wc -l)" -ge 2 ] && break
+  sleep 0.1
+done
+kill -TERM "$study_pid"
+rc=0
+wait "$study_pid" || rc=$?
+[ "$rc" = 130 ] && ! pgrep -f -- "--out $tmp/jobs-term/" >/dev/null && [ ! -s "$tmp/jobs-term/cells.tsv" ] &&
+  grep -q 'stopped; each cell that was running kept its checkpoint' "$tmp/term.out" && ok ||
+  bad "--jobs stopped by SIGTERM: exit $rc, $(cat "$tmp/term.out"; pgrep -af -- "$tmp/jobs-term/")"
+"$repo/studies/comparison.sh" "${jobs[@]}" --runs "$tmp/jobs-term" >"$tmp/term2.out" 2>&1 &&
+  [ "$(wc -l <"$tmp/jobs-term/cells.tsv")" = 6 ] && ok || bad "--jobs after SIGTERM: $(tail -5 "$tmp/term2.out")"
+failing_rilo train
+out=$("$repo/studies/comparison.sh" "${jobs[@]}" --rilo "$tmp/rilo-no-train" --runs "$tmp/jobs-fail" 2>&1) &&
+  bad "--jobs went on past failed cells: $out" || ok
+grep -q "cell 1/6 (grid-f-a2c-4-way-to-4-way-csd-s1) failed (exit 1); worker [12] stops" <<<"$out" &&
+  grep -q "$tmp/jobs-fail/jobs/cell-1.out, ends:" <<<"$out" && grep -q "train failed" <<<"$out" &&
+  [ "$(grep -c 'started by worker' <<<"$out")" = 2 ] && [ ! -s "$tmp/jobs-fail/cells.tsv" ] && ok ||
+  bad "--jobs with failing cells: $out"
+fails "--jobs '0': accepted: a whole number of cells at once, 1 or more" "${study[@]}" --jobs 0
+fails "--jobs 'two': accepted" "${study[@]}" --jobs two
+fails "--jobs 2 runs the cells on this machine; --slurm and --cell" "${study[@]}" --jobs 2 --cell 1
 
 # 6. The figures.
 if command -v gnuplot >/dev/null; then
