@@ -84,7 +84,7 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --cell K        run only the K-th cell of the list (1-based; what each array task does)
   --jobs N        run N cells at once on this machine (default 1): N workers, each taking the
                   next cell that no other holds and that has no row yet; each cell's output
-                  goes to RUNS/jobs/cell-K.out, and a line a cell to this one. Ctrl-C or
+                  goes to RUNS/jobs/CELL.out, and a line a cell to this one. Ctrl-C or
                   SIGTERM stops every worker's cell after its checkpoint; run again to go on
   --table-only    rebuild RUNS/results.md from RUNS/cells.tsv and train nothing
 A cell with a row in RUNS/cells.tsv and no run folder counts as finished: a study carried to
@@ -397,26 +397,27 @@ if [ "$jobs" -gt 1 ] && [ "$table_only" -eq 0 ]; then
     has_row "$cells_tsv" "$1" && { [ ! -d "$runs/$1" ] || [ -n "$(stop_reason "$runs/$1")" ]; }
   }
   worker() { # W
-    local k name rc
+    local k name log rc
     for ((k = 1; k <= total; k++)); do
       # shellcheck disable=SC2086 # the cell's words
       name=$(cell_name ${cells[k - 1]})
+      log="$runs/jobs/$name.out"  # appended to: a resumed cell's earlier output stays
       rc=0
       (
         flock -n 9 || exit 201     # another worker holds it
         finished "$name" && exit 202
-        echo "== cell $k/$total: $name: started by worker $1 ($runs/jobs/cell-$k.out)"
-        echo "== $(date '+%F %T'): $name, worker $1" >>"$runs/jobs/cell-$k.out"
-        "${again[@]}" --cell "$k" >>"$runs/jobs/cell-$k.out" 2>&1
+        echo "== cell $k/$total: $name: started by worker $1 ($log)"
+        echo "== $(date '+%F %T'): cell $k/$total, worker $1" >>"$log"
+        "${again[@]}" --cell "$k" >>"$log" 2>&1
       ) 9>"$runs/.cell-$name.lock" || rc=$?
       case $rc in
-        0) echo "== cell $k/$total: $name: done ($(grep -h '^   success' "$runs/jobs/cell-$k.out" |
+        0) echo "== cell $k/$total: $name: done ($(grep -h '^   success' "$log" | tail -n 1 |
              sed 's/^   //; s/,.*//'))" ;;
         201 | 202) ;;
         *)
           echo "comparison.sh: cell $k/$total ($name) failed (exit $rc); worker $1 stops." \
-            "Its output, $runs/jobs/cell-$k.out, ends:" >&2
-          tail -5 "$runs/jobs/cell-$k.out" | sed 's/^/  /' >&2
+            "Its output, $log, ends:" >&2
+          tail -5 "$log" | sed 's/^/  /' >&2
           return 1 ;;
       esac
     done

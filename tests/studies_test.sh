@@ -201,7 +201,7 @@ started=$(grep -c ': started by worker ' "$tmp/jobs.out")
 [ "$(cut -f1 "$tmp/jobs/cells.tsv" | sort -u | wc -l)" = 6 ] && [ "$(wc -l <"$tmp/jobs/cells.tsv")" = 6 ] &&
   [ "$started" = 6 ] && [ "$(grep ': started by worker ' "$tmp/jobs.out" | cut -d: -f2 | sort -u | wc -l)" = 6 ] &&
   grep -q ': started by worker 1 ' "$tmp/jobs.out" && grep -q ': started by worker 2 ' "$tmp/jobs.out" &&
-  [ -s "$tmp/jobs/jobs/cell-6.out" ] && grep -q '^| grid-f | a2c:4-way | knight | csd | off | 2 | ' "$tmp/jobs/results.md" &&
+  [ -s "$tmp/jobs/jobs/grid-f-a2c-4-way-to-knight-csd-s2.out" ] && grep -q '^| grid-f | a2c:4-way | knight | csd | off | 2 | ' "$tmp/jobs/results.md" &&
   ok || bad "--jobs 2: $(cat "$tmp/jobs.out" "$tmp/jobs/cells.tsv")"
 cp "$tmp/jobs/cells.tsv" "$tmp/jobs-before.tsv"
 "$repo/studies/comparison.sh" "${jobs[@]}" --runs "$tmp/jobs" >"$tmp/jobs2.out" 2>&1 &&
@@ -225,7 +225,7 @@ failing_rilo train
 out=$("$repo/studies/comparison.sh" "${jobs[@]}" --rilo "$tmp/rilo-no-train" --runs "$tmp/jobs-fail" 2>&1) &&
   bad "--jobs went on past failed cells: $out" || ok
 grep -q "cell 1/6 (grid-f-a2c-4-way-to-4-way-csd-s1) failed (exit 1); worker [12] stops" <<<"$out" &&
-  grep -q "$tmp/jobs-fail/jobs/cell-1.out, ends:" <<<"$out" && grep -q "train failed" <<<"$out" &&
+  grep -q "$tmp/jobs-fail/jobs/grid-f-a2c-4-way-to-4-way-csd-s1.out, ends:" <<<"$out" && grep -q "train failed" <<<"$out" &&
   [ "$(grep -c 'started by worker' <<<"$out")" = 2 ] && [ ! -s "$tmp/jobs-fail/cells.tsv" ] && ok ||
   bad "--jobs with failing cells: $out"
 fails "--jobs '0': accepted: a whole number of cells at once, 1 or more" "${study[@]}" --jobs 0
