@@ -84,7 +84,7 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --cell K        run only the K-th cell of the list (1-based; what each array task does)
   --jobs N        run N cells at once on this machine (default 1): N workers, each taking the
                   next cell that no other holds and that has no row yet; each cell's output
-                  goes to RUNS/jobs/CELL.out, and a line a cell to this one. Ctrl-C or
+                  goes to RUNS/jobs/CELL.out, and one line per cell here. Ctrl-C or
                   SIGTERM stops every worker's cell after its checkpoint; run again to go on
   --table-only    rebuild RUNS/results.md from RUNS/cells.tsv and train nothing
 A cell with a row in RUNS/cells.tsv and no run folder counts as finished: a study carried to
@@ -387,10 +387,11 @@ demos_of() {
   echo "$demos"
 }
 
-# --jobs N: N workers, each its own process group (so that one signal stops a worker's whole
-# cell, and the wait for its rilo to save is a wait for the group), each going down the list and running, as this script with --cell, the next cell
-# whose lock (RUNS/.cell-NAME.lock) it gets and that has no row yet (or a row and a run that
-# has not stopped). A worker stops at its first failed cell; the others finish theirs.
+# --jobs N: N workers, each in a process group of its own (one signal stops a worker's whole
+# cell, and waiting for its rilo to save is waiting for the group to empty). Each goes down
+# the list and runs, as this script with --cell, the next cell whose lock
+# (RUNS/.cell-NAME.lock) it gets and that has no row yet (or a row and a run that has not
+# stopped). A worker stops at its first failed cell; the others go on down the list.
 if [ "$jobs" -gt 1 ] && [ "$table_only" -eq 0 ]; then
   mkdir -p "$runs/jobs"
   finished() { # NAME
