@@ -252,6 +252,26 @@ again=("$here/studies/comparison.sh" --steps "$steps" --size "$size" --maps "$ma
   --demos-f "$demos_f" --demos-p "$demos_p" --batch-p "$batch_p" --episodes "$episodes"
   --start-cells "$start_cells" --wall-rule "$wall_rule" --train-flags "$train_flags" --runs "$(realpath "$runs")" --rilo "$(realpath "$rilo")")
 
+# stop_reason RUN: why the cell is done ("cap", or "plateau" with the gain), or nothing when it
+# should train on.
+stop_reason() {
+  [ -f "$1/metrics.csv" ] || return 0
+  local learned gain
+  learned=$(last_metric "$1" env_steps)
+  if [ "$learned" -ge "$steps" ]; then
+    echo cap
+  elif [ "$plateau" -gt 0 ] && [ "$learned" -ge $((2 * plateau)) ]; then
+    gain=$(window_gain "$1" "$plateau")
+    if awk -v g="$gain" 'BEGIN {exit !(g < 1)}'; then echo "plateau (gain $gain points)"; fi
+  fi
+}
+# cell_finished NAME: the cell has its row, and its run has stopped (by the cap or the plateau
+# rule) or its folder is elsewhere (a study carried to another machine). --slurm submits,
+# and --jobs' workers take, only the cells for which it fails.
+cell_finished() {
+  has_row "$cells_tsv" "$1" && { [ ! -d "$runs/$1" ] || [ -n "$(stop_reason "$runs/$1")" ]; }
+}
+
 # --slurm: the unfinished cells as one job array of this script with --cell, and return.
 if [ "$slurm" -eq 1 ]; then
   command -v sbatch >/dev/null || { echo "comparison.sh: --slurm needs sbatch on PATH" >&2; exit 2; }
@@ -259,11 +279,7 @@ if [ "$slurm" -eq 1 ]; then
   for ((k = 1; k <= total; k++)); do
     # shellcheck disable=SC2086 # the cell's words
     name=$(cell_name ${cells[k - 1]})
-    if has_row "$cells_tsv" "$name" && { [ ! -d "$runs/$name" ] || {
-      [ -f "$runs/$name/metrics.csv" ] && [ "$(last_metric "$runs/$name" env_steps)" -ge "$steps" ]; }; }; then
-      continue
-    fi
-    todo+=("$k")
+    cell_finished "$name" || todo+=("$k")
   done
   if [ ${#todo[@]} -eq 0 ]; then
     echo "comparison.sh: all $total cells have finished; the table: $runs/results.md"
@@ -281,19 +297,6 @@ if [ "$slurm" -eq 1 ]; then
   exit 0
 fi
 
-# stop_reason RUN: why the cell is done ("cap", or "plateau" with the gain), or nothing when it
-# should train on.
-stop_reason() {
-  [ -f "$1/metrics.csv" ] || return 0
-  local learned gain
-  learned=$(last_metric "$1" env_steps)
-  if [ "$learned" -ge "$steps" ]; then
-    echo cap
-  elif [ "$plateau" -gt 0 ] && [ "$learned" -ge $((2 * plateau)) ]; then
-    gain=$(window_gain "$1" "$plateau")
-    if awk -v g="$gain" 'BEGIN {exit !(g < 1)}'; then echo "plateau (gain $gain points)"; fi
-  fi
-}
 # next_target RUN [EXTRA]: the env steps to train RUN to next (a new cell: ""): --steps, or with
 # --plateau two windows first and one more at a time after; EXTRA 0 gives the target the run
 # last trained to.
@@ -394,9 +397,6 @@ demos_of() {
 # stopped). A worker stops at its first failed cell; the others go on down the list.
 if [ "$jobs" -gt 1 ] && [ "$table_only" -eq 0 ]; then
   mkdir -p "$runs/jobs"
-  finished() { # NAME
-    has_row "$cells_tsv" "$1" && { [ ! -d "$runs/$1" ] || [ -n "$(stop_reason "$runs/$1")" ]; }
-  }
   worker() { # W
     local k name log rc
     for ((k = 1; k <= total; k++)); do
@@ -406,7 +406,7 @@ if [ "$jobs" -gt 1 ] && [ "$table_only" -eq 0 ]; then
       rc=0
       (
         flock -n 9 || exit 201     # another worker holds it
-        finished "$name" && exit 202
+        cell_finished "$name" && exit 202
         echo "== cell $k/$total: $name: started by worker $1 ($log)"
         echo "== $(date '+%F %T'): cell $k/$total, worker $1" >>"$log"
         "${again[@]}" --cell "$k" >>"$log" 2>&1

@@ -4,7 +4,8 @@
 # studies/comparison.sh makes a trained (a2c) expert's demos, runs an imitation cell and a
 # reference, keeps the expert in every row and table, counts a cell whose row is kept and
 # whose folder is gone as finished (a study carried to another machine), runs cells two at a
-# time with --jobs (and stops them on SIGTERM), and refuses bad settings by name; studies/figures.sh draws the bar chart and the learning curves as PNG, and
+# time with --jobs (and stops them on SIGTERM), submits with --slurm only the cells that have
+# not stopped (by the cap or the plateau rule), and refuses bad settings by name; studies/figures.sh draws the bar chart and the learning curves as PNG, and
 # studies/path_strip.sh the paths of two policies on the same maps; studies/doom.sh runs the
 # ViZDoom comparison's cells on doom-myway at a toy size and resumes them.
 # The figures need gnuplot (./deploy/install_deps.sh --tests installs it).
@@ -189,6 +190,31 @@ else
 fi
 grep -qE "^\| grid-f \| - \| 4-way \| dense \| off \| 1 \| .* \| 0\.[0-9]+M-0\.[0-9]+M, $ended 1 \|" \
   "$tmp/plateau/results.md" && ok || bad "the table's ended-by column: $(cat "$tmp/plateau/results.md")"
+
+# --slurm submits only the cells that have not stopped: a cell with its row whose run stopped
+# by the plateau rule (a flat curve, under the cap) is finished, as is one at its cap; a cell
+# without a row is not. (sbatch here records what it is given.)
+mkdir -p "$tmp/fakebin" "$tmp/slurm-stopped"
+cat >"$tmp/fakebin/sbatch" <<EOF_SBATCH
+#!/usr/bin/env bash
+printf '%s\n' "\$@" >"$tmp/sbatch.args"
+echo 4242
+EOF_SBATCH
+chmod +x "$tmp/fakebin/sbatch"
+flat_run() { # CELL LAST_ENV_STEPS
+  mkdir -p "$tmp/slurm-stopped/$1"
+  { echo "step,env_steps,success"; for ((i = 1; 500 * i <= $2; i++)); do echo "$i,$((500 * i)),0.3"; done; } \
+    >"$tmp/slurm-stopped/$1/metrics.csv"
+  printf '%s\tkept\n' "$1" >>"$tmp/slurm-stopped/cells.tsv"
+}
+flat_run grid-f-4-way-dense-s1 6000  # plateau: gain 0 over the last 2000 steps, under 12000
+flat_run grid-f-king-dense-s1 12000  # the cap
+PATH="$tmp/fakebin:$PATH" "$repo/studies/comparison.sh" "${study[@]}" --methods dense \
+  --learners "4-way king knight" --steps 12000 --plateau 2000 --runs "$tmp/slurm-stopped" --slurm \
+  >"$tmp/slurm-stopped.out" 2>&1 &&
+  grep -q "submitted 1 of 3 cells as job array 4242 (tasks 3)" "$tmp/slurm-stopped.out" &&
+  grep -qx -- "--array=3" "$tmp/sbatch.args" && ok ||
+  bad "--slurm with stopped cells: $(cat "$tmp/slurm-stopped.out" "$tmp/sbatch.args")"
 
 # 5b. --jobs: two workers run each of six cells once, both at work; a second call finds them
 # all done; SIGTERM stops the running cells after their checkpoints (no rilo left behind),
