@@ -44,6 +44,9 @@ expect_fail 'bind_host = "eth0:1"' learner "${small[@]}" --out "$tmp/never" --bi
 expect_fail "cannot bind tcp://nohost.invalid:5003" learner "${small[@]}" --out "$tmp/never-bound" \
   --trajectories-endpoint tcp://nohost.invalid:5003 --weights-endpoint tcp://nohost.invalid:5004
 expect_fail "learning_rate = 5" train "${small[@]}" --lr 5 --out "$run"
+"$rilo" train "${small[@]}" --gamma 0.99 --print-config | grep -qx 'gamma: 0.99' && ok ||
+  bad "--gamma is not in the config"
+expect_fail "gamma = 1.5" train "${small[@]}" --gamma 1.5 --out "$run"
 expect_fail "learner_threads = 17" train "${small[@]}" --learner-threads 17 --out "$run"
 expect_fail "fp16" train "${small[@]}" --precision fp16 --out "$run"
 # grid-f start cells: the paper's by default, the old rule by name, anything else refused.
