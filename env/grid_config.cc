@@ -98,6 +98,9 @@ GridConfig ValidateGridConfig(GridConfig config) {
   if (!(d.step_cost >= 0.0f && d.step_cost <= 1.0f)) {
     Bad("dense.step_cost", std::to_string(d.step_cost), "0 to 1");
   }
+  if (!(d.potential_discount > 0.0f && d.potential_discount <= 1.0f)) {
+    Bad("dense.potential_discount", std::to_string(d.potential_discount), "(0, 1]");
+  }
   return config;
 }
 

@@ -69,15 +69,19 @@ WallRule ParseStoredWallRule(std::string_view name);
 const std::vector<std::string>& WallRuleNames();
 
 // The dense reward of a non-terminal step is
-//   -step_cost + distance_scale * (min(d, cap) - min(d', cap))
+//   -step_cost + distance_scale * (min(d, cap) - potential_discount * min(d', cap))
 // with d, d' the planner's distance to the goal before and after the move under the agent's
 // own move style (unreachable counts as cap). Goal, trap and timeout rewards stay +1/-1/-1.
 // The cap keeps a move into a cut-off region from costing a huge penalty; the step cost
-// keeps hopping between two safe cells from being free.
+// keeps hopping between two safe cells from being free. potential_discount 1 is rilo's
+// shaping (`distance`); the learner's gamma makes the distance term potential-based
+// (`potential`, Ng et al. 1999): at gamma < 1 the plain form is that term plus a cost of
+// distance_scale * (1 - gamma) * min(d', cap) a step (docs/learning.md, the king's discount).
 struct DenseRewardParams {
   float distance_scale = 0.1f;
   int distance_cap = 20;
   float step_cost = 0.01f;
+  float potential_discount = 1.0f;
 };
 
 struct GridConfig {

@@ -78,7 +78,8 @@ StepResult GridWorld::DoStep(int action) {
   if (to == map_.goal) return StepResult{1.0f, Outcome::kGoal};
   if (config_.reward == RewardKind::kSparse) return StepResult{0.0f, Outcome::kRunning};
   const DenseRewardParams& p = config_.dense;
-  return StepResult{-p.step_cost + p.distance_scale * (ShapedDistance(from) - ShapedDistance(to)),
+  return StepResult{-p.step_cost + p.distance_scale * (ShapedDistance(from) -
+                                                       p.potential_discount * ShapedDistance(to)),
                     Outcome::kRunning};
 }
 

@@ -224,6 +224,19 @@ TEST(GridWorldTest, DenseRewardIsShapedByPlannerDistanceWithCapAndStepCost) {
   EXPECT_FLOAT_EQ(cut_off, -0.01f);  // 20 -> 20
 }
 
+TEST(GridWorldTest, PotentialShapingDiscountsTheDistanceAfterTheMove) {
+  GridConfig config = Config(GridKind::kFull, MoveStyle::kFourWay, RewardKind::kDense);
+  config.dense.potential_discount = 0.9f;
+  GridWorld world(config);
+  world.ResetTo(BorderedMap(13, 6, 10, 6, 5));  // distance 5, as above
+  EXPECT_FLOAT_EQ(world.Step(ActionFor(MoveStyle::kFourWay, 0, 1)).reward,
+                  -0.01f + 0.1f * (5 - 0.9f * 4));
+  EXPECT_FLOAT_EQ(world.Step(ActionFor(MoveStyle::kFourWay, 0, -1)).reward,
+                  -0.01f + 0.1f * (4 - 0.9f * 5));
+  config.dense.potential_discount = 0.0f;
+  EXPECT_THROW(ValidateGridConfig(config), InputError);
+}
+
 TEST(GridWorldTest, GridFObservationIsThePapersEncodingWithPositionFeatures) {
   GridWorld world(Config(GridKind::kFull, MoveStyle::kFourWay), 11);
   world.Reset();

@@ -56,6 +56,7 @@ TrainConfig DefaultTrainConfig() {
   c.set_max_actions(0);
   c.set_start_cells(std::string(env::StartCellsName(grid.start_cells)));
   c.set_wall_rule(std::string(env::WallRuleName(grid.wall_rule)));
+  c.set_shaping("distance");
   c.set_input_encoding("planes");
   c.set_precision("fp32");
   c.set_conv_layers(net.conv_layers);
@@ -173,6 +174,7 @@ env::doom::DoomConfig DoomConfigOf(const TrainConfig& c, env::RewardKind reward)
   RequireUnset(c.max_actions() == 0, c, "max_actions", std::to_string(c.max_actions()));
   RequireUnset(c.start_cells().empty(), c, "start_cells", c.start_cells());
   RequireUnset(c.wall_rule().empty(), c, "wall_rule", c.wall_rule());
+  RequireUnset(c.shaping().empty(), c, "shaping", c.shaping());
   env::doom::DoomConfig d;
   auto names = [](const std::vector<std::string>& list) {
     std::string out;
@@ -216,6 +218,7 @@ void SetDoomDefaults(TrainConfig* c) {
   c->clear_max_actions();
   c->clear_start_cells();
   c->clear_wall_rule();
+  c->clear_shaping();
   c->set_spawn(std::string(env::doom::SpawnRuleName(doom.spawn)));
   c->set_action_repeat(doom.action_repeat);
   c->set_timeout_tics(doom.timeout_tics);
@@ -284,6 +287,9 @@ env::EnvConfig EnvConfigOf(const TrainConfig& c) {
   g.max_actions = c.max_actions();
   g.start_cells = env::ParseStoredStartCells(c.start_cells());
   g.wall_rule = env::ParseStoredWallRule(c.wall_rule());
+  Require(c.shaping().empty() || c.shaping() == "distance" || c.shaping() == "potential",
+          "shaping", c.shaping(), "distance, potential");
+  if (c.shaping() == "potential") g.dense.potential_discount = static_cast<float>(c.gamma());
   return env::ValidateGridConfig(g);
 }
 

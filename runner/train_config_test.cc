@@ -87,6 +87,23 @@ TEST(TrainConfigTest, GridsKeepTheirNetworks) {
   EXPECT_EQ(DiscriminatorConfigOf(c).conv_layers, c.conv_layers());
 }
 
+TEST(TrainConfigTest, PotentialShapingDiscountsTheNextDistanceByGamma) {
+  TrainConfig c = DefaultTrainConfig();
+  c.set_reward("dense");
+  EXPECT_EQ(c.shaping(), "distance");
+  EXPECT_FLOAT_EQ(env::GridOf(EnvConfigOf(c))->dense.potential_discount, 1.0f);
+  c.set_shaping("");  // a config written before the field: rilo's distance shaping
+  EXPECT_FLOAT_EQ(env::GridOf(EnvConfigOf(c))->dense.potential_discount, 1.0f);
+  c.set_shaping("potential");
+  c.set_gamma(0.9);
+  EXPECT_FLOAT_EQ(env::GridOf(EnvConfigOf(c))->dense.potential_discount, 0.9f);
+  c.set_shaping("potent");
+  ExpectRefused(c, "shaping");
+  TrainConfig doom_with_shaping = DoomDefaults();
+  doom_with_shaping.set_shaping("potential");
+  ExpectRefused(doom_with_shaping, "shaping");
+}
+
 TEST(TrainConfigTest, SettingsOfTheOtherEnvironmentAreRefusedByName) {
   TrainConfig doom_with_size = DoomDefaults();
   doom_with_size.set_size(13);
