@@ -287,8 +287,8 @@ env::EnvConfig EnvConfigOf(const TrainConfig& c) {
   g.max_actions = c.max_actions();
   g.start_cells = env::ParseStoredStartCells(c.start_cells());
   g.wall_rule = env::ParseStoredWallRule(c.wall_rule());
-  Require(c.shaping().empty() || c.shaping() == "distance" || c.shaping() == "potential",
-          "shaping", c.shaping(), "distance, potential");
+  Require(c.shaping().empty() || c.shaping() == "distance" || c.shaping() == "potential", "shaping",
+          c.shaping(), "distance, potential");
   if (c.shaping() == "potential") g.dense.potential_discount = static_cast<float>(c.gamma());
   return env::ValidateGridConfig(g);
 }
