@@ -83,7 +83,7 @@ usage: studies/comparison.sh [--steps N] [--size N] [--maps "grid-f grid-p"]
   --slurm-args A  more sbatch options for the array, e.g. "--partition=cpu --time=12:00:00"
   --cell K        run only the K-th cell of the list (1-based; what each array task does)
   --jobs N        run N cells at once on this machine (default 1): N workers, each taking the
-                  next cell that no other holds and that has no row yet; each cell's output
+                  next cell that no other holds and that has not finished; each cell's output
                   goes to RUNS/jobs/CELL.out, and one line per cell here. Ctrl-C or
                   SIGTERM stops every worker's cell after its checkpoint; run again to go on
   --table-only    rebuild RUNS/results.md from RUNS/cells.tsv and train nothing
