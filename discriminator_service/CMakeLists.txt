@@ -6,5 +6,5 @@ rilo_library(rilo_discriminator
   DEPS rilo_model rilo_transport rilo_trajectory_log rilo_env rilo_common rilo_proto)
 
 rilo_test(discriminator_test
-  SRCS discriminator_test.cc imitation_reward_test.cc
+  SRCS discriminator_test.cc discriminator_network_test.cc imitation_reward_test.cc
   DEPS rilo_discriminator rilo_expert)

@@ -30,13 +30,18 @@ torch::Tensor DiscriminatorNetworkImpl::PairLogits(const torch::Tensor& embeddin
                                                    const torch::Tensor& second) {
   RILO_CHECK_EQ(embeddings.dim(), 2);
   RILO_CHECK_EQ(first.numel(), second.numel());
-  // Row N is the zero embedding; -1 indexes it.
-  const int64_t n = embeddings.size(0);
-  const torch::Tensor padded = torch::cat({embeddings, torch::zeros({1, embeddings.size(1)})}, 0);
+  // pair1 is affine, so pair1(e_i - e_j) = W e_i - W e_j + b: W is applied once per state
+  // and each pair costs a subtraction, not a hidden x hidden product. ATD has m^2 pairs for
+  // m states, so this is most of its pair cost.
+  const torch::Tensor projected =
+      torch::nn::functional::linear(embeddings, pair1_->weight);  // [N, hidden], no bias
+  // Row N is the zero embedding's projection (W 0 = 0); -1 indexes it.
+  const int64_t n = projected.size(0);
+  const torch::Tensor padded = torch::cat({projected, torch::zeros({1, projected.size(1)})}, 0);
   const auto row = [n](const torch::Tensor& index) { return index.masked_fill(index < 0, n); };
   const torch::Tensor diff =
       padded.index_select(0, row(first)) - padded.index_select(0, row(second));
-  return pair2_->forward(torch::relu(pair1_->forward(diff))).squeeze(-1);
+  return pair2_->forward(torch::relu(diff + pair1_->bias)).squeeze(-1);
 }
 
 }  // namespace rilo::discriminator
