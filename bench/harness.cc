@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <latch>
+#include <thread>
 
 #include "common/allocator.h"
 #include "model/compute_threads.h"
@@ -29,33 +31,97 @@ torch::Tensor Maps(const model::PolicyNetworkConfig& config, int64_t n) {
   return torch::randint(-1, 4, {n, config.height, config.width}).to(torch::kFloat32);
 }
 
+// Batched inference at `batch` states per forward (no gradient), as the actor runs it.
+class InferenceLoop {
+ public:
+  InferenceLoop(const model::PolicyNetworkConfig& config, int64_t batch)
+      : net_(config),
+        maps_(Maps(config, batch)),
+        features_(torch::rand({batch, config.num_features})),
+        states_(batch) {
+    net_->eval();
+  }
+  void operator()() {
+    torch::NoGradGuard no_grad;
+    model::RecurrentState none;
+    benchmark::DoNotOptimize(net_->Step(maps_, features_, &none).logits);
+  }
+  int64_t states() const { return states_; }
+
+ private:
+  model::PolicyNetwork net_;
+  torch::Tensor maps_, features_;
+  int64_t states_;
+};
+
+// One forward + backward + Adam step on `states` states, as the learner runs it.
+class TrainLoop {
+ public:
+  TrainLoop(const model::PolicyNetworkConfig& config, int64_t states)
+      : net_(config),
+        adam_(net_->parameters(), torch::optim::AdamOptions(1e-4)),  // the learner's
+        maps_(Maps(config, states)),
+        features_(torch::rand({states, config.num_features})),
+        states_(states) {}
+  void operator()() {
+    model::RecurrentState none;
+    const model::PolicyOutput out = net_->Step(maps_, features_, &none);
+    const torch::Tensor loss = out.logits.logsumexp(-1).mean() + out.values.pow(2).mean();
+    adam_.zero_grad();
+    loss.backward();
+    adam_.step();
+  }
+  int64_t states() const { return states_; }
+
+ private:
+  model::PolicyNetwork net_;
+  model::FusedAdam adam_;
+  torch::Tensor maps_, features_;
+  int64_t states_;
+};
+
+constexpr double kLoopSeconds = 2.0;
+
 }  // namespace
 
 double InferenceStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t batch) {
-  model::PolicyNetwork net(config);
-  net->eval();
-  const torch::Tensor maps = Maps(config, batch);
-  const torch::Tensor features = torch::rand({batch, config.num_features});
-  torch::NoGradGuard no_grad;
-  model::RecurrentState none;
-  return static_cast<double>(batch) * CallsPerSecond(2.0, [&] {
-           benchmark::DoNotOptimize(net->Step(maps, features, &none).logits);
-         });
+  InferenceLoop loop(config, batch);
+  return static_cast<double>(loop.states()) * CallsPerSecond(kLoopSeconds, [&] { loop(); });
 }
 
 double TrainStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t states) {
-  model::PolicyNetwork net(config);
-  model::FusedAdam adam(net->parameters(), torch::optim::AdamOptions(1e-4));  // the learner's
-  const torch::Tensor maps = Maps(config, states);
-  const torch::Tensor features = torch::rand({states, config.num_features});
-  model::RecurrentState none;
-  return static_cast<double>(states) * CallsPerSecond(2.0, [&] {
-           const model::PolicyOutput out = net->Step(maps, features, &none);
-           const torch::Tensor loss = out.logits.logsumexp(-1).mean() + out.values.pow(2).mean();
-           adam.zero_grad();
-           loss.backward();
-           adam.step();
-         });
+  TrainLoop loop(config, states);
+  return static_cast<double>(loop.states()) * CallsPerSecond(kLoopSeconds, [&] { loop(); });
+}
+
+LoopRates ActAndLearnTogether(const model::PolicyNetworkConfig& config, int64_t batch,
+                              int64_t states) {
+  std::latch warm(2);
+  std::atomic<bool> stop{false};
+  // Each thread builds its loop (its memory in the thread's own malloc arena, as a role's is),
+  // warms up, waits for the other, then counts its calls until `stop`; the last call of each
+  // may end after the window, so the rate divides by the thread's own time.
+  const auto timed = [&](auto&& loop) {
+    model::UseOneComputeThread();
+    loop();
+    warm.arrive_and_wait();
+    int64_t calls = 0;
+    const Clock::time_point start = Clock::now();
+    while (!stop.load(std::memory_order_relaxed)) {
+      loop();
+      ++calls;
+    }
+    return static_cast<double>(calls * loop.states()) / Seconds(start);
+  };
+  LoopRates rates;
+  std::thread actor([&] { rates.act = timed(InferenceLoop(config, batch)); });
+  std::thread learner([&] { rates.learn = timed(TrainLoop(config, states)); });
+  warm.wait();
+  std::this_thread::sleep_for(std::chrono::duration<double>(kLoopSeconds));
+  stop = true;
+  actor.join();
+  learner.join();
+  return rates;
 }
 
 TimedRun TrainQuietly(const TrainConfig& config, const std::string& folder_name) {

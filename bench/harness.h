@@ -52,6 +52,16 @@ double InferenceStatesPerSecond(const model::PolicyNetworkConfig& config, int64_
 // States/s of one forward + backward + Adam step on `states` states.
 double TrainStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t states);
 
+// The actor's and the learner's tight loops (as above) at once, each on a thread of its own,
+// both timed over the same window after their warm-ups: what each runs at while the other
+// core is busy too, as in the pipeline. The loops above time one alone on a quiet machine.
+struct LoopRates {
+  double act = 0;    // inference states/s
+  double learn = 0;  // training states/s
+};
+LoopRates ActAndLearnTogether(const model::PolicyNetworkConfig& config, int64_t batch,
+                              int64_t states);
+
 struct TimedRun {
   runner::TrainingSummary summary;
   double seconds = 0;

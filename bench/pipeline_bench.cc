@@ -10,7 +10,8 @@
 // min(act, learn) states/s and `ratio` = end_to_end / ceiling. `split` is the bound if the
 // work could be split perfectly over two cores, 2 / (1/act + 1/learn), and `of_split` =
 // end_to_end / split: with learner_threads 2 the update runs on both cores (two shards of the
-// batch), so `split` is the bound it is measured against.
+// batch), so `split` is the bound it is measured against. `split` takes each loop's rate
+// alone; BM_LoopsTogether measures them running at once.
 #include <benchmark/benchmark.h>
 
 #include <torch/torch.h>
@@ -81,6 +82,45 @@ BENCHMARK(EndToEnd)
     ->Args({16, 256, 200000, 1, 0})
     ->Args({16, 256, 200000, 2, 0})
     ->Args({16, 256, 200000, 2, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+// BM_LoopsTogether/channels/hidden/states: the two tight loops of BM_EndToEnd without the
+// run (the actor's batch of the default config, `states` per training step), alone and then
+// at once, one on each core: `split_together` is the bound when both cores are busy all the
+// time, each loop slowed by what the other does to the shared caches and memory. 200 states
+// is a two-shard update's shard. Not 400: the together loops run on threads, and a thread's
+// glibc arena maps a block above 64 MiB afresh each time (common/allocator.cc), so the
+// 400-state loop there page-faulted 8.4k times a step and ran 3.1k states/s, less than half
+// its rate on the main thread; rilo's own update does not (a two-thread `rilo train` on
+// grid-f faulted about 230 pages an update).
+void LoopsTogether(benchmark::State& state) {
+  TrainConfig config = runner::DefaultTrainConfig();
+  config.set_env("grid-f");
+  config.set_moves("4-way");
+  config.set_channels(static_cast<int>(state.range(0)));
+  config.set_hidden(static_cast<int>(state.range(1)));
+  const int64_t states = state.range(2);
+  const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
+  model::UseOneComputeThread();
+  for (auto _ : state) {
+    const double act = InferenceStatesPerSecond(network, config.envs_per_actor());
+    const double learn = TrainStatesPerSecond(network, states);
+    const LoopRates together = ActAndLearnTogether(network, config.envs_per_actor(), states);
+    state.counters["act"] = act;
+    state.counters["learn"] = learn;
+    state.counters["act_together"] = together.act;
+    state.counters["learn_together"] = together.learn;
+    state.counters["split"] = 2.0 / (1.0 / act + 1.0 / learn);
+    state.counters["split_together"] = 2.0 / (1.0 / together.act + 1.0 / together.learn);
+  }
+}
+
+BENCHMARK(LoopsTogether)
+    ->Name("BM_LoopsTogether")
+    ->ArgNames({"channels", "hidden", "states"})
+    ->Args({16, 256, 200})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

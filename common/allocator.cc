@@ -24,8 +24,11 @@ bool KeepFreedMemoryForReuse() {
   // maps every large block afresh: allocator_test failed there).
   return false;
 #elif defined(__GLIBC__)
-  // M_MMAP_MAX 0: every block from the heap (threads' arenas fall back to the main one for
-  // blocks larger than their 64 MiB heaps); M_TRIM_THRESHOLD at its largest: never shrink it.
+  // M_MMAP_MAX 0: every block from the heap; M_TRIM_THRESHOLD at its largest: never shrink
+  // it. Not in a thread's own arena: it is made of 64 MiB heaps and maps a larger block afresh
+  // whatever M_MMAP_MAX says (a 256 MiB block freed and taken again on a thread faulted all
+  // its 65536 pages both times). M_ARENA_MAX 1 would avoid that, but the threads then share
+  // one arena's lock, and the pipelines ran slower with it (docs/performance.md).
   return mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_TRIM_THRESHOLD, INT_MAX) == 1;
 #else
   return false;
