@@ -26,7 +26,11 @@ usage: studies/experts.sh [--steps N] [--size N] [--seed N] [--recipe rilo|paper
   --train-flags F  more `rilo train` flags for every new expert (stored in its config)
   --rilo PATH      the rilo binary (default build/bin/rilo)
   --quiet          no training progress display
-grid-p trains with 16-episode batches (docs/learning.md, "grid-p needs more updates").
+grid-p trains with 16-episode batches (docs/learning.md, "grid-p needs more updates"). Under
+the rilo recipe the grid-p king trains with gamma 0.99 unless --train-flags names --gamma: at
+the paper's 0.9 it searched one room of four (27-29% on 3 of 3 seeds at 9x9, 0% and 15% at
+13x13), at 0.99 it solved every map (docs/learning.md, "The 9x9 grid-p experts, and the
+king's discount"). --recipe paper keeps 0.9.
 EOF_USAGE
 }
 
@@ -101,9 +105,13 @@ for cell in $cells; do
   else
     batch=64
     [ "$env" = grid-p ] && batch=16
+    horizon=()
+    if [ "$recipe" = rilo ] && [ "$cell" = grid-p:king ] && [[ " $train_flags " != *" --gamma "* ]]; then
+      horizon=(--gamma 0.99)
+    fi
     # shellcheck disable=SC2086 # the extra flags are words to split
     "$rilo" train --recipe "$recipe" --env "$env" --size "$size" --moves "$moves" --reward dense \
-      --batch "$batch" --seed "$seed" $train_flags --steps "$steps" --out "$out" "${quiet[@]}"
+      --batch "$batch" --seed "$seed" "${horizon[@]}" $train_flags --steps "$steps" --out "$out" "${quiet[@]}"
   fi
   result=$("$rilo" eval --policy "$out" --episodes "$episodes" --greedy)
   echo "$result"

@@ -50,6 +50,19 @@ grep -qE '^\| grid-f \| 4-way \| [0-9.]+ \| goal [0-9]+, trap [0-9]+, timeout [0
   --rilo "$rilo" --quiet >"$tmp/seed2.out" 2>&1 && bad "experts.sh resumed a seed-1 folder as seed 2" || ok
 grep -q "was made with other settings (wants 'seed: 2', has 'seed: 1')" "$tmp/seed2.out" && ok ||
   bad "seed 2: $(cat "$tmp/seed2.out")"
+# The grid-p king trains with gamma 0.99 under the rilo recipe, unless the flags name another;
+# the paper's recipe keeps its 0.9, and other experts keep the recipe's.
+for case in "rilo||grid-p:king|0.99" "rilo|--gamma 0.95|grid-p:king|0.95" "paper||grid-p:king|0.9" \
+  "rilo||grid-p:knight|0.9"; do
+  IFS='|' read -r recipe flags cell want <<<"$case"
+  kdir="$tmp/king-$recipe-${flags// /}-${cell#*:}"
+  # shellcheck disable=SC2086 # the flags are words
+  "$repo/studies/experts.sh" --size 7 --steps 600 --cells "$cell" --episodes 5 --recipe "$recipe" \
+    --train-flags "${tiny[*]} $flags" --runs "$kdir" --rilo "$rilo" --quiet >"$kdir.out" 2>&1 ||
+    bad "experts.sh $case failed: $(tail -3 "$kdir.out")"
+  got=$(grep '^gamma:' "$kdir/grid-p-${cell#*:}/config.pbtxt")
+  [ "$got" = "gamma: $want" ] && ok || bad "experts.sh $case: $got, want gamma: $want"
+done
 for args in "--recipe fast" "--cells grid-q:4-way" "--cells grid-f:queen" "--steps many"; do
   # shellcheck disable=SC2086 # the arguments are words
   out=$("$repo/studies/experts.sh" $args --rilo "$rilo" 2>&1) && bad "experts.sh $args exited 0" || ok
