@@ -41,8 +41,8 @@ torch::Tensor PairLogitsAsWritten(DiscriminatorNetworkImpl& d, const torch::Tens
   for (size_t k = 0; k < first.size(); ++k) {
     const torch::Tensor h = torch::relu(torch::nn::functional::linear(
         at(first[k]) - at(second[k]), Parameter(d, "pair1.weight"), Parameter(d, "pair1.bias")));
-    logits.push_back(torch::nn::functional::linear(h, Parameter(d, "pair2.weight"),
-                                                   Parameter(d, "pair2.bias")));
+    logits.push_back(
+        torch::nn::functional::linear(h, Parameter(d, "pair2.weight"), Parameter(d, "pair2.bias")));
   }
   return torch::cat(logits);
 }
@@ -60,8 +60,7 @@ TEST(DiscriminatorNetworkTest, PairLogitsAreThePairLayerOnTheEmbeddingsDifferenc
   // Every kind of pair: both ways round, a state with itself, and with the zero state.
   const std::vector<int64_t> first = {0, 1, 2, 3, 2, -1, 0};
   const std::vector<int64_t> second = {1, 0, 2, -1, 3, 1, 3};
-  const torch::Tensor got =
-      d->PairLogits(embeddings, torch::tensor(first), torch::tensor(second));
+  const torch::Tensor got = d->PairLogits(embeddings, torch::tensor(first), torch::tensor(second));
   const torch::Tensor want = PairLogitsAsWritten(*d, embeddings, first, second);
   ASSERT_EQ(got.sizes(), want.sizes());
   EXPECT_TRUE(torch::allclose(got, want, 1e-5, 1e-6)) << got << "\n" << want;
