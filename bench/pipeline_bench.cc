@@ -18,12 +18,15 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "bench/harness.h"
+#include "learner/learner.h"
 #include "model/compute_threads.h"
 #include "model/policy_network.h"
 #include "runner/train_config.h"
 #include "runner/training_run.h"
+#include "tests/testing/random_episodes.h"
 
 namespace rilo::bench {
 namespace {
@@ -121,6 +124,57 @@ BENCHMARK(LoopsTogether)
     ->Name("BM_LoopsTogether")
     ->ArgNames({"channels", "hidden", "states"})
     ->Args({16, 256, 200})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+
+// BM_LearnerUpdate/threads: the learner's whole update (Learner::Update: observations,
+// V-trace, the loss, backward on `threads` shards, gradient clipping, Adam) on one batch of
+// 64 random grid-f 13x13 4-way episodes, the default config, against the tight training
+// loop on the same number of states in the same run: `update` and `tight` states/s, and
+// `overhead` = tight / update - 1, the update's time beyond the bare forward, backward and
+// Adam step (with threads 2, `tight` is still one thread's: compare it with threads 1).
+void LearnerUpdate(benchmark::State& state) {
+  model::UseOneComputeThread();
+  TrainConfig c = runner::DefaultTrainConfig();
+  c.set_env("grid-f");
+  c.set_moves("4-way");
+  c.set_reward("dense");
+  const env::EnvConfig env = runner::EnvConfigOf(c);
+  learner::LearnerConfig learner_config = runner::LearnerConfigOf(c);
+  learner_config.compute_threads = static_cast<int>(state.range(0));
+  const model::PolicyNetworkConfig network = runner::NetworkConfigOf(c);
+  learner::Learner learner(env, network, learner_config, 1);
+  testing::RandomEpisodeOptions options;
+  options.behaviour_log_probs = true;
+  options.tau = false;
+  std::vector<TrajectoryMessage> batch =
+      testing::RandomEpisodes(env, c.batch_episodes(), 3, options);
+  int64_t states = 0;
+  for (const TrajectoryMessage& m : batch) states += m.trajectory().actions_size();
+  const double seconds = 1.0 / CallsPerSecond(2.0, [&] {
+                           // Restamped each time: the learner drops episodes of a policy too many
+                           // versions old.
+                           for (TrajectoryMessage& m : batch) {
+                             m.mutable_trajectory()->set_policy_version(learner.version());
+                           }
+                           benchmark::DoNotOptimize(learner.Update(batch));
+                         });
+  for (auto _ : state) {
+    const double update = static_cast<double>(states) / seconds;
+    const double tight = TrainStatesPerSecond(network, states);
+    state.counters["states"] = static_cast<double>(states);
+    state.counters["update"] = update;
+    state.counters["tight"] = tight;
+    state.counters["overhead"] = tight / update - 1.0;
+  }
+}
+
+BENCHMARK(LearnerUpdate)
+    ->Name("BM_LearnerUpdate")
+    ->ArgNames({"threads"})
+    ->Arg(1)
+    ->Arg(2)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
