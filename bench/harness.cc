@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <latch>
 #include <thread>
+#include <utility>
 
 #include "common/allocator.h"
 #include "model/compute_threads.h"
@@ -94,13 +95,17 @@ double TrainStatesPerSecond(const model::PolicyNetworkConfig& config, int64_t st
   return static_cast<double>(loop.states()) * CallsPerSecond(kLoopSeconds, [&] { loop(); });
 }
 
-LoopRates ActAndLearnTogether(const model::PolicyNetworkConfig& config, int64_t batch,
-                              int64_t states) {
+namespace {
+
+// The loops `make_first()` and `make_second()` build, at once, each on a thread of its own:
+// each thread builds its loop (its memory in the thread's own malloc arena, as a role's is),
+// warms up, waits for the other, then counts its calls until the window ends; the last call
+// of each may end after the window, so each rate divides by its thread's own time. Returns
+// the two loops' states/s.
+template <typename MakeFirst, typename MakeSecond>
+std::pair<double, double> RatesTogether(MakeFirst make_first, MakeSecond make_second) {
   std::latch warm(2);
   std::atomic<bool> stop{false};
-  // Each thread builds its loop (its memory in the thread's own malloc arena, as a role's is),
-  // warms up, waits for the other, then counts its calls until `stop`; the last call of each
-  // may end after the window, so the rate divides by the thread's own time.
   const auto timed = [&](auto&& loop) {
     model::UseOneComputeThread();
     loop();
@@ -113,15 +118,30 @@ LoopRates ActAndLearnTogether(const model::PolicyNetworkConfig& config, int64_t 
     }
     return static_cast<double>(calls * loop.states()) / Seconds(start);
   };
-  LoopRates rates;
-  std::thread actor([&] { rates.act = timed(InferenceLoop(config, batch)); });
-  std::thread learner([&] { rates.learn = timed(TrainLoop(config, states)); });
+  std::pair<double, double> rates;
+  std::thread first([&] { rates.first = timed(make_first()); });
+  std::thread second([&] { rates.second = timed(make_second()); });
   warm.wait();
   std::this_thread::sleep_for(std::chrono::duration<double>(kLoopSeconds));
   stop = true;
-  actor.join();
-  learner.join();
+  first.join();
+  second.join();
   return rates;
+}
+
+}  // namespace
+
+LoopRates ActAndLearnTogether(const model::PolicyNetworkConfig& config, int64_t batch,
+                              int64_t states) {
+  const auto [act, learn] = RatesTogether([&] { return InferenceLoop(config, batch); },
+                                          [&] { return TrainLoop(config, states); });
+  return {act, learn};
+}
+
+std::pair<double, double> TwoTrainLoopsTogether(const model::PolicyNetworkConfig& config,
+                                                int64_t states) {
+  const auto make = [&] { return TrainLoop(config, states); };
+  return RatesTogether(make, make);
 }
 
 TimedRun TrainQuietly(const TrainConfig& config, const std::string& folder_name) {

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <utility>
 
 #include "model/conv3x3.h"
 #include "model/policy_network.h"
@@ -61,6 +62,10 @@ struct LoopRates {
 };
 LoopRates ActAndLearnTogether(const model::PolicyNetworkConfig& config, int64_t batch,
                               int64_t states);
+// Two of the learner's loops at once, one on each core (as the two shards of an update run):
+// each one's states/s.
+std::pair<double, double> TwoTrainLoopsTogether(const model::PolicyNetworkConfig& config,
+                                                int64_t states);
 
 struct TimedRun {
   runner::TrainingSummary summary;

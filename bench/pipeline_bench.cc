@@ -117,6 +117,9 @@ void LoopsTogether(benchmark::State& state) {
     state.counters["learn_together"] = together.learn;
     state.counters["split"] = 2.0 / (1.0 / act + 1.0 / learn);
     state.counters["split_together"] = 2.0 / (1.0 / together.act + 1.0 / together.learn);
+    // Two training loops at once, as an update's two shards: each one's rate.
+    const auto [one, other] = TwoTrainLoopsTogether(network, states);
+    state.counters["learn_pair"] = (one + other) / 2.0;
   }
 }
 
