@@ -106,7 +106,7 @@ for cell in $cells; do
     batch=64
     [ "$env" = grid-p ] && batch=16
     horizon=()
-    if [ "$recipe" = rilo ] && [ "$cell" = grid-p:king ] && [[ " $train_flags " != *" --gamma "* ]]; then
+    if [ "$recipe" = rilo ] && [ "$cell" = grid-p:king ] && [[ " $train_flags " != *" --gamma"[\ =]* ]]; then
       horizon=(--gamma 0.99)
     fi
     # shellcheck disable=SC2086 # the extra flags are words to split

@@ -52,8 +52,8 @@ grep -q "was made with other settings (wants 'seed: 2', has 'seed: 1')" "$tmp/se
   bad "seed 2: $(cat "$tmp/seed2.out")"
 # The grid-p king trains with gamma 0.99 under the rilo recipe, unless the flags name another;
 # the paper's recipe keeps its 0.9, and other experts keep the recipe's.
-for case in "rilo||grid-p:king|0.99" "rilo|--gamma 0.95|grid-p:king|0.95" "paper||grid-p:king|0.9" \
-  "rilo||grid-p:knight|0.9"; do
+for case in "rilo||grid-p:king|0.99" "rilo|--gamma 0.95|grid-p:king|0.95" \
+  "rilo|--gamma=0.97|grid-p:king|0.97" "paper||grid-p:king|0.9" "rilo||grid-p:knight|0.9"; do
   IFS='|' read -r recipe flags cell want <<<"$case"
   kdir="$tmp/king-$recipe-${flags// /}-${cell#*:}"
   # shellcheck disable=SC2086 # the flags are words
