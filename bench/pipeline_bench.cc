@@ -31,6 +31,15 @@
 namespace rilo::bench {
 namespace {
 
+// The default config of a grid-f 4-way learner on the dense reward: every benchmark here.
+TrainConfig GridF4WayDense() {
+  TrainConfig config = runner::DefaultTrainConfig();
+  config.set_env("grid-f");
+  config.set_moves("4-way");
+  config.set_reward("dense");
+  return config;
+}
+
 void EndToEnd(benchmark::State& state) {
   const int channels = static_cast<int>(state.range(0));
   const int hidden = static_cast<int>(state.range(1));
@@ -41,10 +50,7 @@ void EndToEnd(benchmark::State& state) {
     state.SkipWithError("this CPU has no bf16 arithmetic");
     return;
   }
-  TrainConfig config = runner::DefaultTrainConfig();
-  config.set_env("grid-f");
-  config.set_moves("4-way");
-  config.set_reward("dense");
+  TrainConfig config = GridF4WayDense();
   config.set_channels(channels);
   config.set_hidden(hidden);
   config.set_env_steps(budget);
@@ -99,9 +105,7 @@ BENCHMARK(EndToEnd)
 // its rate on the main thread; rilo's own update does not (a two-thread `rilo train` on
 // grid-f faulted about 230 pages an update).
 void LoopsTogether(benchmark::State& state) {
-  TrainConfig config = runner::DefaultTrainConfig();
-  config.set_env("grid-f");
-  config.set_moves("4-way");
+  TrainConfig config = GridF4WayDense();
   config.set_channels(static_cast<int>(state.range(0)));
   config.set_hidden(static_cast<int>(state.range(1)));
   const int64_t states = state.range(2);
@@ -139,10 +143,7 @@ BENCHMARK(LoopsTogether)
 // Adam step (with threads 2, `tight` is still one thread's: compare it with threads 1).
 void LearnerUpdate(benchmark::State& state) {
   model::UseOneComputeThread();
-  TrainConfig c = runner::DefaultTrainConfig();
-  c.set_env("grid-f");
-  c.set_moves("4-way");
-  c.set_reward("dense");
+  const TrainConfig c = GridF4WayDense();
   const env::EnvConfig env = runner::EnvConfigOf(c);
   learner::LearnerConfig learner_config = runner::LearnerConfigOf(c);
   learner_config.compute_threads = static_cast<int>(state.range(0));
@@ -155,16 +156,15 @@ void LearnerUpdate(benchmark::State& state) {
       testing::RandomEpisodes(env, c.batch_episodes(), 3, options);
   int64_t states = 0;
   for (const TrajectoryMessage& m : batch) states += m.trajectory().actions_size();
-  const double seconds = 1.0 / CallsPerSecond(2.0, [&] {
-                           // Restamped each time: the learner drops episodes of a policy too many
-                           // versions old.
-                           for (TrajectoryMessage& m : batch) {
-                             m.mutable_trajectory()->set_policy_version(learner.version());
-                           }
-                           benchmark::DoNotOptimize(learner.Update(batch));
-                         });
   for (auto _ : state) {
-    const double update = static_cast<double>(states) / seconds;
+    const double update = static_cast<double>(states) * CallsPerSecond(2.0, [&] {
+                            // Restamped each time: the learner drops episodes of a policy too many
+                            // versions old.
+                            for (TrajectoryMessage& m : batch) {
+                              m.mutable_trajectory()->set_policy_version(learner.version());
+                            }
+                            benchmark::DoNotOptimize(learner.Update(batch));
+                          });
     const double tight = TrainStatesPerSecond(network, states);
     state.counters["states"] = static_cast<double>(states);
     state.counters["update"] = update;
