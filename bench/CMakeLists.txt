@@ -12,7 +12,7 @@ rilo_target_settings(rilo_bench)
 # Smoke test: the benchmarks run and report (figures come from running rilo_bench itself).
 if(RILO_BUILD_TESTS)
   add_test(NAME bench_smoke COMMAND rilo_bench --benchmark_min_time=0.001
-           "--benchmark_filter=grid-f/knight|BM_ObservationEncoding|BM_DoomRender|BM_ReadFramingOnly|BM_Discriminator/csd_ssd_rtgd_atd:3/channels:8/train_episodes:0|BM_LearnerUpdate/threads:2")
+           "--benchmark_filter=grid-f/knight|BM_ObservationEncoding|BM_DoomRender|BM_ReadFramingOnly|BM_Discriminator/csd_ssd_rtgd_atd:3/channels:8/train_episodes:0|BM_LearnerUpdate/threads:2/pieces:4")
   set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120)
   rilo_sanitizer_environment(bench_smoke)
 endif()

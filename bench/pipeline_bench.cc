@@ -46,6 +46,7 @@ void EndToEnd(benchmark::State& state) {
   const uint64_t budget = static_cast<uint64_t>(state.range(2));
   const int learner_threads = static_cast<int>(state.range(3));
   const bool bf16 = state.range(4) != 0;
+  const int pieces = static_cast<int>(state.range(5));
   if (bf16 && !model::CpuHasBf16Compute()) {  // before NetworkConfigOf, which refuses bf16 here
     state.SkipWithError("this CPU has no bf16 arithmetic");
     return;
@@ -55,6 +56,7 @@ void EndToEnd(benchmark::State& state) {
   config.set_hidden(hidden);
   config.set_env_steps(budget);
   config.set_learner_threads(learner_threads);
+  config.set_learner_pieces(pieces);
   config.set_precision(bf16 ? "bf16" : "fp32");
   config.set_checkpoint_every(1 << 30);  // only the final checkpoint
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
@@ -83,14 +85,17 @@ void EndToEnd(benchmark::State& state) {
   }
 }
 
-// {channels, hidden, env-step budget, learner threads, bf16 convolutions}
+// {channels, hidden, env-step budget, learner threads, bf16 convolutions, pieces of each
+// update's batch (0: one per learner thread)}
 BENCHMARK(EndToEnd)
     ->Name("BM_EndToEnd")
-    ->ArgNames({"channels", "hidden", "steps", "learner_threads", "bf16"})
-    ->Args({8, 128, 200000, 1, 0})
-    ->Args({16, 256, 200000, 1, 0})
-    ->Args({16, 256, 200000, 2, 0})
-    ->Args({16, 256, 200000, 2, 1})
+    ->ArgNames({"channels", "hidden", "steps", "learner_threads", "bf16", "pieces"})
+    ->Args({8, 128, 200000, 1, 0, 0})
+    ->Args({16, 256, 200000, 1, 0, 0})
+    ->Args({16, 256, 200000, 2, 0, 0})
+    ->Args({16, 256, 200000, 2, 0, 3})
+    ->Args({16, 256, 200000, 2, 0, 4})
+    ->Args({16, 256, 200000, 2, 1, 0})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
@@ -135,8 +140,9 @@ BENCHMARK(LoopsTogether)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
 
-// BM_LearnerUpdate/threads: the learner's whole update (Learner::Update: observations,
-// V-trace, the loss, backward on `threads` shards, gradient clipping, Adam) on one batch of
+// BM_LearnerUpdate/threads/pieces: the learner's whole update (Learner::Update: observations,
+// V-trace, the loss, backward on `pieces` shards taken by `threads` threads (0: one each),
+// gradient clipping, Adam) on one batch of
 // 64 random grid-f 13x13 4-way episodes, the default config, against the tight training
 // loop on the same number of states in the same run: `update` and `tight` states/s, and
 // `overhead` = tight / update - 1, the update's time beyond the bare forward, backward and
@@ -147,6 +153,7 @@ void LearnerUpdate(benchmark::State& state) {
   const env::EnvConfig env = runner::EnvConfigOf(c);
   learner::LearnerConfig learner_config = runner::LearnerConfigOf(c);
   learner_config.compute_threads = static_cast<int>(state.range(0));
+  learner_config.update_pieces = static_cast<int>(state.range(1));
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(c);
   learner::Learner learner(env, network, learner_config, 1);
   testing::RandomEpisodeOptions options;
@@ -175,9 +182,11 @@ void LearnerUpdate(benchmark::State& state) {
 
 BENCHMARK(LearnerUpdate)
     ->Name("BM_LearnerUpdate")
-    ->ArgNames({"threads"})
-    ->Arg(1)
-    ->Arg(2)
+    ->ArgNames({"threads", "pieces"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({2, 3})
+    ->Args({2, 4})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -1,6 +1,7 @@
 #include "common/shard_pool.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "common/check.h"
@@ -79,6 +80,24 @@ void ShardPool::Run(const std::function<void(int)>& fn) {
       for (std::exception_ptr& g : failures_) g = nullptr;
       std::rethrow_exception(first);
     }
+  }
+}
+
+void ShardPool::RunQueue(int items, const std::function<void(int)>& fn) {
+  RILO_CHECK(items >= 0) << "items " << items;
+  std::atomic<int> next{0};
+  std::vector<std::exception_ptr> failures(static_cast<size_t>(items));
+  Run([&](int) {
+    for (int item = next.fetch_add(1); item < items; item = next.fetch_add(1)) {
+      try {
+        fn(item);
+      } catch (...) {
+        failures[static_cast<size_t>(item)] = std::current_exception();
+      }
+    }
+  });
+  for (const std::exception_ptr& f : failures) {
+    if (f) std::rethrow_exception(f);
   }
 }
 

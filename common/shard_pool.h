@@ -31,6 +31,11 @@ class ShardPool {
   ShardPool& operator=(const ShardPool&) = delete;
 
   void Run(const std::function<void(int shard)>& fn);
+  // Calls fn(0) ... fn(items - 1), each once, on whichever of the pool's threads (the caller's
+  // included) is free next, and returns when all have returned: a thread that shares its core
+  // with other work takes fewer items. Which thread runs an item is not fixed; an item's
+  // exception is rethrown (the first one, by item index) after every item has run.
+  void RunQueue(int items, const std::function<void(int item)>& fn);
   int shards() const { return shards_; }
 
  private:

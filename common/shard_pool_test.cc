@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
@@ -52,6 +54,53 @@ TEST(ShardPoolTest, OneShardRunsOnTheCallerAlone) {
     ++calls;
   });
   EXPECT_EQ(calls, 1);
+}
+
+TEST(ShardPoolTest, QueuedItemsGoToWhicheverThreadIsFree) {
+  ShardPool pool(2);
+  constexpr int kItems = 10;
+  std::vector<int> calls(kItems, 0);
+  std::atomic<int> others_done{0};
+  std::atomic<bool> waited_out{false};
+  // The first item taken holds its thread until every other item has run, which only a queue
+  // can do: with a fixed split its thread would still own half of them.
+  std::atomic<bool> first_taken{false};
+  pool.RunQueue(kItems, [&](int item) {
+    ++calls[static_cast<size_t>(item)];
+    if (!first_taken.exchange(true)) {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+      while (others_done.load() < kItems - 1) {
+        if (std::chrono::steady_clock::now() > deadline) {
+          waited_out = true;
+          return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      return;
+    }
+    ++others_done;
+  });
+  EXPECT_FALSE(waited_out.load());
+  EXPECT_EQ(calls, std::vector<int>(kItems, 1));
+}
+
+TEST(ShardPoolTest, AQueuedItemsExceptionComesAfterEveryItemRan) {
+  ShardPool pool(2);
+  std::atomic<int> ran{0};
+  try {
+    pool.RunQueue(8, [&](int item) {
+      ++ran;
+      if (item == 5) throw std::runtime_error("item 5");
+      if (item == 6) throw std::logic_error("item 6");
+    });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "item 5");  // the first by item index
+  }
+  EXPECT_EQ(ran.load(), 8);
+  int calls = 0;
+  pool.RunQueue(0, [&](int) { ++calls; });
+  EXPECT_EQ(calls, 0);
 }
 
 int64_t StatesIn(const std::vector<int64_t>& lengths, int64_t from, int64_t to) {

@@ -48,6 +48,9 @@ void ValidateLearnerConfig(const LearnerConfig& c) {
   const std::string thread_range = "1 to " + std::to_string(kMaxComputeThreads);
   require(c.compute_threads >= 1 && c.compute_threads <= kMaxComputeThreads, "compute_threads",
           c.compute_threads, thread_range.c_str());
+  const std::string piece_range = "0 (one per compute thread) to " + std::to_string(kMaxShards);
+  require(c.update_pieces >= 0 && c.update_pieces <= kMaxShards, "update_pieces", c.update_pieces,
+          piece_range.c_str());
   require(c.unroll_length >= 0, "unroll_length", c.unroll_length,
           ">= 0 (0: whole episodes, n: optimizer steps every n actions)");
   require(c.imitation_weight >= 0 && std::isfinite(c.imitation_weight), "imitation_weight",
@@ -118,14 +121,15 @@ struct WindowResult {
 
 struct Learner::Impl {
   Impl(const env::EnvConfig& env_config, const model::PolicyNetworkConfig& network, double lr,
-       int shards)
+       int threads, int piece_count)
       : env(env::ValidateEnvConfig(env_config)),
         observations(env::MakeObservationCodec(env)),
         net(network),
         optimizer(net->parameters(), torch::optim::AdamOptions(lr)),
-        pool(shards, "rilo-learner") {
+        pieces(piece_count),
+        pool(threads, "rilo-learner") {
     RILO_CHECK_EQ(network.num_features, observations->num_features());
-    for (int s = 1; s < shards; ++s) replicas.emplace_back(network);
+    for (int s = 1; s < piece_count; ++s) replicas.emplace_back(network);
   }
 
   model::PolicyNetworkImpl& NetOf(int shard) {
@@ -148,9 +152,10 @@ struct Learner::Impl {
   env::EnvConfig env;
   // The environment's codec: observations of logged states, the tau bit in its slot.
   std::unique_ptr<env::ObservationCodec> observations;
-  model::PolicyNetwork net;                    // the master: Adam steps it; shard 0 computes on it
-  std::vector<model::PolicyNetwork> replicas;  // shards 1 ...: copies taken at each update
+  model::PolicyNetwork net;                    // the master: Adam steps it; piece 0 computes on it
+  std::vector<model::PolicyNetwork> replicas;  // pieces 1 ...: copies taken at each update
   model::FusedAdam optimizer;
+  const int pieces;  // the batch's split; the pool's threads take the pieces as they come free
   ShardPool pool;
 };
 
@@ -159,7 +164,9 @@ Learner::Learner(const env::EnvConfig& env, const model::PolicyNetworkConfig& ne
     : config_(config) {
   ValidateLearnerConfig(config_);
   torch::manual_seed(seed);
-  impl_ = std::make_unique<Impl>(env, network, config_.learning_rate, config_.compute_threads);
+  impl_ = std::make_unique<Impl>(
+      env, network, config_.learning_rate, config_.compute_threads,
+      config_.update_pieces == 0 ? config_.compute_threads : config_.update_pieces);
 }
 
 Learner::~Learner() = default;
@@ -379,8 +386,9 @@ UpdateMetrics Learner::Update(const std::vector<TrajectoryMessage>& batch) {
 }
 
 // One optimizer step on rows [t0, t1) of the episodes still running at t0. The data-parallel
-// update: each shard runs a share of those episodes through its own copy of the network,
-// forward and backward, and the gradients are summed into the master network's. Every piece
+// update: the episodes are split into pieces, each piece runs through its own copy of the
+// network, forward and backward, on whichever compute thread is free, and the gradients are
+// summed into the master network's in piece order. Every piece
 // of the loss is per episode (V-trace runs along each episode, GroupNorm is per state) except
 // the advantage normalization and the loss's mean, which use the whole window's statistics,
 // so the summed gradient is the whole window's up to float rounding.
@@ -396,12 +404,13 @@ WindowResult Learner::Impl::LearnWindow(PaddedBatch& batch, int64_t t0, int64_t 
     window_lengths.push_back(std::min(batch.lengths[b], t1) - t0);
     result.states += window_lengths.back();
   }
-  const std::vector<int64_t> bounds = ShardColumns(window_lengths, pool.shards());
+  const std::vector<int64_t> bounds = ShardColumns(window_lengths, pieces);
   const int used = static_cast<int>(bounds.size()) - 1;
   std::vector<ShardWork> shards(static_cast<size_t>(used));
   if (used > 1) SyncReplicas(used - 1);
-  pool.Run([&](int s) {
-    if (s >= used) return;
+  // Piece s computes on network s in both phases, on whichever thread takes it: its backward
+  // accumulates into the network its forward ran on, which no other piece touches.
+  pool.RunQueue(used, [&](int s) {
     ShardWork& w = shards[static_cast<size_t>(s)];
     model::PolicyNetworkImpl& shard_net = NetOf(s);
     const auto first = static_cast<size_t>(bounds[static_cast<size_t>(s)]);
@@ -466,14 +475,13 @@ WindowResult Learner::Impl::LearnWindow(PaddedBatch& batch, int64_t t0, int64_t 
   A2CLossOptions loss_options = window_loss;
   loss_options.state_count = count;
   optimizer.zero_grad();
-  pool.Run([&](int s) {
-    if (s >= used) return;
+  pool.RunQueue(used, [&](int s) {
     ShardWork& w = shards[static_cast<size_t>(s)];
     if (s > 0) NetOf(s).zero_grad();
     w.loss = A2CLoss(w.out.logits, w.out.values, w.actions, w.advantages, w.value_targets, w.mask,
                      loss_options);
     w.loss.total.backward();
-    w.out = {};  // the graph's tensors go with the shard's thread
+    w.out = {};  // the graph's tensors go with the thread that ran the backward
   });
   if (used > 1) AddReplicaGradients(used - 1);
   result.grad_norm = torch::nn::utils::clip_grad_norm_(net->parameters(), config.grad_clip);

@@ -55,6 +55,12 @@ struct LearnerConfig {
   // and the gradients summed (the whole batch's gradient up to float rounding). 1: the update
   // runs on the calling thread alone.
   int compute_threads = 1;
+  // Pieces the batch's episodes are split into, each with its own copy of the network, taken
+  // by whichever of the compute threads is free (common/shard_pool.h RunQueue); 0: one per
+  // thread. More pieces than threads let a thread whose core is busy with other work (the
+  // actor's) take fewer; smaller pieces make each convolution's batch smaller. A setting of
+  // speed only: the summed gradient is the batch's up to float rounding.
+  int update_pieces = 0;
   // Actions per optimizer step along each episode (0: the whole episode, one step per batch).
   // With n > 0 an update walks the batch's episodes n actions at a time, as A3C's rollouts
   // do (Pathak et al.: 20): each window is one Adam step, V-trace bootstrapped from V of the

@@ -233,8 +233,13 @@ TEST(LearnerTest, ShardedUpdatesMatchTheOneThreadUpdate) {
     config.learning_rate = 1e-3;
     std::vector<std::vector<float>> weights;
     std::vector<UpdateMetrics> metrics;
-    for (const int threads : {1, 2, 3}) {
+    // {threads, pieces}: one shard per thread, then more pieces than threads, taken from a
+    // queue by whichever thread is free.
+    const std::vector<std::pair<int, int>> splits = {{1, 0}, {2, 0}, {3, 0},
+                                                     {2, 4}, {1, 3}, {2, 2}};
+    for (const auto& [threads, pieces] : splits) {
       config.compute_threads = threads;
+      config.update_pieces = pieces;
       Learner learner(Grid(), network, config, 7);
       UpdateMetrics m;
       for (int i = 0; i < 3; ++i) m = learner.Update(Episodes(9, 30 + i));
@@ -242,7 +247,8 @@ TEST(LearnerTest, ShardedUpdatesMatchTheOneThreadUpdate) {
       metrics.push_back(m);
     }
     for (size_t k = 1; k < weights.size(); ++k) {
-      EXPECT_LT(MaxDifference(weights[k], weights[0]), 2e-5) << "threads " << k + 1;
+      EXPECT_LT(MaxDifference(weights[k], weights[0]), 2e-5)
+          << "threads " << splits[k].first << ", pieces " << splits[k].second;
       EXPECT_NEAR(metrics[k].policy_loss, metrics[0].policy_loss, 1e-5);
       EXPECT_NEAR(metrics[k].value_loss, metrics[0].value_loss, 1e-5);
       EXPECT_NEAR(metrics[k].entropy, metrics[0].entropy, 1e-5);
@@ -250,6 +256,25 @@ TEST(LearnerTest, ShardedUpdatesMatchTheOneThreadUpdate) {
       EXPECT_EQ(metrics[k].states, metrics[0].states);
     }
   }
+}
+
+// Pieces go to whichever thread is free, but each piece has its own network and the
+// gradients are summed in piece order: the same update, bit for bit, however the threads
+// took them (two threads sharing one network's gradients would race and differ).
+TEST(LearnerTest, QueuedPiecesGiveTheSameUpdateEveryTime) {
+  const model::PolicyNetworkConfig network =
+      model::testing::TinyNetwork(7, 4, 4, model::HeadKind::kFeedForward);
+  LearnerConfig config;
+  config.learning_rate = 1e-3;
+  config.compute_threads = 2;
+  config.update_pieces = 5;
+  std::vector<std::vector<float>> weights;
+  for (int run = 0; run < 4; ++run) {
+    Learner learner(Grid(), network, config, 7);
+    for (int i = 0; i < 3; ++i) learner.Update(Episodes(9, 30 + i));
+    weights.push_back(WeightsOf(learner));
+  }
+  for (size_t k = 1; k < weights.size(); ++k) EXPECT_EQ(MaxDifference(weights[k], weights[0]), 0.0);
 }
 
 // A window at least as long as every episode is the whole-episode update, step for step.
@@ -330,7 +355,7 @@ TEST(LearnerTest, RawAdvantagesChangeTheUpdate) {
   EXPECT_GT(MaxDifference(weights[0], weights[1]), 1e-4);
 }
 
-TEST(LearnerTest, ComputeThreadsOutsideTheirRangeAreRefused) {
+TEST(LearnerTest, ComputeThreadsAndPiecesOutsideTheirRangeAreRefused) {
   for (const int threads : {0, kMaxComputeThreads + 1}) {
     LearnerConfig config;
     config.compute_threads = threads;
@@ -339,6 +364,16 @@ TEST(LearnerTest, ComputeThreadsOutsideTheirRangeAreRefused) {
       ADD_FAILURE() << "compute_threads " << threads << " accepted";
     } catch (const InputError& e) {
       EXPECT_NE(std::string(e.what()).find("compute_threads"), std::string::npos) << e.what();
+    }
+  }
+  for (const int pieces : {-1, kMaxShards + 1}) {
+    LearnerConfig config;
+    config.update_pieces = pieces;
+    try {
+      Learner learner(Grid(), Network(), config, 7);
+      ADD_FAILURE() << "update_pieces " << pieces << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("update_pieces"), std::string::npos) << e.what();
     }
   }
 }

@@ -370,6 +370,7 @@ learner::LearnerConfig LearnerConfigOf(const TrainConfig& c) {
   l.env_reward_weight = c.env_reward_weight();
   l.imitation_weight = c.imitation_weight();
   l.compute_threads = LearnerThreadsOf(c);
+  l.update_pieces = c.learner_pieces();
   l.unroll_length = c.unroll_length();
   learner::ValidateLearnerConfig(l);
   return l;
@@ -418,6 +419,9 @@ void ValidateTrainConfig(const TrainConfig& c) {
           "rilo for doom-myway (\"paper\" is the paper's grid settings; doom-myway's defaults "
           "are already the paper's ViZDoom D and Pathak et al.'s policy)");
   RequireThreads(c.learner_threads(), "learner_threads");
+  Require(c.learner_pieces() >= 0 && c.learner_pieces() <= kMaxShards, "learner_pieces",
+          std::to_string(c.learner_pieces()),
+          "0 (one per learner thread) to " + std::to_string(kMaxShards));
   RequireThreads(c.discriminator_threads(), "discriminator_threads");
   EnvConfigOf(c);
   NetworkConfigOf(c);

@@ -48,6 +48,7 @@ expect_fail "learning_rate = 5" train "${small[@]}" --lr 5 --out "$run"
   bad "--gamma is not in the config"
 expect_fail "gamma = 1.5" train "${small[@]}" --gamma 1.5 --out "$run"
 expect_fail "learner_threads = 17" train "${small[@]}" --learner-threads 17 --out "$run"
+expect_fail "learner_pieces = 17" train "${small[@]}" --learner-pieces 17 --out "$run"
 expect_fail "fp16" train "${small[@]}" --precision fp16 --out "$run"
 # grid-f start cells: the paper's by default, the old rule by name, anything else refused.
 "$rilo" train "${small[@]}" --print-config | grep -q '^start_cells: "paper"$' && ok ||
