@@ -356,25 +356,24 @@ TEST(LearnerTest, RawAdvantagesChangeTheUpdate) {
 }
 
 TEST(LearnerTest, ComputeThreadsAndPiecesOutsideTheirRangeAreRefused) {
+  // Each bad config must be refused with an error naming its field.
+  const auto expect_refused = [](const LearnerConfig& config, const std::string& field) {
+    try {
+      Learner learner(Grid(), Network(), config, 7);
+      ADD_FAILURE() << field << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
   for (const int threads : {0, kMaxComputeThreads + 1}) {
     LearnerConfig config;
     config.compute_threads = threads;
-    try {
-      Learner learner(Grid(), Network(), config, 7);
-      ADD_FAILURE() << "compute_threads " << threads << " accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("compute_threads"), std::string::npos) << e.what();
-    }
+    expect_refused(config, "compute_threads");
   }
   for (const int pieces : {-1, kMaxShards + 1}) {
     LearnerConfig config;
     config.update_pieces = pieces;
-    try {
-      Learner learner(Grid(), Network(), config, 7);
-      ADD_FAILURE() << "update_pieces " << pieces << " accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("update_pieces"), std::string::npos) << e.what();
-    }
+    expect_refused(config, "update_pieces");
   }
 }
 
