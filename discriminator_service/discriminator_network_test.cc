@@ -53,7 +53,10 @@ TEST(DiscriminatorNetworkTest, PairLogitsAreThePairLayerOnTheEmbeddingsDifferenc
   // Biases away from zero, so a pair layer that drops or doubles one is caught.
   {
     torch::NoGradGuard no_grad;
-    Parameter(*d, "pair1.bias").uniform_(-0.5, 0.5);
+    // (rand, not uniform_: GCC 12 with the sanitizers warns inside uniform_'s optional
+    // generator, maybe-uninitialized, and -Werror stops the build.)
+    torch::Tensor bias = Parameter(*d, "pair1.bias");
+    bias.copy_(torch::rand(bias.sizes()) - 0.5);
     Parameter(*d, "pair2.bias").fill_(0.3);
   }
   const torch::Tensor embeddings = torch::randn({4, 16}).requires_grad_(true);
