@@ -141,10 +141,10 @@ BENCHMARK(LoopsTogether)
     ->UseRealTime();
 
 // BM_LearnerUpdate/threads/pieces: the learner's whole update (Learner::Update: observations,
-// V-trace, the loss, backward on `pieces` shards taken by `threads` threads (0: one each),
-// gradient clipping, Adam) on one batch of
-// 64 random grid-f 13x13 4-way episodes, the default config, against the tight training
-// loop on the same number of states in the same run: `update` and `tight` states/s, and
+// V-trace, the loss, backward on `pieces` pieces (0: one per thread) taken by `threads`
+// threads, gradient clipping, Adam) on one batch of 64 random grid-f 13x13 4-way episodes,
+// the default config, against the tight training loop on the same number of states in the
+// same run: `update` and `tight` states/s, and
 // `overhead` = tight / update - 1, the update's time beyond the bare forward, backward and
 // Adam step (with threads 2, `tight` is still one thread's: compare it with threads 1).
 void LearnerUpdate(benchmark::State& state) {

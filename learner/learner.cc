@@ -126,7 +126,6 @@ struct Learner::Impl {
         observations(env::MakeObservationCodec(env)),
         net(network),
         optimizer(net->parameters(), torch::optim::AdamOptions(lr)),
-        pieces(piece_count),
         pool(threads, "rilo-learner") {
     RILO_CHECK_EQ(network.num_features, observations->num_features());
     for (int s = 1; s < piece_count; ++s) replicas.emplace_back(network);
@@ -154,8 +153,9 @@ struct Learner::Impl {
   std::unique_ptr<env::ObservationCodec> observations;
   model::PolicyNetwork net;                    // the master: Adam steps it; piece 0 computes on it
   std::vector<model::PolicyNetwork> replicas;  // pieces 1 ...: copies taken at each update
+  // The batch's split, one network each; the pool's threads take the pieces as they come free.
+  int pieces() const { return static_cast<int>(replicas.size()) + 1; }
   model::FusedAdam optimizer;
-  const int pieces;  // the batch's split; the pool's threads take the pieces as they come free
   ShardPool pool;
 };
 
@@ -404,7 +404,7 @@ WindowResult Learner::Impl::LearnWindow(PaddedBatch& batch, int64_t t0, int64_t 
     window_lengths.push_back(std::min(batch.lengths[b], t1) - t0);
     result.states += window_lengths.back();
   }
-  const std::vector<int64_t> bounds = ShardColumns(window_lengths, pieces);
+  const std::vector<int64_t> bounds = ShardColumns(window_lengths, pieces());
   const int used = static_cast<int>(bounds.size()) - 1;
   std::vector<ShardWork> shards(static_cast<size_t>(used));
   if (used > 1) SyncReplicas(used - 1);
