@@ -144,6 +144,12 @@ std::pair<double, double> TwoTrainLoopsTogether(const model::PolicyNetworkConfig
   return RatesTogether(make, make);
 }
 
+std::pair<double, double> TwoInferenceLoopsTogether(const model::PolicyNetworkConfig& config,
+                                                    int64_t batch) {
+  const auto make = [&] { return InferenceLoop(config, batch); };
+  return RatesTogether(make, make);
+}
+
 TimedRun TrainQuietly(const TrainConfig& config, const std::string& folder_name) {
   const std::string dir = testing::TempPath(folder_name);
   runner::TrainingRunOptions options;

@@ -66,6 +66,10 @@ LoopRates ActAndLearnTogether(const model::PolicyNetworkConfig& config, int64_t 
 // each one's states/s.
 std::pair<double, double> TwoTrainLoopsTogether(const model::PolicyNetworkConfig& config,
                                                 int64_t states);
+// Two inference loops at once, one on each core, `batch` states per forward each (the actor's
+// batch split between two threads): each one's states/s.
+std::pair<double, double> TwoInferenceLoopsTogether(const model::PolicyNetworkConfig& config,
+                                                    int64_t batch);
 
 struct TimedRun {
   runner::TrainingSummary summary;

@@ -108,7 +108,9 @@ BENCHMARK(EndToEnd)
 // glibc arena maps a block above 64 MiB afresh each time (common/allocator.cc), so the
 // 400-state loop there page-faulted 8.4k times a step and ran 3.1k states/s, less than half
 // its rate on the main thread; rilo's own update does not (a two-thread `rilo train` on
-// grid-f faulted about 230 pages an update).
+// grid-f faulted about 230 pages an update). `learn_pair` and `act_pair` run two training
+// loops and two inference loops (half the actor's batch each) at once, and `alternating`
+// bounds a pipeline that runs the two in turn on both cores rather than side by side.
 void LoopsTogether(benchmark::State& state) {
   TrainConfig config = GridF4WayDense();
   config.set_channels(static_cast<int>(state.range(0)));
@@ -129,6 +131,12 @@ void LoopsTogether(benchmark::State& state) {
     // Two training loops at once, as an update's two shards: each one's rate.
     const auto [one, other] = TwoTrainLoopsTogether(network, states);
     state.counters["learn_pair"] = (one + other) / 2.0;
+    // A design that alternates instead of overlapping: both cores infer (the actor's batch
+    // split between them), then both train. Its bound: the two phases' times per state added.
+    const auto [act_one, act_other] =
+        TwoInferenceLoopsTogether(network, std::max(1, config.envs_per_actor() / 2));
+    state.counters["act_pair"] = (act_one + act_other) / 2.0;
+    state.counters["alternating"] = 1.0 / (1.0 / (act_one + act_other) + 1.0 / (one + other));
   }
 }
 
