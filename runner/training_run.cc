@@ -1,12 +1,9 @@
 #include "runner/training_run.h"
 
-#include <algorithm>
 #include <filesystem>
 #include <memory>
-#include <vector>
 
 #include "common/error.h"
-#include "common/file_util.h"
 #include "runner/actor_fleet.h"
 #include "runner/deployment.h"
 #include "runner/discriminator_stage.h"
@@ -17,7 +14,6 @@
 
 namespace rilo::runner {
 namespace fs = std::filesystem;
-namespace {}  // namespace
 
 TrainingSummary RunTraining(const TrainConfig& requested, const TrainingRunOptions& options,
                             const std::atomic<bool>& stop) {
