@@ -6,7 +6,8 @@
 # whose folder is gone as finished (a study carried to another machine), runs cells two at a
 # time with --jobs (and stops them on SIGTERM), submits with --slurm only the cells that have
 # not stopped (by the cap or the plateau rule), and refuses bad settings by name; studies/figures.sh draws the bar chart and the learning curves as PNG, and
-# studies/path_strip.sh the paths of two policies on the same maps; studies/doom.sh runs the
+# studies/path_strip.sh the paths of two policies on the same maps, and studies/shared_steps.sh
+# compares their steps where both reached the goal; studies/doom.sh runs the
 # ViZDoom comparison's cells on doom-myway at a toy size and resumes them.
 # The figures need gnuplot (./deploy/install_deps.sh --tests installs it).
 # usage: studies_test.sh RILO_BINARY
@@ -299,6 +300,23 @@ if command -v gnuplot >/dev/null; then
 else
   bad "gnuplot is not installed (./deploy/install_deps.sh --tests)"
 fi
+
+# studies/shared_steps.sh: steps compared only where both reached the goal, on the same maps.
+# Three maps; both reach the goal only on episode 0 (4 steps against 8), so the means are of
+# that map alone; episode 2's map differs in the third file, and a short line is refused.
+m1=$(printf '1%.0s' {1..9}) m2="111101111" m3="111121111"
+printf '# rilo eval paths\nA\t0\tgoal\t4\t3\t3\t%s\t4,5\nA\t1\tgoal\t6\t3\t3\t%s\t4\nA\t2\ttrap\t1\t3\t3\t%s\t4\n' \
+  "$m1" "$m2" "$m3" >"$tmp/sa.tsv"
+printf 'B\t0\tgoal\t8\t3\t3\t%s\t4,3\nB\t1\ttimeout\t20\t3\t3\t%s\t4\nB\t2\tgoal\t5\t3\t3\t%s\t4\n' \
+  "$m1" "$m2" "$m3" >"$tmp/sb.tsv"
+sed '3s/\t4$/\t3/' "$tmp/sb.tsv" >"$tmp/sc.tsv"
+out=$("$repo/studies/shared_steps.sh" "$tmp/sa.tsv" "$tmp/sb.tsv" 2>&1) &&
+  [ "$out" = "shared 1 of 3 maps: A 4.00 steps, B 8.00 steps, A/B 0.500" ] && ok || bad "shared_steps.sh: $out"
+out=$("$repo/studies/shared_steps.sh" "$tmp/sa.tsv" "$tmp/sc.tsv" 2>&1) && bad "shared_steps.sh compared other maps" || ok
+grep -q "differ at episode 2" <<<"$out" && ok || bad "shared_steps.sh, other maps: $out"
+head -2 "$tmp/sb.tsv" | cut -f1-7 >"$tmp/sd.tsv"
+out=$("$repo/studies/shared_steps.sh" "$tmp/sa.tsv" "$tmp/sd.tsv" 2>&1) && bad "shared_steps.sh read a damaged file" || ok
+grep -q "sd.tsv:1: 7 fields" <<<"$out" && ok || bad "shared_steps.sh, damaged: $out"
 
 # 7. studies/doom.sh at a toy size (16x16 frames, 50-action episodes, a few hundred env steps):
 # the expert, its demos, one method with and without self-exploration and the sparse baseline
