@@ -225,6 +225,7 @@ void EndToEndImitation(benchmark::State& state) {
   const int disc_threads = static_cast<int>(state.range(5));
   const ConvChoice conv(state.range(6) != 0 ? model::Conv3x3Kernel::kDefault
                                             : model::Conv3x3Kernel::kLibTorch);
+  const int disc_every = static_cast<int>(state.range(7));
   if (bf16 && !model::CpuHasBf16Compute()) {  // before NetworkConfigOf, which refuses bf16 here
     state.SkipWithError("this CPU has no bf16 arithmetic");
     return;
@@ -250,6 +251,7 @@ void EndToEndImitation(benchmark::State& state) {
   config.set_learner_threads(learner_threads);
   config.set_discriminator_channels(disc_channels);
   config.set_discriminator_train_episodes(disc_train);
+  config.set_discriminator_train_every(disc_every);
   config.set_discriminator_threads(disc_threads);
   config.set_precision(bf16 ? "bf16" : "fp32");
   const model::PolicyNetworkConfig network = runner::NetworkConfigOf(config);
@@ -294,23 +296,25 @@ void EndToEndImitation(benchmark::State& state) {
 
 // {env-step budget, learner threads, discriminator channels, episodes D trains on per step
 // (0: all), bf16 convolutions, discriminator threads, convolutions (0: LibTorch's everywhere,
-// 1: rilo's default, model/conv3x3.h)}
+// 1: rilo's default, model/conv3x3.h), D steps on one batch of every disc_every (1: all)}
 BENCHMARK(EndToEndImitation)
     ->Name("BM_EndToEndImitation")
     ->ArgNames({"steps", "learner_threads", "disc_channels", "disc_train", "bf16", "disc_threads",
-                "conv"})
-    ->Args({100000, 1, 8, 0, 0, 1, 1})
-    ->Args({100000, 2, 8, 0, 0, 1, 1})
-    ->Args({100000, 2, 8, 0, 0, 2, 0})
-    ->Args({100000, 2, 8, 0, 0, 2, 1})
-    ->Args({100000, 2, 16, 0, 0, 1, 1})
-    ->Args({100000, 2, 16, 0, 0, 2, 1})
-    ->Args({100000, 1, 16, 0, 0, 2, 1})
-    ->Args({100000, 2, 16, 0, 1, 2, 1})
-    ->Args({100000, 2, 16, 8, 0, 2, 1})
-    ->Args({100000, 2, 16, 4, 0, 2, 1})
-    ->Args({100000, 2, 16, 2, 0, 2, 1})
-    ->Args({100000, 2, 16, 2, 1, 2, 1})
+                "conv", "disc_every"})
+    ->Args({100000, 1, 8, 0, 0, 1, 1, 1})
+    ->Args({100000, 2, 8, 0, 0, 1, 1, 1})
+    ->Args({100000, 2, 8, 0, 0, 2, 0, 1})
+    ->Args({100000, 2, 8, 0, 0, 2, 1, 1})
+    ->Args({100000, 2, 16, 0, 0, 1, 1, 1})
+    ->Args({100000, 2, 16, 0, 0, 2, 1, 1})
+    ->Args({100000, 1, 16, 0, 0, 2, 1, 1})
+    ->Args({100000, 2, 16, 0, 1, 2, 1, 1})
+    ->Args({100000, 2, 16, 8, 0, 2, 1, 1})
+    ->Args({100000, 2, 16, 4, 0, 2, 1, 1})
+    ->Args({100000, 2, 16, 2, 0, 2, 1, 1})
+    ->Args({100000, 2, 16, 2, 1, 2, 1, 1})
+    ->Args({100000, 2, 16, 0, 0, 2, 1, 2})
+    ->Args({100000, 2, 16, 0, 0, 2, 1, 4})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -243,6 +243,13 @@ ScoreMetrics Discriminator::Update(std::vector<TrajectoryMessage>* batch, bool s
     learner.push_back(t);
   }
   if (learner.empty()) return metrics;
+  // One batch of every train_every that D is offered to train on trains it; the others are
+  // scored with D as it is (or, offered to Train alone, left as they are).
+  if (train) {
+    train = offered_ % config_.train_every == 0;
+    ++offered_;
+    if (!train && !score) return metrics;
+  }
 
   // The learner episodes D trains on: all of them, a random minibatch of train_episodes, or
   // none (scoring only). Training only, the others are not looked at.
@@ -451,6 +458,7 @@ std::string Discriminator::SaveCheckpoint() const {
   impl_->optimizer.save(optimizer);
   archive.write("optimizer", optimizer);
   archive.write("updates", torch::tensor({updates_}, torch::kInt64));
+  archive.write("offered", torch::tensor({offered_}, torch::kInt64));
   std::ostringstream out;
   archive.save_to(out);
   return out.str();
@@ -472,6 +480,10 @@ void Discriminator::LoadCheckpoint(const std::string& bytes) {
     torch::Tensor updates;
     archive.read("updates", updates);
     updates_ = updates.item<int64_t>();
+    // Checkpoints from before train_every have no count of batches offered: D had trained on
+    // every one of them.
+    torch::Tensor offered;
+    offered_ = archive.try_read("offered", offered) ? offered.item<int64_t>() : updates_;
   } catch (const c10::Error& e) {
     throw InputError(std::string("discriminator checkpoint does not load: ") +
                      e.what_without_backtrace());

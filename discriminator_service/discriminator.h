@@ -3,7 +3,8 @@
 // normalized imitation rewards, and takes one Adam step of D on expert pairs (label 1) against
 // the same batch's learner pairs (label 0), as the paper's Algorithm 1 does: the rewards come
 // from D before its update. With train_episodes set, the step uses a random minibatch of the
-// batch's learner episodes (and as many expert demos) instead. tau = 0 trajectories pass
+// batch's learner episodes (and as many expert demos) instead; with train_every set, D trains
+// on one batch of every train_every and only scores the others. tau = 0 trajectories pass
 // through untouched. The update runs on config.compute_threads threads (the batch in shards,
 // each on its own copy of D, the gradients summed).
 // Thread safety: one calling thread at a time.
@@ -83,6 +84,9 @@ class Discriminator {
   void LoadCheckpoint(const std::string& bytes);
 
   int64_t updates() const { return updates_; }
+  // Batches offered to train on so far (ScoreAndTrain and Train calls that held a learner
+  // episode), whether or not train_every let D step on them.
+  int64_t offered() const { return offered_; }
   const DiscriminatorConfig& config() const { return config_; }
 
  private:
@@ -96,6 +100,7 @@ class Discriminator {
   std::vector<Trajectory> demos_;
   Rng rng_;
   int64_t updates_ = 0;
+  int64_t offered_ = 0;  // batches offered to train on (ScoreAndTrain, Train), for train_every
 };
 
 }  // namespace rilo::discriminator

@@ -28,6 +28,11 @@ void ValidateDiscriminatorConfig(const DiscriminatorConfig& config) {
                      " is invalid; accepted: 0 (every scored episode, the paper's) to " +
                      std::to_string(kMaxTrainEpisodes));
   }
+  if (config.train_every < 1 || config.train_every > kMaxTrainEvery) {
+    throw InputError("discriminator train_every = " + std::to_string(config.train_every) +
+                     " is invalid; accepted: 1 (every batch, the paper's) to " +
+                     std::to_string(kMaxTrainEvery));
+  }
   if (config.compute_threads < 1 || config.compute_threads > kMaxComputeThreads) {
     throw InputError("discriminator compute_threads = " + std::to_string(config.compute_threads) +
                      " is invalid; accepted: 1 to " + std::to_string(kMaxComputeThreads));

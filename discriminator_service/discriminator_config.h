@@ -33,6 +33,12 @@ struct DiscriminatorConfig {
   // from the same D either way; what a smaller minibatch saves is the backward pass and the
   // expert encodings (docs/performance.md).
   int train_episodes = 0;
+  // D trains on one batch of every train_every it is offered (the first, then every
+  // train_every-th) and only scores the others, with its weights as they are. 1 trains on every
+  // batch (the paper's Algorithm 1). Like train_episodes it saves the backward pass and the
+  // expert encodings, but keeps each step's batch whole and takes fewer steps
+  // (docs/performance.md measures both).
+  int train_every = 1;
   // Threads of D's update: the batch's episodes split into shards of about equal state
   // counts, each encoded and back-propagated on its own copy of D, the gradients summed (as
   // the learner's compute_threads; the same update up to float rounding).
@@ -45,6 +51,9 @@ inline constexpr int kMaxComputeThreads = kMaxShards;
 
 // The largest train_episodes accepted (the largest scored batch, runner's discriminator_batch).
 inline constexpr int kMaxTrainEpisodes = 4096;
+
+// The largest train_every accepted.
+inline constexpr int kMaxTrainEvery = 1000;
 
 // Throws InputError naming the field.
 void ValidateDiscriminatorConfig(const DiscriminatorConfig& config);

@@ -93,7 +93,7 @@ void DiscriminatorService::Train(std::vector<TrajectoryMessage>* batch, zmq::soc
   const ScoreMetrics metrics = discriminator_->Train(batch);
   batch->clear();
   counters_.updates.store(static_cast<uint64_t>(discriminator_->updates()));
-  Publish(weights);
+  if (metrics.trained > 0) Publish(weights);  // train_every: no step, no new weights
   if (on_score_ && metrics.trained > 0) on_score_(metrics);
 }
 

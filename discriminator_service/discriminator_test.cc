@@ -326,6 +326,20 @@ TEST(DiscriminatorTest, ShardedUpdatesMatchTheOneThreadUpdate) {
   }
 }
 
+// Each episode of `a` has one reward per action, and `b`'s are the same up to float rounding
+// (a forward pass without gradients takes other kernels than one with them).
+void ExpectSameRewards(const std::vector<TrajectoryMessage>& a,
+                       const std::vector<TrajectoryMessage>& b, const std::string& what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const auto& ra = a[i].trajectory().imitation_rewards();
+    const auto& rb = b[i].trajectory().imitation_rewards();
+    ASSERT_EQ(ra.size(), a[i].trajectory().actions_size()) << what << " " << i;
+    ASSERT_EQ(ra.size(), rb.size()) << what << " " << i;
+    for (int k = 0; k < ra.size(); ++k) EXPECT_NEAR(ra[k], rb[k], 1e-5) << what << " " << i;
+  }
+}
+
 // The halves a scorer pipeline uses: Score attaches the rewards ScoreAndTrain would (D before
 // its step) and leaves D as it is; Train takes the step ScoreAndTrain takes and attaches
 // nothing; a scoring-only copy given Train's weights scores as the trained D does.
@@ -354,13 +368,8 @@ TEST(DiscriminatorTest, ScoreAndTrainApartAreScoreAndTrainTogether) {
     EXPECT_EQ(m.trained, train_episodes == 0 ? 8 : train_episodes) << what;
     EXPECT_EQ(trainer.updates(), 1) << what;
     EXPECT_EQ(scorer->updates(), 0) << what;
-    // The same rewards up to float rounding (a forward without gradients takes other kernels).
+    ExpectSameRewards(a, scored, what);
     for (size_t i = 0; i < batch.size(); ++i) {
-      const auto& ra = a[i].trajectory().imitation_rewards();
-      const auto& rb = scored[i].trajectory().imitation_rewards();
-      ASSERT_EQ(ra.size(), a[i].trajectory().actions_size()) << what << " " << i;
-      ASSERT_EQ(ra.size(), rb.size()) << what << " " << i;
-      for (int k = 0; k < ra.size(); ++k) EXPECT_NEAR(ra[k], rb[k], 1e-5) << what << " " << i;
       EXPECT_EQ(trained[i].trajectory().imitation_rewards_size(), 0) << what << " " << i;
     }
     // The scorer's D did not move; given the trainer's weights it is the trained D.
@@ -372,6 +381,82 @@ TEST(DiscriminatorTest, ScoreAndTrainApartAreScoreAndTrainTogether) {
     EXPECT_EQ(scorer->updates(), 1) << what;
     ExpectNear(Probe(*scorer, probe), Probe(together, probe), 0.0, what + ", after the step");
     EXPECT_GT(MaxDifference(before, Probe(*scorer, probe)), 1e-6) << what << ": D did not move";
+  }
+}
+
+// train_every = 3: D steps on batches 0, 3, 6, ... with the paper's update (the same step as a
+// D that trains on every batch takes on batch 0) and scores the batches between with its
+// weights as they are, as a scorer's copy of D would; Train leaves a skipped batch alone. A
+// checkpoint keeps the count of batches offered, so a resumed D steps where it would have.
+TEST(DiscriminatorTest, TrainEveryStepsOnOneBatchOfEveryNAndScoresTheRest) {
+  model::UseOneComputeThread();
+  const env::GridConfig env = SmallGridF();
+  const std::vector<Trajectory> demos = PlannerDemos(env, 20, "every_n.tfrecord");
+  const Trajectory probe = RandomEpisodes(env, 1, true, 70)[0].trajectory();
+  DiscriminatorConfig config = SmallConfig(ImitationMethod::kCsd);  // pairs without draws
+  config.train_every = 3;
+  Discriminator every(env, config, demos);
+  Discriminator reference(env, SmallConfig(ImitationMethod::kCsd), demos);
+  std::unique_ptr<Discriminator> scorer = Discriminator::ForScoring(env, config);
+  std::string after_skip;
+  for (int b = 0; b < 7; ++b) {
+    const std::string what = "batch " + std::to_string(b);
+    const std::vector<TrajectoryMessage> batch =
+        RandomEpisodes(env, 8, true, 71 + static_cast<uint64_t>(b));
+    std::vector<TrajectoryMessage> a = batch, scored = batch;
+    DiscriminatorUpdate update;
+    every.WriteUpdate(&update);
+    scorer->ApplyUpdate(update);
+    scorer->Score(&scored);
+    const std::vector<double> before = Probe(every, probe);
+    const ScoreMetrics m = every.ScoreAndTrain(&a);
+    const bool steps = b % 3 == 0;
+    EXPECT_EQ(m.scored, 8) << what;
+    EXPECT_EQ(m.trained, steps ? 8 : 0) << what;
+    EXPECT_EQ(every.updates(), b / 3 + 1) << what;
+    EXPECT_EQ(every.offered(), b + 1) << what;
+    if (steps) {
+      EXPECT_GT(MaxDifference(before, Probe(every, probe)), 1e-6) << what << ": D did not move";
+    } else {
+      ExpectNear(Probe(every, probe), before, 0.0, what + ": D moved on a skipped batch");
+    }
+    // Every batch's rewards come from D before any step on it: the scorer's copy's rewards.
+    ExpectSameRewards(a, scored, what);
+    if (b == 0) {
+      std::vector<TrajectoryMessage> r = batch;
+      reference.ScoreAndTrain(&r);
+      ExpectNear(Probe(every, probe), Probe(reference, probe), 0.0, "the first step");
+    }
+    if (b == 1) after_skip = every.SaveCheckpoint();
+  }
+
+  // Resumed after batch 1 (one step, two batches offered): batch 2 is skipped, batch 3 steps.
+  Discriminator resumed(env, config, demos);
+  resumed.LoadCheckpoint(after_skip);
+  EXPECT_EQ(resumed.offered(), 2);
+  for (int b = 2; b <= 3; ++b) {
+    std::vector<TrajectoryMessage> batch =
+        RandomEpisodes(env, 8, true, 71 + static_cast<uint64_t>(b));
+    resumed.ScoreAndTrain(&batch);
+    EXPECT_EQ(resumed.updates(), b < 3 ? 1 : 2) << "resumed, batch " << b;
+  }
+
+  // Train alone (the discriminator with scorers): a skipped batch is left as it came.
+  config.train_every = 2;
+  Discriminator trainer(env, config, demos);
+  for (int b = 0; b < 3; ++b) {
+    const std::vector<TrajectoryMessage> batch =
+        RandomEpisodes(env, 8, true, 81 + static_cast<uint64_t>(b));
+    std::vector<TrajectoryMessage> t = batch;
+    const std::vector<double> before = Probe(trainer, probe);
+    const ScoreMetrics m = trainer.Train(&t);
+    EXPECT_EQ(m.trained, b == 1 ? 0 : 8) << "Train, batch " << b;
+    EXPECT_EQ(trainer.updates(), b == 0 ? 1 : b) << "Train, batch " << b;
+    if (b == 1) ExpectNear(Probe(trainer, probe), before, 0.0, "Train on a skipped batch");
+    for (size_t i = 0; i < t.size(); ++i) {
+      EXPECT_EQ(t[i].SerializeAsString(), batch[i].SerializeAsString())
+          << "Train " << b << " " << i;
+    }
   }
 }
 
@@ -578,6 +663,29 @@ TEST(DiscriminatorConfigTest, SizesAreBounded) {
   EXPECT_THROW(ValidateDiscriminatorConfig(config), InputError);
 }
 
+// Validation refuses `config` with a message that names `field = value` and what is accepted.
+void ExpectRefused(const DiscriminatorConfig& config, const std::string& field, int value,
+                   const std::string& accepted) {
+  try {
+    ValidateDiscriminatorConfig(config);
+    FAIL() << field << " " << value << " accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(field + " = " + std::to_string(value)), std::string::npos) << what;
+    EXPECT_NE(what.find("accepted: " + accepted), std::string::npos) << what;
+  }
+}
+
+TEST(DiscriminatorConfigTest, TrainEveryIsBounded) {
+  DiscriminatorConfig config;
+  config.train_every = kMaxTrainEvery;
+  EXPECT_NO_THROW(ValidateDiscriminatorConfig(config));
+  for (int bad : {0, -2, kMaxTrainEvery + 1}) {
+    config.train_every = bad;
+    ExpectRefused(config, "train_every", bad, "1");
+  }
+}
+
 TEST(DiscriminatorConfigTest, TrainEpisodesAreBounded) {
   DiscriminatorConfig config;
   config.train_episodes = kMaxTrainEpisodes;
@@ -589,14 +697,7 @@ TEST(DiscriminatorConfigTest, TrainEpisodesAreBounded) {
   config.compute_threads = 1;
   for (int bad : {-1, kMaxTrainEpisodes + 1}) {
     config.train_episodes = bad;
-    try {
-      ValidateDiscriminatorConfig(config);
-      FAIL() << "train_episodes " << bad << " accepted";
-    } catch (const InputError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find("train_episodes = " + std::to_string(bad)), std::string::npos) << what;
-      EXPECT_NE(what.find("accepted: 0"), std::string::npos) << what;
-    }
+    ExpectRefused(config, "train_episodes", bad, "0");
   }
 }
 

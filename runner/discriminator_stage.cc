@@ -80,11 +80,16 @@ DiscriminatorStage::DiscriminatorStage(const TrainConfig& config, zmq::context_t
     if (recorder_) recorder_->Record(m);
   };
   service_ = std::make_unique<discriminator::DiscriminatorService>(
-      context, service_config, discriminator_.get(), [this](const discriminator::ScoreMetrics& m) {
+      context, service_config, discriminator_.get(), [this](discriminator::ScoreMetrics m) {
         {
           std::lock_guard<std::mutex> lock(mutex_);
+          if (m.trained == 0) {  // scored only (train_every): the loss is the last step's
+            m.loss = latest_.loss;
+            m.expert_accuracy = latest_.expert_accuracy;
+          }
           latest_ = m;
         }
+        if (m.trained == 0) return;  // a row and a checkpoint per D update
         if (metrics_) {
           std::vector<double> row = {m.loss,
                                      m.expert_accuracy,

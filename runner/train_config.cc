@@ -1,5 +1,6 @@
 #include "runner/train_config.h"
 
+#include <algorithm>
 #include <set>
 #include <thread>
 
@@ -406,6 +407,7 @@ discriminator::DiscriminatorConfig DiscriminatorConfigOf(const TrainConfig& c) {
   d.precision = PrecisionOf(c);
   d.channels = c.discriminator_channels() == 0 ? c.channels() : c.discriminator_channels();
   d.train_episodes = c.discriminator_train_episodes();
+  d.train_every = std::max(1, c.discriminator_train_every());
   d.compute_threads = DiscriminatorThreadsOf(c);
   d.norm_groups = c.norm_groups();
   d.seed = DeriveSeed(c.seed(), 77);
@@ -427,6 +429,10 @@ void ValidateTrainConfig(const TrainConfig& c) {
   NetworkConfigOf(c);
   LearnerConfigOf(c);
   ActorConfigOf(c, 0);
+  Require(c.discriminator_train_every() >= 0 &&
+              c.discriminator_train_every() <= discriminator::kMaxTrainEvery,
+          "discriminator_train_every", std::to_string(c.discriminator_train_every()),
+          "0 or 1 (every batch, the paper's) to " + std::to_string(discriminator::kMaxTrainEvery));
   DiscriminatorConfigOf(c);
   Require(c.discriminator_batch() >= 1 && c.discriminator_batch() <= 4096, "discriminator_batch",
           std::to_string(c.discriminator_batch()), "1 to 4096");

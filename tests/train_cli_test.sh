@@ -291,6 +291,23 @@ expect_ok train "${imitation[@]}" --disc-train-episodes 2 --steps 2000 --out "$m
 grep -q '^discriminator_train_episodes: 2$' "$minibatch/config.pbtxt" && ok \
   || bad "discriminator_train_episodes not stored: $(grep discriminator "$minibatch/config.pbtxt")"
 expect_ok train --resume "$minibatch" --steps 3000 --quiet
+expect_fail "discriminator_train_every = -1 is invalid; accepted: 0 or 1 (every batch, the paper's) to 1000" \
+  train "${imitation[@]}" --disc-train-every -1 --out "$tmp/never"
+# D stepping on one batch of every 4 takes about a quarter of the steps of the paper's D in a
+# run of the same length (each scored batch, part batches included, counts as one).
+every="$tmp/imit-every"
+expect_ok train "${imitation[@]}" --disc-train-every 4 --steps 2000 --out "$every" --quiet
+grep -q '^discriminator_train_every: 4$' "$every/config.pbtxt" && ok \
+  || bad "discriminator_train_every not stored: $(grep discriminator "$every/config.pbtxt")"
+expect_ok train "${imitation[@]}" --steps 2000 --out "$tmp/imit-every-1" --quiet
+d_updates() {  # the last metrics row's d_updates
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "d_updates") c = i } END { print $c }' \
+    "$1/metrics.csv"
+}
+n4=$(d_updates "$every") n1=$(d_updates "$tmp/imit-every-1")
+[ "${n4%.*}" -ge 1 ] && [ $((2 * ${n4%.*})) -le $((${n1%.*} + 2)) ] && ok \
+  || bad "D steps with --disc-train-every 4: $n4, without: $n1"
+expect_ok train --resume "$every" --steps 3000 --quiet
 expect_fail "self_explore" train "${small[@]}" --self-explore --out "$tmp/never"
 
 # doom-myway end to end: geodesic demos, an imitating run on small frames (Pathak's policy,
