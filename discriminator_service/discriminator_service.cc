@@ -93,8 +93,9 @@ void DiscriminatorService::Train(std::vector<TrajectoryMessage>* batch, zmq::soc
   const ScoreMetrics metrics = discriminator_->Train(batch);
   batch->clear();
   counters_.updates.store(static_cast<uint64_t>(discriminator_->updates()));
-  if (metrics.trained > 0) Publish(weights);  // train_every: no step, no new weights
-  if (on_score_ && metrics.trained > 0) on_score_(metrics);
+  if (metrics.trained == 0) return;  // train_every: no step, no new weights
+  Publish(weights);
+  if (on_score_) on_score_(metrics);
 }
 
 void DiscriminatorService::RunTraining(zmq::socket_t& actors, const std::atomic<bool>& stop,

@@ -14,6 +14,8 @@ here=$(cd "$(dirname "$0")" && pwd)
 . "$here/testing/scratch.sh"
 # shellcheck source=tests/testing/cli_helpers.sh
 . "$here/testing/cli_helpers.sh"
+# shellcheck source=studies/lib.sh
+. "$here/../studies/lib.sh"  # last_metric
 
 # A small log of planner demos: what eval and log repair are given below.
 log="$tmp/demos.tfrecord"
@@ -300,11 +302,7 @@ expect_ok train "${imitation[@]}" --disc-train-every 4 --steps 2000 --out "$ever
 grep -q '^discriminator_train_every: 4$' "$every/config.pbtxt" && ok \
   || bad "discriminator_train_every not stored: $(grep discriminator "$every/config.pbtxt")"
 expect_ok train "${imitation[@]}" --steps 2000 --out "$tmp/imit-every-1" --quiet
-d_updates() {  # the last metrics row's d_updates
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "d_updates") c = i } END { print $c }' \
-    "$1/metrics.csv"
-}
-n4=$(d_updates "$every") n1=$(d_updates "$tmp/imit-every-1")
+n4=$(last_metric "$every" d_updates) n1=$(last_metric "$tmp/imit-every-1" d_updates)
 [ "${n4%.*}" -ge 1 ] && [ $((2 * ${n4%.*})) -le $((${n1%.*} + 2)) ] && ok \
   || bad "D steps with --disc-train-every 4: $n4, without: $n1"
 expect_ok train --resume "$every" --steps 3000 --quiet
